@@ -1,0 +1,10 @@
+file(GLOB UVMS_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(UVMS_BENCHMARK_SOURCES)
+  add_executable(uvms_benchmarks ${UVMS_BENCHMARK_SOURCES})
+  target_link_libraries(uvms_benchmarks PRIVATE uvms_studies benchmark::benchmark
+    benchmark::benchmark_main)
+  if(UVMS_WITH_MUJOCO)
+    target_link_libraries(uvms_benchmarks PRIVATE mujoco::mujoco)
+    target_compile_definitions(uvms_benchmarks PRIVATE UVMS_WITH_MUJOCO=1)
+  endif()
+endif()

@@ -1,0 +1,41 @@
+#pragma once
+// Fixed-size types for the 8-DOF UVMS: a 6-DOF vehicle and a 2-joint arm.
+//
+// Coordinates (seed paper eq. 1):
+//   xi   = [x y z phi theta psi q1 q2]   position of V in E [m], ZYX Euler angles [rad], joints [rad]
+//   zeta = [u v w p q r q1dot q2dot]     body velocity of V, in V [m/s, rad/s], joint rates [rad/s]
+//   tau  = [Fx Fy Fz Wx Wy Wz tau1 tau2] force and moment on V, in V [N, N m], joint torques [N m]
+// Frames: E earth-fixed NED (z down, gravity +z); V vehicle frame at its centre of gravity,
+// x forward, y starboard, z down.
+
+#include <Eigen/Core>
+
+namespace uvms {
+
+inline constexpr int kNumDof = 8;
+inline constexpr int kNumJoints = 2;
+inline constexpr int kNumBodies = 3;  ///< vehicle, link 1, link 2
+inline constexpr int kStateSize = 2 * kNumDof;
+
+using Vector3 = Eigen::Vector3d;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Vector8 = Eigen::Matrix<double, kNumDof, 1>;
+using Vector16 = Eigen::Matrix<double, kStateSize, 1>;
+using Matrix3 = Eigen::Matrix3d;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Matrix8 = Eigen::Matrix<double, kNumDof, kNumDof>;
+
+/// The plant's state: generalised position xi and body velocity zeta.
+struct PlantState {
+  Vector8 xi = Vector8::Zero();    ///< [m, rad]
+  Vector8 zeta = Vector8::Zero();  ///< [m/s, rad/s]
+};
+
+/// The ocean current as the plant sees it at one instant: an earth-frame, irrotational,
+/// spatially uniform flow.
+struct CurrentSample {
+  Vector3 velocity_E = Vector3::Zero();      ///< v_c expressed in E [m/s]
+  Vector3 acceleration_E = Vector3::Zero();  ///< d(v_c)/dt expressed in E [m/s^2]
+};
+
+}  // namespace uvms

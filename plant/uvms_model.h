@@ -1,0 +1,104 @@
+#pragma once
+// The UVMS plant as a kinematic tree — vehicle (floating base), link 1, link 2 — with vehicle
+// hydrodynamics. In zeta coordinates (Fossen 2011 eq. 7.190; Antonelli 2014, ch. 2):
+//
+//   M_RB(q) zeta_dot + C_RB(q, zeta) zeta + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r + g(xi)
+//       = tau,
+//
+//   nu_r = nu - [R^T v_c; 0]                  relative velocity of the vehicle in the current
+//   nu_r_dot = nu_dot - [R^T a_c - omega x R^T v_c; 0]
+//   C_A(nu_r) nu_r = nu_r x* (M_A nu_r)       Kirchhoff's added-mass Coriolis, including the
+//                                             Munk moment (equal to Fossen's m2c(M_A, nu_r) nu_r)
+//   D(nu_r) nu_r = diag(d_i |nu_r,i|) nu_r    quadratic drag, dissipative (seed paper eq. 6 with
+//                                             the signs of Table 2 made consistent)
+//   g(xi)                                     weight at each CoM, buoyancy at each CoB
+//
+// Spatial vectors are ordered [linear; angular] (so that they line up with zeta and tau), every
+// body's quantities are expressed in its own frame. The rigid part uses recursive Newton-Euler
+// (inverse dynamics) and the composite-rigid-body algorithm (mass matrix); forward dynamics
+// solves M zeta_dot = tau - bias with a fixed-size Cholesky factorisation (Featherstone 2008,
+// Rigid Body Dynamics Algorithms, chs. 5-6).
+//
+// The model is immutable after construction and can be shared between threads; every call
+// works on fixed-size locals and allocates nothing.
+
+#include <array>
+
+#include "plant/model_parameters.h"
+#include "plant/types.h"
+
+namespace uvms {
+
+/// Generalised forces of one state, split by origin (all [N, N m]).
+struct DynamicsTerms {
+  Vector8 inertial_bias = Vector8::Zero();  ///< rigid and added-mass Coriolis, current inertia
+  Vector8 drag = Vector8::Zero();           ///< D(nu_r) nu_r
+  Vector8 restoring = Vector8::Zero();      ///< g(xi)
+};
+
+class UvmsModel {
+ public:
+  /// Validates and precomputes; throws std::invalid_argument for parameters that cannot be
+  /// simulated (the file parser already refuses them with a path).
+  explicit UvmsModel(const ModelParameters& parameters);
+
+  const ModelParameters& parameters() const { return parameters_; }
+
+  /// M(q) in zeta coordinates, rigid plus added mass; symmetric positive definite [kg, kg m,
+  /// kg m^2]. Depends on the joint angles only.
+  Matrix8 MassMatrix(const Vector8& xi) const;
+
+  /// tau = M zeta_dot + bias(xi, zeta, current) [N, N m].
+  Vector8 InverseDynamics(const Vector8& xi, const Vector8& zeta, const Vector8& zeta_dot,
+                          const CurrentSample& current = {}) const;
+
+  /// The generalised force at zero acceleration: inverse dynamics with zeta_dot = 0.
+  Vector8 Bias(const Vector8& xi, const Vector8& zeta, const CurrentSample& current = {}) const;
+
+  /// The bias split into its parts; their sum equals Bias().
+  DynamicsTerms BiasTerms(const Vector8& xi, const Vector8& zeta,
+                          const CurrentSample& current = {}) const;
+
+  /// g(xi), the restoring part of the bias.
+  Vector8 Restoring(const Vector8& xi) const;
+
+  /// zeta_dot solving M zeta_dot = tau - bias [m/s^2, rad/s^2].
+  Vector8 ForwardDynamics(const Vector8& xi, const Vector8& zeta, const Vector8& tau,
+                          const CurrentSample& current = {}) const;
+
+  /// Kinetic energy of the rigid bodies plus the added-mass fluid energy,
+  /// 1/2 zeta^T M_RB zeta + 1/2 nu_r^T M_A nu_r [J].
+  double KineticEnergy(const Vector8& xi, const Vector8& zeta,
+                       const CurrentSample& current = {}) const;
+
+  /// Potential of weight and buoyancy: sum_i (B_i z_B,i - W_i z_G,i) in E (z down) [J].
+  double PotentialEnergy(const Vector8& xi) const;
+
+  /// Pose of body b (0 vehicle, 1 link 1, 2 link 2) in E: rotation and origin [-, m].
+  void BodyPose(const Vector8& xi, int body, Matrix3* R_EB, Vector3* p_EB_E) const;
+
+ private:
+  struct Body {
+    Matrix6 spatial_inertia;  ///< about the body origin, body axes, [lin; ang]
+    double weight_N;
+    double buoyancy_N;
+    Vector3 center_of_mass_m;
+    Vector3 center_of_buoyancy_m;
+  };
+  struct Joint {
+    Matrix3 fixed_rotation;  ///< parent -> child at q = 0
+    Vector3 origin_m;        ///< in the parent frame
+    Vector3 axis;            ///< unit, child frame
+  };
+
+  Vector8 RecursiveNewtonEuler(const Vector8& xi, const Vector8& zeta, const Vector8& zeta_dot,
+                               const CurrentSample& current, bool with_inertia,
+                               DynamicsTerms* terms) const;
+
+  ModelParameters parameters_;
+  std::array<Body, kNumBodies> bodies_;
+  std::array<Joint, kNumJoints> joints_;
+  Matrix6 vehicle_inertia_with_added_mass_;
+};
+
+}  // namespace uvms

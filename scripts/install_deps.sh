@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian packages uvmsbench needs, only those missing. Idempotent; run as root
+# (or with sudo available). Nothing is downloaded from anywhere but Debian's archive.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev libsundials-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
+  libbenchmark-dev libgtest-dev libgmock-dev
+  libmujoco-dev
+  libopenmpi-dev openmpi-bin
+  python3 python3-matplotlib python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+sudo_cmd=()
+[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+echo "installing: ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2

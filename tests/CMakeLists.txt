@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+# uvms_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2): one GoogleTest binary, each case
+# discovered as its own CTest test.
+function(uvms_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${UVMS_SOURCE_ROOT})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "UVMS_SOURCE_DIR=${UVMS_SOURCE_ROOT}")
+endfunction()
+
+# Counts every operator new in the process, so a test can prove a call allocates nothing.
+add_library(uvms_test_support STATIC support/allocation_counter.cc)
+target_include_directories(uvms_test_support PUBLIC ${UVMS_SOURCE_ROOT})
+target_link_libraries(uvms_test_support PUBLIC Eigen3::Eigen GTest::gtest)
+
+foreach(sub plant controllers integrators studies)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
