@@ -1,0 +1,359 @@
+#include "plant/uvms_model.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "plant/kinematics.h"
+
+namespace uvms {
+namespace {
+
+Matrix3 Skew(const Vector3& a) {
+  Matrix3 S;
+  S << 0.0, -a.z(), a.y(),  //
+      a.z(), 0.0, -a.x(),   //
+      -a.y(), a.x(), 0.0;
+  return S;
+}
+
+// A spatial motion or force vector, [linear; angular], both parts in one body's frame.
+struct Spatial {
+  Vector3 lin = Vector3::Zero();
+  Vector3 ang = Vector3::Zero();
+};
+
+// Featherstone's cross products in the [linear; angular] ordering:
+//   m1 x  m2 = [w1 x v2 + v1 x w2; w1 x w2],   m x* f = [w x f + 0; v x f + w x n].
+Spatial CrossMotion(const Spatial& m1, const Spatial& m2) {
+  return {m1.ang.cross(m2.lin) + m1.lin.cross(m2.ang), m1.ang.cross(m2.ang)};
+}
+Spatial CrossForce(const Spatial& m, const Spatial& f) {
+  return {m.ang.cross(f.lin), m.lin.cross(f.lin) + m.ang.cross(f.ang)};
+}
+
+// A rigid body's inertia by mass, centre of mass c and rotational inertia about c, in one frame.
+// Keeping it in this form makes the composite-body sums and frame changes 3x3 work.
+struct RigidInertia {
+  double m = 0.0;
+  Vector3 c = Vector3::Zero();
+  Matrix3 Ic = Matrix3::Zero();
+
+  // Momentum of the body moving with m = [v; w] at the frame origin: I m.
+  Spatial Apply(const Spatial& motion) const {
+    const Vector3 v_c = motion.lin + motion.ang.cross(c);
+    return {m * v_c, Ic * motion.ang + m * c.cross(v_c)};
+  }
+  // The same inertia expressed in a parent frame, where this frame has orientation R and
+  // origin p.
+  RigidInertia InParent(const Matrix3& R, const Vector3& p) const {
+    return {m, R * c + p, R * Ic * R.transpose()};
+  }
+  // Parallel-axis sum of two bodies expressed in the same frame.
+  RigidInertia Plus(const RigidInertia& other) const {
+    const double total = m + other.m;
+    const Vector3 com = (m * c + other.m * other.c) / total;
+    const Matrix3 S1 = Skew(c - com), S2 = Skew(other.c - com);
+    return {total, com, Ic - m * S1 * S1 + other.Ic - other.m * S2 * S2};
+  }
+  Matrix6 Matrix() const {
+    const Matrix3 S = Skew(c);
+    Matrix6 I;
+    I.topLeftCorner<3, 3>() = m * Matrix3::Identity();
+    I.topRightCorner<3, 3>() = -m * S;
+    I.bottomLeftCorner<3, 3>() = m * S;
+    I.bottomRightCorner<3, 3>() = Ic - m * S * S;
+    return I;
+  }
+};
+
+// Child frame relative to its parent: orientation R (child axes in the parent) and origin p.
+struct JointTransform {
+  Matrix3 R;
+  Vector3 p;
+  // Motion [v; w] from the parent to the child frame: w_c = R^T w, v_c = R^T (v + w x p).
+  Spatial MotionToChild(const Spatial& m) const {
+    return {R.transpose() * (m.lin + m.ang.cross(p)), R.transpose() * m.ang};
+  }
+  // Force [f; n] from the child to the parent frame: f_p = R f, n_p = R n + p x R f.
+  Spatial ForceToParent(const Spatial& f) const {
+    const Vector3 f_p = R * f.lin;
+    return {f_p, R * f.ang + p.cross(f_p)};
+  }
+};
+
+Matrix3 AxisRotation(const Vector3& axis, double angle) {
+  const Matrix3 S = Skew(axis);
+  return Matrix3::Identity() + std::sin(angle) * S + (1.0 - std::cos(angle)) * S * S;
+}
+
+RigidInertia InertiaOf(const BodyParameters& body) {
+  return {body.mass_kg, body.center_of_mass_m, body.inertia_kgm2};
+}
+
+Spatial ToSpatial(const Vector6& x) { return {x.head<3>(), x.tail<3>()}; }
+Vector6 ToVector(const Spatial& s) {
+  Vector6 x;
+  x << s.lin, s.ang;
+  return x;
+}
+
+}  // namespace
+
+UvmsModel::UvmsModel(const ModelParameters& parameters)
+    : parameters_(ApplyRigidSwitch(parameters)) {
+  const auto check_body = [](const BodyParameters& body, const std::string& name) {
+    if (!(body.mass_kg > 0.0) || !std::isfinite(body.mass_kg)) {
+      throw std::invalid_argument(name + " mass must be positive and finite: " +
+                                  std::to_string(body.mass_kg) + " kg");
+    }
+    if (body.inertia_kgm2.llt().info() != Eigen::Success) {
+      throw std::invalid_argument(name + " inertia must be positive definite");
+    }
+    if (!(body.buoyancy_fraction >= 0.0)) {
+      throw std::invalid_argument(name + " buoyancy fraction must be >= 0: " +
+                                  std::to_string(body.buoyancy_fraction));
+    }
+  };
+  check_body(parameters_.vehicle, "vehicle");
+  if (!parameters_.vehicle.center_of_mass_m.isZero(0.0)) {
+    throw std::invalid_argument("the vehicle frame must sit at its centre of gravity");
+  }
+  for (int i = 0; i < kNumJoints; ++i) check_body(parameters_.links[i], "link " + std::to_string(i + 1));
+  if (!parameters_.added_mass.isApprox(parameters_.added_mass.transpose()) ||
+      Eigen::SelfAdjointEigenSolver<Matrix6>(parameters_.added_mass).eigenvalues().minCoeff() < -1e-12) {
+    throw std::invalid_argument("the added mass must be symmetric positive semi-definite");
+  }
+  if ((parameters_.quadratic_drag.array() < 0.0).any()) {
+    throw std::invalid_argument("quadratic drag coefficients must be >= 0 (dissipative)");
+  }
+
+  const double g = parameters_.gravity_mps2;
+  const auto make_body = [g](const BodyParameters& body) {
+    Body b;
+    b.spatial_inertia = InertiaOf(body).Matrix();
+    b.weight_N = body.mass_kg * g;
+    b.buoyancy_N = body.buoyancy_fraction * b.weight_N;
+    b.center_of_mass_m = body.center_of_mass_m;
+    b.center_of_buoyancy_m = body.center_of_buoyancy_m;
+    return b;
+  };
+  bodies_[0] = make_body(parameters_.vehicle);
+  for (int i = 0; i < kNumJoints; ++i) {
+    bodies_[i + 1] = make_body(parameters_.links[i]);
+    const JointParameters& j = parameters_.joints[i];
+    joints_[i].fixed_rotation = RotationZyx(j.rpy_rad[0], j.rpy_rad[1], j.rpy_rad[2]);
+    joints_[i].origin_m = j.origin_m;
+    joints_[i].axis = j.axis.normalized();
+  }
+  vehicle_inertia_with_added_mass_ = bodies_[0].spatial_inertia + parameters_.added_mass;
+}
+
+Matrix8 UvmsModel::MassMatrix(const Vector8& xi) const {
+  // Composite-rigid-body algorithm (Featherstone 2008, sec. 6.2) on the three-body chain.
+  JointTransform X[kNumJoints];
+  for (int i = 0; i < kNumJoints; ++i) {
+    X[i] = {joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
+            joints_[i].origin_m};
+  }
+  const RigidInertia link2 = InertiaOf(parameters_.links[1]);
+  const RigidInertia composite1 = InertiaOf(parameters_.links[0]).Plus(link2.InParent(X[1].R, X[1].p));
+  const RigidInertia composite0_arm = composite1.InParent(X[0].R, X[0].p);
+
+  Matrix8 M = Matrix8::Zero();
+  M.topLeftCorner<6, 6>() = vehicle_inertia_with_added_mass_ + composite0_arm.Matrix();
+
+  // Joint 2: F = I_c2 s2, projected on joint 1 and carried to the vehicle.
+  Spatial F = link2.Apply({Vector3::Zero(), joints_[1].axis});
+  M(7, 7) = joints_[1].axis.dot(F.ang);
+  F = X[1].ForceToParent(F);
+  M(6, 7) = joints_[0].axis.dot(F.ang);
+  F = X[0].ForceToParent(F);
+  M.block<6, 1>(0, 7) = ToVector(F);
+  // Joint 1.
+  F = composite1.Apply({Vector3::Zero(), joints_[0].axis});
+  M(6, 6) = joints_[0].axis.dot(F.ang);
+  F = X[0].ForceToParent(F);
+  M.block<6, 1>(0, 6) = ToVector(F);
+
+  M.bottomLeftCorner<2, 6>() = M.topRightCorner<6, 2>().transpose();
+  M(7, 6) = M(6, 7);
+  return M;
+}
+
+Vector8 UvmsModel::RecursiveNewtonEuler(const Vector8& xi, const Vector8& zeta,
+                                        const Vector8& zeta_dot, const CurrentSample& current,
+                                        bool with_inertia, DynamicsTerms* terms) const {
+  // Featherstone 2008, sec. 5.3, with the vehicle as a floating base whose velocity and
+  // acceleration are given in its own frame; hydrodynamics act on the vehicle body.
+  const Matrix3 R_EV = RotationZyx(xi[3], xi[4], xi[5]);
+  JointTransform X[kNumJoints];
+  Matrix3 R_EB[kNumBodies];
+  R_EB[0] = R_EV;
+  for (int i = 0; i < kNumJoints; ++i) {
+    X[i] = {joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
+            joints_[i].origin_m};
+    R_EB[i + 1] = R_EB[i] * X[i].R;
+  }
+
+  // Forward pass: velocities and accelerations of each body in its own frame.
+  Spatial v[kNumBodies], a[kNumBodies];
+  v[0] = ToSpatial(zeta.head<6>());
+  a[0] = with_inertia ? ToSpatial(zeta_dot.head<6>()) : Spatial{};
+  for (int i = 0; i < kNumJoints; ++i) {
+    const Spatial joint_velocity{Vector3::Zero(), joints_[i].axis * zeta[6 + i]};
+    v[i + 1] = X[i].MotionToChild(v[i]);
+    v[i + 1].ang += joint_velocity.ang;
+    a[i + 1] = X[i].MotionToChild(a[i]);
+    a[i + 1].ang += joints_[i].axis * zeta_dot[6 + i];
+    const Spatial coriolis = CrossMotion(v[i + 1], joint_velocity);
+    a[i + 1].lin += coriolis.lin;
+    a[i + 1].ang += coriolis.ang;
+  }
+
+  // Body forces: inertial, minus the weight at the CoM and the buoyancy at the CoB.
+  const bool with_restoring = terms == nullptr || !with_inertia;
+  Spatial f[kNumBodies];
+  for (int b = 0; b < kNumBodies; ++b) {
+    const RigidInertia inertia = b == 0 ? InertiaOf(parameters_.vehicle)
+                                        : InertiaOf(parameters_.links[b - 1]);
+    if (with_inertia) {
+      const Spatial Ia = inertia.Apply(a[b]);
+      const Spatial vIv = CrossForce(v[b], inertia.Apply(v[b]));
+      f[b] = {Ia.lin + vIv.lin, Ia.ang + vIv.ang};
+    }
+    if (with_restoring) {
+      const Body& body = bodies_[b];
+      const Vector3 down = R_EB[b].row(2).transpose();  // e_z of E in body axes
+      const Vector3 weight = body.weight_N * down, buoyancy = -body.buoyancy_N * down;
+      f[b].lin -= weight + buoyancy;
+      f[b].ang -= body.center_of_mass_m.cross(weight) + body.center_of_buoyancy_m.cross(buoyancy);
+    }
+  }
+
+  // Vehicle hydrodynamics in the relative velocity nu_r = nu - nu_c.
+  Vector6 drag = Vector6::Zero();
+  if (with_inertia) {
+    const Vector3 v_c_V = R_EV.transpose() * current.velocity_E;
+    const Vector3 omega = zeta.segment<3>(3);
+    Vector6 nu_r = zeta.head<6>();
+    nu_r.head<3>() -= v_c_V;
+    Vector6 nu_c_dot = Vector6::Zero();
+    nu_c_dot.head<3>() = R_EV.transpose() * current.acceleration_E - omega.cross(v_c_V);
+    const Matrix6& M_A = parameters_.added_mass;
+    const Vector6 added = M_A * (zeta_dot.head<6>() - nu_c_dot);
+    const Spatial munk = CrossForce(ToSpatial(nu_r), ToSpatial(M_A * nu_r));
+    drag = parameters_.quadratic_drag.cwiseProduct(nu_r.cwiseAbs()).cwiseProduct(nu_r);
+    f[0].lin += added.head<3>() + munk.lin;
+    f[0].ang += added.tail<3>() + munk.ang;
+    if (terms == nullptr) {
+      f[0].lin += drag.head<3>();
+      f[0].ang += drag.tail<3>();
+    }
+  }
+
+  // Backward pass: joint torques and the net force on the vehicle.
+  Vector8 tau;
+  for (int i = kNumJoints - 1; i >= 0; --i) {
+    tau[6 + i] = joints_[i].axis.dot(f[i + 1].ang);
+    const Spatial to_parent = X[i].ForceToParent(f[i + 1]);
+    f[i].lin += to_parent.lin;
+    f[i].ang += to_parent.ang;
+  }
+  tau.head<3>() = f[0].lin;
+  tau.segment<3>(3) = f[0].ang;
+  if (terms != nullptr) {
+    if (with_inertia) {
+      terms->inertial_bias = tau;
+      terms->drag.setZero();
+      terms->drag.head<6>() = drag;
+    } else {
+      terms->restoring = tau;
+    }
+  }
+  return tau;
+}
+
+Vector8 UvmsModel::InverseDynamics(const Vector8& xi, const Vector8& zeta,
+                                   const Vector8& zeta_dot, const CurrentSample& current) const {
+  return RecursiveNewtonEuler(xi, zeta, zeta_dot, current, true, nullptr);
+}
+
+Vector8 UvmsModel::Bias(const Vector8& xi, const Vector8& zeta,
+                        const CurrentSample& current) const {
+  return RecursiveNewtonEuler(xi, zeta, Vector8::Zero(), current, true, nullptr);
+}
+
+DynamicsTerms UvmsModel::BiasTerms(const Vector8& xi, const Vector8& zeta,
+                                   const CurrentSample& current) const {
+  DynamicsTerms terms;
+  RecursiveNewtonEuler(xi, zeta, Vector8::Zero(), current, true, &terms);
+  RecursiveNewtonEuler(xi, zeta, Vector8::Zero(), current, false, &terms);
+  return terms;
+}
+
+Vector8 UvmsModel::Restoring(const Vector8& xi) const {
+  DynamicsTerms terms;
+  RecursiveNewtonEuler(xi, Vector8::Zero(), Vector8::Zero(), CurrentSample{}, false, &terms);
+  return terms.restoring;
+}
+
+Vector8 UvmsModel::ForwardDynamics(const Vector8& xi, const Vector8& zeta, const Vector8& tau,
+                                   const CurrentSample& current) const {
+  const Eigen::LLT<Matrix8> llt(MassMatrix(xi));
+  return llt.solve(tau - Bias(xi, zeta, current));
+}
+
+double UvmsModel::KineticEnergy(const Vector8& xi, const Vector8& zeta,
+                                const CurrentSample& current) const {
+  const Matrix3 R_EV = RotationZyx(xi[3], xi[4], xi[5]);
+  Spatial v = ToSpatial(zeta.head<6>());
+  RigidInertia inertia = InertiaOf(parameters_.vehicle);
+  Spatial h = inertia.Apply(v);
+  double energy = 0.5 * (v.lin.dot(h.lin) + v.ang.dot(h.ang));
+  for (int i = 0; i < kNumJoints; ++i) {
+    const JointTransform X{joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
+                           joints_[i].origin_m};
+    v = X.MotionToChild(v);
+    v.ang += joints_[i].axis * zeta[6 + i];
+    h = InertiaOf(parameters_.links[i]).Apply(v);
+    energy += 0.5 * (v.lin.dot(h.lin) + v.ang.dot(h.ang));
+  }
+  Vector6 nu_r = zeta.head<6>();
+  nu_r.head<3>() -= R_EV.transpose() * current.velocity_E;
+  return energy + 0.5 * nu_r.dot(parameters_.added_mass * nu_r);
+}
+
+double UvmsModel::PotentialEnergy(const Vector8& xi) const {
+  double energy = 0.0;
+  for (int b = 0; b < kNumBodies; ++b) {
+    Matrix3 R;
+    Vector3 p;
+    BodyPose(xi, b, &R, &p);
+    const Body& body = bodies_[b];
+    const double z_G = p.z() + R.row(2).dot(body.center_of_mass_m);
+    const double z_B = p.z() + R.row(2).dot(body.center_of_buoyancy_m);
+    energy += body.buoyancy_N * z_B - body.weight_N * z_G;
+  }
+  return energy;
+}
+
+void UvmsModel::BodyPose(const Vector8& xi, int body, Matrix3* R_EB, Vector3* p_EB_E) const {
+  if (body < 0 || body >= kNumBodies) {
+    throw std::out_of_range("body index " + std::to_string(body) + " not in [0, 2]");
+  }
+  Matrix3 R = RotationZyx(xi[3], xi[4], xi[5]);
+  Vector3 p = xi.head<3>();
+  for (int i = 0; i < body; ++i) {
+    p += R * joints_[i].origin_m;
+    R = R * joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]);
+  }
+  *R_EB = R;
+  *p_EB_E = p;
+}
+
+}  // namespace uvms
