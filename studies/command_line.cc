@@ -1,0 +1,91 @@
+#include "studies/command_line.h"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include "plant/input_error.h"
+
+namespace uvms::cli {
+
+bool Arguments::Flag(const std::string& name) {
+  for (auto it = args_.begin(); it != args_.end(); ++it) {
+    if (*it == name) {
+      args_.erase(it);
+      return true;
+    }
+  }
+  return false;
+}
+
+std::optional<std::string> Arguments::Option(const std::string& name) {
+  for (auto it = args_.begin(); it != args_.end(); ++it) {
+    if (it->rfind(name + "=", 0) == 0) {
+      std::string value = it->substr(name.size() + 1);
+      args_.erase(it);
+      return value;
+    }
+    if (*it == name) {
+      if (it + 1 == args_.end()) {
+        throw InputError(FormatInputError("command line", name, "missing", "a value after " + name));
+      }
+      std::string value = *(it + 1);
+      args_.erase(it, it + 2);
+      return value;
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> Arguments::Repeated(const std::string& name) {
+  std::vector<std::string> values;
+  while (auto value = Option(name)) values.push_back(*value);
+  return values;
+}
+
+std::optional<std::string> Arguments::Positional() {
+  for (auto it = args_.begin(); it != args_.end(); ++it) {
+    if (it->rfind("--", 0) != 0) {
+      std::string value = *it;
+      args_.erase(it);
+      return value;
+    }
+  }
+  return std::nullopt;
+}
+
+void Arguments::ExpectNoneLeft(const std::string& command) const {
+  if (!args_.empty()) {
+    throw InputError(FormatInputError("command line", command, args_.front(),
+                                      "one of the options that `uvmsbench " + command +
+                                          " --help` lists"));
+  }
+}
+
+nlohmann::json ParseJsonArgument(const std::string& option, const std::string& text) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    std::string shown = text.size() > 60 ? text.substr(0, 57) + "..." : text;
+    throw InputError(FormatInputError("command line", option, "'" + shown + "'", "valid JSON"));
+  }
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp." + std::to_string(getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + temporary);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed: " + temporary);
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("cannot rename " + temporary + " to " + path);
+  }
+}
+
+}  // namespace uvms::cli

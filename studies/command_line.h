@@ -1,0 +1,41 @@
+#pragma once
+// Small helpers shared by the subcommands of `uvmsbench`.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace uvms::cli {
+
+/// Arguments after the subcommand, consumed as they are recognised, so that whatever is left
+/// over can be refused by name.
+class Arguments {
+ public:
+  Arguments(std::vector<std::string> args) : args_(std::move(args)) {}
+
+  /// Removes `--name` and reports whether it was there.
+  bool Flag(const std::string& name);
+  /// Removes `--name VALUE` (or `--name=VALUE`) and returns VALUE; throws InputError when the
+  /// value is missing.
+  std::optional<std::string> Option(const std::string& name);
+  /// Every occurrence of a repeatable option, in order.
+  std::vector<std::string> Repeated(const std::string& name);
+  /// Removes and returns the next positional argument.
+  std::optional<std::string> Positional();
+  /// Throws InputError naming the first argument nobody consumed.
+  void ExpectNoneLeft(const std::string& command) const;
+
+ private:
+  std::vector<std::string> args_;
+};
+
+/// Parses a JSON text given on the command line; errors name the option.
+nlohmann::json ParseJsonArgument(const std::string& option, const std::string& text);
+
+/// Writes text to `path` through a temporary file renamed into place, so that a crash never
+/// leaves a truncated file. Throws std::runtime_error on failure.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+}  // namespace uvms::cli
