@@ -1,0 +1,38 @@
+#include "controllers/computed_torque.h"
+
+#include "controllers/tracking.h"
+
+namespace uvms {
+
+std::span<const ParameterField<CtcParameters>> CtcParameters::Fields() {
+  using P = CtcParameters;
+  static const ParameterField<P> kFields[] = {{.name = "kp",
+                                               .unit = "1/s^2",
+                                               .meaning = "position gain of the error dynamics",
+                                               .lower = 1e-3,
+                                               .upper = 1e4,
+                                               .log_scale = true,
+                                               .member = &P::kp},
+                                              {.name = "kd",
+                                               .unit = "1/s",
+                                               .meaning = "velocity gain of the error dynamics",
+                                               .lower = 1e-3,
+                                               .upper = 1e3,
+                                               .log_scale = true,
+                                               .member = &P::kd}};
+  return kFields;
+}
+
+ComputedTorqueController::ComputedTorqueController(const CtcParameters& parameters,
+                                                   std::shared_ptr<const UvmsModel> nominal)
+    : Controller(std::move(nominal)), parameters_(CheckedParameters(parameters, "ctc")) {}
+
+Vector8 ComputedTorqueController::DoStep(double /*t*/, double /*dt*/, const PlantState& measured,
+                                         const Reference& reference) {
+  const TrackingError error = ComputeTrackingError(measured, reference);
+  const Vector8 xi_dd_ref = reference.xi_d_ddot + parameters_.kd.cwiseProduct(error.e_dot) +
+                            parameters_.kp.cwiseProduct(error.e);
+  return InverseDynamicsInXi(nominal_model(), measured, xi_dd_ref);
+}
+
+}  // namespace uvms

@@ -1,0 +1,73 @@
+#include "controllers/controller.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "plant/kinematics.h"
+
+namespace uvms {
+namespace {
+
+// Only reached on the error path, so building the message may allocate.
+void RequireFinite(const Vector8& v, const char* name) {
+  for (int i = 0; i < kNumDof; ++i) {
+    if (!std::isfinite(v[i])) {
+      throw std::invalid_argument(std::string("Controller::Step: ") + name + "[" +
+                                  std::to_string(i) + "] = " + std::to_string(v[i]) +
+                                  " is not finite");
+    }
+  }
+}
+
+}  // namespace
+
+Controller::Controller(std::shared_ptr<const UvmsModel> nominal) : nominal_(std::move(nominal)) {
+  if (!nominal_) throw std::invalid_argument("Controller: the nominal model is null");
+}
+
+void Controller::DeclareSlidingSurface(std::optional<Vector8> boundary_layer) {
+  has_sliding_surface_ = true;
+  boundary_layer_ = std::move(boundary_layer);
+}
+
+void Controller::Reset() {
+  has_previous_step_ = false;
+  previous_t_ = 0.0;
+  sliding_variable_.setZero();
+  DoReset();
+}
+
+Vector8 Controller::Step(double t, const PlantState& measured, const Reference& reference) {
+  if (!std::isfinite(t)) {
+    throw std::invalid_argument("Controller::Step: t = " + std::to_string(t) + " is not finite");
+  }
+  RequireFinite(measured.xi, "measured.xi");
+  RequireFinite(measured.zeta, "measured.zeta");
+  RequireFinite(reference.xi_d, "reference.xi_d");
+  RequireFinite(reference.xi_d_dot, "reference.xi_d_dot");
+  RequireFinite(reference.xi_d_ddot, "reference.xi_d_ddot");
+  if (has_previous_step_ && t < previous_t_) {
+    throw std::invalid_argument("Controller::Step: t = " + std::to_string(t) +
+                                " s is before the previous step's t = " +
+                                std::to_string(previous_t_) + " s; call Reset() to restart");
+  }
+  // Every law here works in xi coordinates, whose Euler-rate map is singular at theta = +-90 deg:
+  // refuse there rather than return a huge but finite tau.
+  if (IsNearEulerSingularity(measured.xi)) {
+    throw std::domain_error(
+        "Controller::Step: Euler singularity, theta = " + std::to_string(measured.xi[4]) +
+        " rad (|cos theta| <= " + std::to_string(kEulerSingularityCosine) + ")");
+  }
+  const double dt = has_previous_step_ ? t - previous_t_ : 0.0;
+  const Vector8 tau = DoStep(t, dt, measured, reference);
+  if (!tau.allFinite()) {
+    throw std::domain_error("Controller::Step: the control law produced a non-finite tau at t = " +
+                            std::to_string(t) + " s");
+  }
+  has_previous_step_ = true;
+  previous_t_ = t;
+  return tau;
+}
+
+}  // namespace uvms

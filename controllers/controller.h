@@ -1,0 +1,87 @@
+#pragma once
+// The controller interface: a sampled system called once per control instant, its output held
+// (zero-order hold) until the next one. It is never called inside the ODE right-hand side.
+//
+// A controller sees only the measured state, the reference and its own nominal model, which may
+// differ from the true plant (model mismatch); it never sees the true plant or the current.
+
+#include <memory>
+#include <optional>
+
+#include "plant/types.h"
+#include "plant/uvms_model.h"
+
+namespace uvms {
+
+/// The desired trajectory at one control instant, ordered like xi.
+struct Reference {
+  Vector8 xi_d = Vector8::Zero();       ///< [m, rad]
+  Vector8 xi_d_dot = Vector8::Zero();   ///< [m/s, rad/s]
+  Vector8 xi_d_ddot = Vector8::Zero();  ///< [m/s^2, rad/s^2]
+};
+
+/// Base of every controller (public checks, private computation, as Drake's
+/// System::CalcTimeDerivatives -> DoCalcTimeDerivatives).
+///
+/// Step() validates its inputs, refuses the Euler singularity, works out the time since the
+/// previous step and calls DoStep(); it allocates nothing. Time: the first Step() after
+/// construction or Reset() has dt = 0; later steps have dt = t - t_previous, so a controller
+/// with run-time integrators (PID, super-twisting) integrates over exactly the sample periods the
+/// caller uses, at any rate, with no sample-period parameter to keep consistent. t must not
+/// decrease between resets.
+///
+/// Run-time state (integrals, the super-twisting state) lives in explicit members of the derived
+/// class and is cleared by Reset(), so a Reset() controller repeats a run bit for bit.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  /// Clears every run-time state, including the time of the previous step.
+  void Reset();
+
+  /// tau = [F (in V) [N]; W (in V) [N m]; tau_q [N m]] for the state measured at time t [s].
+  /// Throws std::invalid_argument for non-finite inputs or a decreasing t, std::domain_error at
+  /// the Euler singularity (|cos theta| <= kEulerSingularityCosine) or if the law produces a
+  /// non-finite tau; the trial loop records either as a failed trial.
+  Vector8 Step(double t, const PlantState& measured, const Reference& reference);
+
+  /// True for the sliding-mode controllers; then sliding_variable() is meaningful.
+  bool has_sliding_surface() const { return has_sliding_surface_; }
+  /// s = c e + e_dot of the last Step() in xi coordinates [m/s, rad/s]; zero after Reset() and
+  /// for controllers without a sliding surface. For metrics: zero-crossing rate of s.
+  const Vector8& sliding_variable() const { return sliding_variable_; }
+  /// Half-width phi of the boundary layer |s_i| <= phi_i where the law is continuous, for the
+  /// controllers that have one [m/s, rad/s]. For metrics: time spent in the boundary layer.
+  const std::optional<Vector8>& boundary_layer() const { return boundary_layer_; }
+
+  /// The controller's own (nominal) model.
+  const UvmsModel& nominal_model() const { return *nominal_; }
+
+ protected:
+  /// Throws std::invalid_argument for a null model.
+  explicit Controller(std::shared_ptr<const UvmsModel> nominal);
+
+  /// Called by sliding-mode controllers in their constructor.
+  void DeclareSlidingSurface(std::optional<Vector8> boundary_layer);
+  /// Called by sliding-mode controllers in every DoStep().
+  void set_sliding_variable(const Vector8& s) { sliding_variable_ = s; }
+
+ private:
+  /// Clears the derived class's run-time state.
+  virtual void DoReset() {}
+  /// The law. `measured` is finite and away from the Euler singularity; dt >= 0 [s] is the time
+  /// since the previous step (0 on the first).
+  virtual Vector8 DoStep(double t, double dt, const PlantState& measured,
+                         const Reference& reference) = 0;
+
+  std::shared_ptr<const UvmsModel> nominal_;
+  bool has_sliding_surface_ = false;
+  std::optional<Vector8> boundary_layer_;
+  Vector8 sliding_variable_ = Vector8::Zero();
+  bool has_previous_step_ = false;
+  double previous_t_ = 0.0;  ///< [s]
+};
+
+}  // namespace uvms

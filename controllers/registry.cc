@@ -1,0 +1,163 @@
+#include "controllers/registry.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "controllers/computed_torque.h"
+#include "controllers/pid.h"
+#include "controllers/sliding_mode.h"
+
+namespace uvms {
+namespace {
+
+bool IsValidName(std::string_view name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_';
+  });
+}
+
+std::string Joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+nlohmann::json DefaultToJson(const ParameterDescription& d) {
+  const Vector8& v = d.default_value;
+  if (!d.per_dof || (v.array() == v[0]).all()) return v[0];
+  return std::vector<double>(v.data(), v.data() + kNumDof);
+}
+
+}  // namespace
+
+ControllerRegistry ControllerRegistry::BuiltIn() {
+  // The one table, sorted by name; Add() keeps it sorted for plugins.
+  ControllerRegistry registry;
+  registry.entries_ = {
+      MakeControllerEntry<ComputedTorqueController, CtcParameters>(
+          "ctc",
+          "computed torque: xi_dd_ref = xi_d_ddot + kd e_dot + kp e, nominal inverse "
+          "dynamics"),
+      MakeControllerEntry<PidController, PidParameters>(
+          "pid",
+          "PID per DOF in xi coordinates: tau = J^T (kp e + ki int e + kd e_dot) + w_g g(xi), "
+          "clamped integral"),
+      MakeControllerEntry<BoundaryLayerSmc, SmcBlParameters>(
+          "smc_bl", "sliding mode, boundary layer: s_dot = -eps sat(s/phi) - k s"),
+      MakeControllerEntry<ConstantRateSmc, SmcCrParameters>(
+          "smc_cr", "sliding mode, constant rate: s_dot = -eps sgn(s)"),
+      MakeControllerEntry<ExponentialReachingSmc, SmcEalParameters>(
+          "smc_eal",
+          "sliding mode, exponential approach law (paper eqs. 10-12): "
+          "s_dot = -eps sgn(s) - k s"),
+      MakeControllerEntry<PowerRateSmc, SmcPrParameters>(
+          "smc_pr", "sliding mode, power rate: s_dot = -k |s|^a sgn(s)"),
+      MakeControllerEntry<SuperTwistingSmc, SmcStaParameters>(
+          "smc_sta",
+          "sliding mode, super-twisting: s_dot = -k1 |s|^(1/2) sgn(s) + w, "
+          "w_dot = -k2 sgn(s)"),
+  };
+  for (const ControllerEntry& entry : registry.entries_) {
+    CheckParameterDescriptions(entry.parameters, "controller '" + entry.name + "'");
+  }
+  if (!std::is_sorted(
+          registry.entries_.begin(), registry.entries_.end(),
+          [](const ControllerEntry& a, const ControllerEntry& b) { return a.name < b.name; })) {
+    throw std::logic_error("ControllerRegistry::BuiltIn: the table is not sorted by name");
+  }
+  return registry;
+}
+
+void ControllerRegistry::Add(ControllerEntry entry) {
+  const std::string source = "controller '" + entry.name + "'";
+  if (!IsValidName(entry.name)) {
+    throw InputError(FormatInputError(source, "/name", "'" + entry.name + "'",
+                                      "a non-empty name of a-z, 0-9 and _"));
+  }
+  if (Contains(entry.name)) {
+    throw InputError(FormatInputError(source, "/name", "'" + entry.name + "'",
+                                      "a name not yet registered; registered: " + Joined(Names())));
+  }
+  if (!entry.factory) {
+    throw InputError(FormatInputError(source, "/factory", "null", "a factory"));
+  }
+  CheckParameterDescriptions(entry.parameters, source);
+  const auto at = std::lower_bound(
+      entries_.begin(), entries_.end(), entry.name,
+      [](const ControllerEntry& e, const std::string& name) { return e.name < name; });
+  entries_.insert(at, std::move(entry));
+}
+
+bool ControllerRegistry::Contains(std::string_view name) const {
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [name](const ControllerEntry& e) { return e.name == name; });
+}
+
+const ControllerEntry& ControllerRegistry::Find(std::string_view name) const {
+  for (const ControllerEntry& entry : entries_) {
+    if (entry.name == name) return entry;
+  }
+  throw InputError("unknown controller '" + std::string(name) + "'; known: " + Joined(Names()));
+}
+
+std::vector<std::string> ControllerRegistry::Names() const {
+  std::vector<std::string> names;
+  for (const ControllerEntry& entry : entries_) names.push_back(entry.name);
+  return names;
+}
+
+nlohmann::json ControllerRegistry::ResolveParameters(std::string_view name,
+                                                     const nlohmann::json& params,
+                                                     const std::string& source,
+                                                     const std::string& json_path) const {
+  const ControllerEntry& entry = Find(name);
+  return uvms::ResolveParameters(entry.parameters, params,
+                                 source.empty() ? "controller '" + entry.name + "'" : source,
+                                 json_path);
+}
+
+std::unique_ptr<Controller> ControllerRegistry::Create(std::string_view name,
+                                                       const nlohmann::json& params,
+                                                       std::shared_ptr<const UvmsModel> nominal,
+                                                       const std::string& source,
+                                                       const std::string& json_path) const {
+  const ControllerEntry& entry = Find(name);
+  return entry.factory(ResolveParameters(name, params, source, json_path), std::move(nominal));
+}
+
+nlohmann::json DescribeRegistry(const ControllerRegistry& registry) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ControllerEntry& entry : registry.entries()) {
+    nlohmann::json params = nlohmann::json::array();
+    for (const ParameterDescription& d : entry.parameters) {
+      params.push_back({{"name", d.name},
+                        {"unit", d.unit},
+                        {"default", DefaultToJson(d)},
+                        {"lower", d.lower},
+                        {"upper", d.upper},
+                        {"per_dof", d.per_dof},
+                        {"log_scale", d.log_scale},
+                        {"tunable", d.tunable},
+                        {"meaning", d.meaning}});
+    }
+    out.push_back({{"name", entry.name}, {"summary", entry.summary}, {"params", params}});
+  }
+  return out;
+}
+
+std::string DescribeRegistryText(const ControllerRegistry& registry) {
+  std::ostringstream out;
+  for (const ControllerEntry& entry : registry.entries()) {
+    out << entry.name << "  " << entry.summary << "\n";
+    for (const ParameterDescription& d : entry.parameters) {
+      out << "    " << d.name << " [" << d.unit << "] = " << DefaultToJson(d).dump() << "  in ["
+          << d.lower << ", " << d.upper << "]" << (d.per_dof ? ", per DOF" : "")
+          << (d.log_scale ? ", log scale" : "") << (d.tunable ? "" : ", not tuned") << ": "
+          << d.meaning << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace uvms

@@ -1,0 +1,212 @@
+#include "controllers/sliding_mode.h"
+
+#include <cmath>
+
+#include "controllers/tracking.h"
+
+namespace uvms {
+namespace {
+
+// The fields several laws share, written once. Bounds: k T must stay below 1 at the default
+// 100 Hz for the sampled reaching law not to overshoot the surface every sample, hence k <= 100;
+// the other bounds are wide, they only keep the tuner within physically sensible decades.
+template <typename P>
+ParameterField<P> SlopeField() {
+  return {.name = "c",
+          .unit = "1/s",
+          .meaning = "sliding-surface slope: on s = 0 the error decays as e_dot = -c e",
+          .lower = 0.01,
+          .upper = 100.0,
+          .log_scale = true,
+          .member = &P::c};
+}
+
+template <typename P>
+ParameterField<P> SwitchingGainField() {
+  return {.name = "eps",
+          .unit = "m/s^2 | rad/s^2",
+          .meaning = "switching gain eps of eps sgn(s)",
+          .lower = 1e-4,
+          .upper = 100.0,
+          .log_scale = true,
+          .member = &P::eps};
+}
+
+template <typename P>
+ParameterField<P> ExponentialRateField() {
+  return {.name = "k",
+          .unit = "1/s",
+          .meaning = "exponential reaching rate k of k s",
+          .lower = 0.01,
+          .upper = 100.0,
+          .log_scale = true,
+          .member = &P::k};
+}
+
+double Saturate(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
+
+}  // namespace
+
+Vector8 Sign(const Vector8& s) {
+  return s.unaryExpr([](double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); });
+}
+
+SlidingModeController::SlidingModeController(std::shared_ptr<const UvmsModel> nominal,
+                                             const Vector8& c,
+                                             std::optional<Vector8> boundary_layer)
+    : Controller(std::move(nominal)), c_(c) {
+  for (int i = 0; i < kNumDof; ++i) {
+    if (!(c_[i] > 0.0)) {
+      throw InputError(FormatInputError("sliding-mode controller", "/c/" + std::to_string(i),
+                                        std::to_string(c_[i]), "c_i > 0 [1/s]"));
+    }
+  }
+  DeclareSlidingSurface(std::move(boundary_layer));
+}
+
+Vector8 SlidingModeController::DoStep(double /*t*/, double dt, const PlantState& measured,
+                                      const Reference& reference) {
+  const TrackingError error = ComputeTrackingError(measured, reference);
+  const Vector8 s = c_.cwiseProduct(error.e) + error.e_dot;
+  set_sliding_variable(s);
+  const Vector8 xi_dd_ref =
+      reference.xi_d_ddot + c_.cwiseProduct(error.e_dot) + ReachingTerm(s, dt);
+  return InverseDynamicsInXi(nominal_model(), measured, xi_dd_ref);
+}
+
+// --- smc_eal ---------------------------------------------------------------------------------
+
+std::span<const ParameterField<SmcEalParameters>> SmcEalParameters::Fields() {
+  using P = SmcEalParameters;
+  static const ParameterField<P> kFields[] = {SlopeField<P>(), SwitchingGainField<P>(),
+                                              ExponentialRateField<P>()};
+  return kFields;
+}
+
+ExponentialReachingSmc::ExponentialReachingSmc(const SmcEalParameters& parameters,
+                                               std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), CheckedParameters(parameters, "smc_eal").c,
+                            std::nullopt),
+      parameters_(parameters) {}
+
+Vector8 ExponentialReachingSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
+  return parameters_.eps.cwiseProduct(Sign(s)) + parameters_.k * s;
+}
+
+// --- smc_cr ----------------------------------------------------------------------------------
+
+std::span<const ParameterField<SmcCrParameters>> SmcCrParameters::Fields() {
+  using P = SmcCrParameters;
+  static const ParameterField<P> kFields[] = {SlopeField<P>(), SwitchingGainField<P>()};
+  return kFields;
+}
+
+ConstantRateSmc::ConstantRateSmc(const SmcCrParameters& parameters,
+                                 std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), CheckedParameters(parameters, "smc_cr").c,
+                            std::nullopt),
+      parameters_(parameters) {}
+
+Vector8 ConstantRateSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
+  return parameters_.eps.cwiseProduct(Sign(s));
+}
+
+// --- smc_bl ----------------------------------------------------------------------------------
+
+std::span<const ParameterField<SmcBlParameters>> SmcBlParameters::Fields() {
+  using P = SmcBlParameters;
+  static const ParameterField<P> kFields[] = {
+      SlopeField<P>(),
+      SwitchingGainField<P>(),
+      ExponentialRateField<P>(),
+      {.name = "phi",
+       .unit = "m/s | rad/s",
+       .meaning = "boundary-layer half-width: sat(s/phi) replaces sgn(s)",
+       .lower = 1e-6,
+       .upper = 10.0,
+       .log_scale = true,
+       .member = &P::phi}};
+  return kFields;
+}
+
+BoundaryLayerSmc::BoundaryLayerSmc(const SmcBlParameters& parameters,
+                                   std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), CheckedParameters(parameters, "smc_bl").c,
+                            parameters.phi),
+      parameters_(parameters) {}
+
+Vector8 BoundaryLayerSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
+  const Vector8 sat = s.cwiseQuotient(parameters_.phi).unaryExpr(&Saturate);
+  return parameters_.eps.cwiseProduct(sat) + parameters_.k * s;
+}
+
+// --- smc_pr ----------------------------------------------------------------------------------
+
+std::span<const ParameterField<SmcPrParameters>> SmcPrParameters::Fields() {
+  using P = SmcPrParameters;
+  static const ParameterField<P> kFields[] = {
+      SlopeField<P>(),
+      {.name = "k",
+       .unit = "(m/s)^(1-a)/s | (rad/s)^(1-a)/s",
+       .meaning = "power-rate gain k of k |s|^a sgn(s)",
+       .lower = 0.01,
+       .upper = 100.0,
+       .log_scale = true,
+       .member = &P::k},
+      {.name = "a",
+       .unit = "-",
+       .meaning = "power a of |s|^a; 0 is constant rate, 1 exponential",
+       .lower = 0.05,
+       .upper = 0.95,
+       .member = &P::a}};
+  return kFields;
+}
+
+PowerRateSmc::PowerRateSmc(const SmcPrParameters& parameters,
+                           std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), CheckedParameters(parameters, "smc_pr").c,
+                            std::nullopt),
+      parameters_(parameters) {}
+
+Vector8 PowerRateSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
+  const double a = parameters_.a;
+  return parameters_.k *
+         s.cwiseAbs().unaryExpr([a](double x) { return std::pow(x, a); }).cwiseProduct(Sign(s));
+}
+
+// --- smc_sta ---------------------------------------------------------------------------------
+
+std::span<const ParameterField<SmcStaParameters>> SmcStaParameters::Fields() {
+  using P = SmcStaParameters;
+  static const ParameterField<P> kFields[] = {
+      SlopeField<P>(),
+      {.name = "k1",
+       .unit = "(m/s)^(1/2)/s | (rad/s)^(1/2)/s",
+       .meaning = "square-root gain k1 of k1 |s|^(1/2) sgn(s)",
+       .lower = 0.01,
+       .upper = 100.0,
+       .log_scale = true,
+       .member = &P::k1},
+      {.name = "k2",
+       .unit = "m/s^3 | rad/s^3",
+       .meaning = "integral gain k2 of w_dot = -k2 sgn(s)",
+       .lower = 0.01,
+       .upper = 1000.0,
+       .log_scale = true,
+       .member = &P::k2}};
+  return kFields;
+}
+
+SuperTwistingSmc::SuperTwistingSmc(const SmcStaParameters& parameters,
+                                   std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), CheckedParameters(parameters, "smc_sta").c,
+                            std::nullopt),
+      parameters_(parameters) {}
+
+Vector8 SuperTwistingSmc::ReachingTerm(const Vector8& s, double dt) {
+  const Vector8 sign = Sign(s);
+  w_ -= dt * parameters_.k2.cwiseProduct(sign);
+  return parameters_.k1.cwiseProduct(s.cwiseAbs().cwiseSqrt()).cwiseProduct(sign) - w_;
+}
+
+}  // namespace uvms

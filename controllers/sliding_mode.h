@@ -1,0 +1,195 @@
+#pragma once
+// The sliding-mode controllers of the registry: smc_eal, smc_cr, smc_bl, smc_pr, smc_sta. They
+// share one sliding surface and one inverse-dynamics path (SlidingModeController) and differ
+// only in the reaching law r(s), the rate at which s is driven to zero on the nominal plant:
+// s_dot = -r(s).
+//
+// Defaults (docs/controllers.md explains them in full): c = 1 1/s on every DOF keeps the sliding
+// dynamics e_dot = -c e twenty times slower than the reaching dynamics (k = 20 1/s, the paper's
+// value) and a hundred times slower than the 100 Hz sampling, and settles the paper's 2 m
+// initial offset well inside its 20 s window. The same eps on every DOF is right because the
+// switching acts on accelerations, which the nominal inverse dynamics scale by each DOF's
+// inertia: one eps gives the same quasi-sliding band in s, hence the same tracking ripple in m
+// and rad, everywhere.
+
+#include <memory>
+#include <span>
+
+#include "controllers/controller.h"
+#include "controllers/parameters.h"
+
+namespace uvms {
+
+/// The sliding-mode skeleton (seed paper eqs. 7-12, corrected as in DESIGN.md section 3):
+///   e = xi_d - xi,  e_dot = xi_d_dot - J zeta,  s = c e + e_dot                  (eqs. 7-9)
+///   xi_dd_ref = xi_d_ddot + c e_dot + r(s)                                     (eq. 12)
+///   tau = ID_nominal(xi, zeta, J^-1 (xi_dd_ref - J_dot zeta))
+/// On the nominal plant xi_ddot = xi_dd_ref, so s_dot = c e_dot + xi_d_ddot - xi_ddot = -r(s):
+/// the derived class's reaching law alone decides how s reaches 0. The paper's eq. 12 prints
+/// "c-dot e-dot" for c e_dot and xi_d for xi_d_ddot; its C and D terms evaluated at
+/// (c e - s + xi_d_dot) = xi_dot are what the inverse dynamics computes at the measured zeta.
+class SlidingModeController : public Controller {
+ public:
+  /// Sliding-surface slopes c [1/s].
+  const Vector8& c() const { return c_; }
+
+ protected:
+  /// Throws InputError unless every c_i > 0.
+  SlidingModeController(std::shared_ptr<const UvmsModel> nominal, const Vector8& c,
+                        std::optional<Vector8> boundary_layer);
+
+ private:
+  Vector8 DoStep(double t, double dt, const PlantState& measured, const Reference& reference) final;
+  void DoReset() final { ResetReachingLaw(); }
+
+  /// r(s) [m/s^2, rad/s^2]; dt [s] as in Controller::DoStep.
+  virtual Vector8 ReachingTerm(const Vector8& s, double dt) = 0;
+  virtual void ResetReachingLaw() {}
+
+  Vector8 c_;
+};
+
+/// sgn(s) of seed paper eq. 11, entry by entry: sgn(0) = 0.
+Vector8 Sign(const Vector8& s);
+
+// ---------------------------------------------------------------------------------------------
+
+struct SmcEalParameters {
+  Vector8 c = Vector8::Constant(1.0);     ///< sliding-surface slope [1/s]
+  Vector8 eps = Vector8::Constant(0.05);  ///< switching gain [m/s^2 | rad/s^2]
+  double k = 20.0;                        ///< exponential reaching rate [1/s] (paper: 20)
+  static std::span<const ParameterField<SmcEalParameters>> Fields();
+  bool operator==(const SmcEalParameters&) const = default;
+};
+
+/// smc_eal, the seed paper's exponential approach law (eq. 10):
+///   s_dot = -eps sgn(s) - k s,   r(s) = eps sgn(s) + k s.
+/// Continuous time reaches s_i = 0 at t_r = ln((k |s_i(0)| + eps_i) / eps_i) / k. Sampled at T
+/// with zero-order hold it is Gao et al.'s discrete reaching law (IEEE TIE 42(2), 1995):
+/// s_{n+1} = (1 - kT) s_n - eps T sgn(s_n), which settles in the quasi-sliding band
+/// |s_i| <= eps_i T / (1 - kT) and switches tau by about 2 eps_i M_ii per sample there.
+/// eps = 0.05 reaches the surface from the paper's initial state (|s(0)| = 2 m/s) in 0.33 s with
+/// a band of 0.6 mm/s at 100 Hz.
+class ExponentialReachingSmc final : public SlidingModeController {
+ public:
+  ExponentialReachingSmc(const SmcEalParameters& parameters,
+                         std::shared_ptr<const UvmsModel> nominal);
+  const SmcEalParameters& parameters() const { return parameters_; }
+
+ private:
+  Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  SmcEalParameters parameters_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+struct SmcCrParameters {
+  Vector8 c = Vector8::Constant(1.0);    ///< sliding-surface slope [1/s]
+  Vector8 eps = Vector8::Constant(1.0);  ///< switching gain = reaching rate [m/s^2 | rad/s^2]
+  static std::span<const ParameterField<SmcCrParameters>> Fields();
+  bool operator==(const SmcCrParameters&) const = default;
+};
+
+/// smc_cr, the constant-rate reaching law (eq. 10 with k = 0):
+///   s_dot = -eps sgn(s),   r(s) = eps sgn(s),   t_r = |s_i(0)| / eps_i.
+/// Its reaching speed and its chattering (about 2 eps_i M_ii per sample in the sampled band
+/// |s_i| <= eps_i T) grow together; that trade-off is what the exponential law was designed to
+/// break. eps = 1 reaches from |s(0)| = 1 m/s in 1 s; matching smc_eal's 0.33 s from the paper's
+/// initial state takes eps = 6.
+class ConstantRateSmc final : public SlidingModeController {
+ public:
+  ConstantRateSmc(const SmcCrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  const SmcCrParameters& parameters() const { return parameters_; }
+
+ private:
+  Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  SmcCrParameters parameters_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+struct SmcBlParameters {
+  Vector8 c = Vector8::Constant(1.0);     ///< sliding-surface slope [1/s]
+  Vector8 eps = Vector8::Constant(0.05);  ///< switching gain [m/s^2 | rad/s^2]
+  double k = 20.0;                        ///< exponential reaching rate [1/s]
+  Vector8 phi = Vector8::Constant(0.01);  ///< boundary-layer half-width [m/s | rad/s]
+  static std::span<const ParameterField<SmcBlParameters>> Fields();
+  bool operator==(const SmcBlParameters&) const = default;
+};
+
+/// smc_bl, the exponential law with a boundary layer (Slotine & Li 1991, Applied Nonlinear
+/// Control, sec. 7.3): sgn(s) is replaced by sat(s / phi),
+///   s_dot = -eps sat(s / phi) - k s,   r(s) = eps sat(s / phi) + k s.
+/// Inside |s_i| < phi_i the law is linear with rate k + eps_i / phi_i, so the sampled loop stays
+/// continuous as long as (k + eps_i / phi_i) T < 1: phi = 0.01 gives 25 1/s, a product of 0.25
+/// at 100 Hz, and is 16 times the exponential law's quasi-sliding band, so the layer, not the
+/// sampling, sets the residual |s|.
+class BoundaryLayerSmc final : public SlidingModeController {
+ public:
+  BoundaryLayerSmc(const SmcBlParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  const SmcBlParameters& parameters() const { return parameters_; }
+
+ private:
+  Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  SmcBlParameters parameters_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+struct SmcPrParameters {
+  Vector8 c = Vector8::Constant(1.0);  ///< sliding-surface slope [1/s]
+  /// power-rate gain [(m/s)^(1-a)/s | (rad/s)^(1-a)/s]
+  double k = 5.0;
+  double a = 0.5;  ///< power, 0 < a < 1 [-]
+  static std::span<const ParameterField<SmcPrParameters>> Fields();
+  bool operator==(const SmcPrParameters&) const = default;
+};
+
+/// smc_pr, the power-rate reaching law (Gao & Hung, IEEE TIE 40(1), 1993):
+///   s_dot = -k |s|^a sgn(s),   r(s) = k |s|^a sgn(s),   0 < a < 1,
+/// reaching in finite time t_r = |s_i(0)|^(1-a) / (k (1 - a)) with a rate that vanishes at the
+/// surface. Sampled, it overshoots only inside |s| < (kT/2)^(1/(1-a)); k = 5, a = 1/2 put that
+/// band at 0.6 mm/s, the same as smc_eal's default quasi-sliding band, and reach |s(0)| = 2 m/s
+/// in 0.57 s.
+class PowerRateSmc final : public SlidingModeController {
+ public:
+  PowerRateSmc(const SmcPrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  const SmcPrParameters& parameters() const { return parameters_; }
+
+ private:
+  Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  SmcPrParameters parameters_;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+struct SmcStaParameters {
+  Vector8 c = Vector8::Constant(1.0);   ///< sliding-surface slope [1/s]
+  Vector8 k1 = Vector8::Constant(3.0);  ///< square-root gain [(m/s)^(1/2)/s | (rad/s)^(1/2)/s]
+  Vector8 k2 = Vector8::Constant(4.4);  ///< integral gain [m/s^3 | rad/s^3]
+  static std::span<const ParameterField<SmcStaParameters>> Fields();
+  bool operator==(const SmcStaParameters&) const = default;
+};
+
+/// smc_sta, the super-twisting algorithm (Levant 1993; gains after Moreno & Osorio, IEEE CDC
+/// 2008), a continuous second-order sliding mode:
+///   s_dot = -k1 |s|^(1/2) sgn(s) + w,   w_dot = -k2 sgn(s),   r(s) = k1 |s|^(1/2) sgn(s) - w.
+/// w is the run-time state: integrated at the control instants, w_n = w_{n-1} - k2 sgn(s_n) dt_n
+/// (the first step after Reset() has dt = 0), cleared by Reset(). tau itself is continuous in
+/// s, so there is no switching in tau. Defaults k1 = 1.5 sqrt(L), k2 = 1.1 L with L = 4 m/s^3,
+/// the assumed bound on the rate of change of the matched disturbance.
+class SuperTwistingSmc final : public SlidingModeController {
+ public:
+  SuperTwistingSmc(const SmcStaParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  const SmcStaParameters& parameters() const { return parameters_; }
+  /// The integral state w [m/s^2 | rad/s^2].
+  const Vector8& w() const { return w_; }
+
+ private:
+  Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  void ResetReachingLaw() override { w_.setZero(); }
+  SmcStaParameters parameters_;
+  Vector8 w_ = Vector8::Zero();
+};
+
+}  // namespace uvms

@@ -1,0 +1,18 @@
+# Controller tests: the contract every registered controller keeps (the example plugin's
+# included), the registry and plugin loading, and closed-loop properties on the nominal plant
+# with a test-local sampled-data simulator (controller_testing.h).
+set(UVMS_CONTROLLER_TEST_LIBS uvms_controllers uvms_test_support GTest::gmock)
+set(UVMS_CONTROLLER_PLUGIN_DEFINITION
+  UVMS_EXAMPLE_PLUGIN_PATH="$<TARGET_FILE:uvms_example_controller_plugin>")
+
+add_library(uvms_controller_testing STATIC controller_testing.cc)
+target_link_libraries(uvms_controller_testing PUBLIC uvms_controllers GTest::gtest)
+target_include_directories(uvms_controller_testing PUBLIC ${UVMS_SOURCE_ROOT})
+target_compile_definitions(uvms_controller_testing PRIVATE ${UVMS_CONTROLLER_PLUGIN_DEFINITION})
+add_dependencies(uvms_controller_testing uvms_example_controller_plugin)
+
+foreach(stem controller_contract_test registry_test closed_loop_test)
+  uvms_add_test(controllers_${stem} SOURCES ${stem}.cc
+    LIBS uvms_controller_testing ${UVMS_CONTROLLER_TEST_LIBS})
+  target_compile_definitions(controllers_${stem} PRIVATE ${UVMS_CONTROLLER_PLUGIN_DEFINITION})
+endforeach()

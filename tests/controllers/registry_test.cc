@@ -1,0 +1,227 @@
+// The registry, parameter handling, plugin loading and the run-time state of the integrating
+// laws.
+
+#include "controllers/registry.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "controllers/computed_torque.h"
+#include "controllers/pid.h"
+#include "controllers/plugin.h"
+#include "controllers/sliding_mode.h"
+#include "plant/input_error.h"
+#include "tests/controllers/controller_testing.h"
+
+namespace uvms {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::PaperModel;
+
+std::string MessageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(ControllerRegistryTest, BuiltInHoldsTheSevenControllersSorted) {
+  const std::vector<std::string> expected = {"ctc",     "pid",    "smc_bl", "smc_cr",
+                                             "smc_eal", "smc_pr", "smc_sta"};
+  EXPECT_EQ(ControllerRegistry::BuiltIn().Names(), expected);
+}
+
+TEST(ControllerRegistryTest, UnknownNameListsTheKnownOnes) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  EXPECT_EQ(MessageOf([&] { registry.Create("smc_x", nullptr, PaperModel()); }),
+            "unknown controller 'smc_x'; known: ctc, pid, smc_bl, smc_cr, smc_eal, smc_pr, "
+            "smc_sta");
+}
+
+TEST(ControllerRegistryTest, ErrorsNameTheFileAndPathTheCallerGives) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const std::string message = MessageOf([&] {
+    registry.Create("smc_eal", {{"eps", {0.05, 0.05, -2, 0.05, 0.05, 0.05, 0.05, 0.05}}},
+                    PaperModel(), "study.json", "/controllers/1/params");
+  });
+  EXPECT_EQ(message,
+            "study.json: /controllers/1/params/eps/2: -2.0: expected a finite number "
+            "in [0.0001, 100.0] [m/s^2 | rad/s^2]");
+}
+
+TEST(ControllerRegistryTest, MissingKeysTakeTheDefaults) {
+  const nlohmann::json resolved =
+      ControllerRegistry::BuiltIn().ResolveParameters("smc_eal", {{"k", 10.0}});
+  EXPECT_EQ(resolved["k"], 10.0);
+  EXPECT_EQ(resolved["eps"], std::vector<double>(8, 0.05));
+  EXPECT_EQ(resolved["c"], std::vector<double>(8, 1.0));
+  EXPECT_EQ(ControllerRegistry::BuiltIn().ResolveParameters("smc_eal", nullptr)["k"], 20.0);
+}
+
+TEST(ControllerRegistryTest, AddKeepsTheTableSortedAndRefusesDuplicates) {
+  ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  ControllerEntry entry = MakeControllerEntry<ComputedTorqueController, CtcParameters>(
+      "aaa_ctc_copy", "a second computed-torque entry");
+  registry.Add(entry);
+  EXPECT_EQ(registry.Names().front(), "aaa_ctc_copy");
+  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("not yet registered"));
+  entry.name = "Bad Name";
+  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("'Bad Name'"));
+  entry.name = "no_factory";
+  entry.factory = nullptr;
+  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("factory"));
+}
+
+TEST(ControllerRegistryTest, AddRefusesInconsistentParameterDescriptions) {
+  ControllerRegistry registry;
+  ControllerEntry entry =
+      MakeControllerEntry<ComputedTorqueController, CtcParameters>("ctc2", "computed torque");
+  entry.parameters[0].default_value.setConstant(1e6);
+  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("/kp (default)"));
+  entry = MakeControllerEntry<ComputedTorqueController, CtcParameters>("ctc2", "ctc");
+  entry.parameters[1].lower = 0.0;
+  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("log-scale"));
+  entry = MakeControllerEntry<ComputedTorqueController, CtcParameters>("ctc2", "ctc");
+  entry.parameters[1].name = "kp";
+  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("unique"));
+}
+
+TEST(ControllerRegistryTest, DescribeRegistryListsEveryControllerAndParameter) {
+  const nlohmann::json list = DescribeRegistry(testing::TestRegistry());
+  ASSERT_TRUE(list.is_array());
+  ASSERT_EQ(list.size(), 8u);  // seven built in, one from the example plugin
+  std::vector<std::string> names;
+  for (const nlohmann::json& controller : list) {
+    names.push_back(controller.at("name"));
+    EXPECT_FALSE(controller.at("summary").get<std::string>().empty());
+    ASSERT_TRUE(controller.at("params").is_array());
+    for (const nlohmann::json& p : controller.at("params")) {
+      for (const char* key :
+           {"name", "unit", "default", "lower", "upper", "per_dof", "log_scale", "tunable"}) {
+        EXPECT_TRUE(p.contains(key)) << controller["name"] << " " << p.dump() << " " << key;
+      }
+    }
+  }
+  EXPECT_EQ(names, testing::RegisteredNames());
+  auto find = [&](const std::string& name) {
+    for (const nlohmann::json& controller : list) {
+      if (controller["name"] == name) return controller;
+    }
+    return nlohmann::json();
+  };
+  const nlohmann::json eal = find("smc_eal");
+  EXPECT_EQ(eal["params"][2]["name"], "k");
+  EXPECT_EQ(eal["params"][2]["default"], 20.0);
+  EXPECT_EQ(eal["params"][1]["default"], 0.05);  // a per-DOF default shared by every DOF
+  EXPECT_EQ(eal["params"][1]["per_dof"], true);
+  // A per-DOF default that differs between DOFs is listed in full.
+  EXPECT_EQ(find("pid")["params"][0]["default"].size(), 8u);
+  EXPECT_FALSE(find("pd_gravity").is_null());
+
+  const std::string text = DescribeRegistryText(testing::TestRegistry());
+  for (const std::string& name : names) EXPECT_THAT(text, HasSubstr(name + "  "));
+  EXPECT_THAT(text, HasSubstr("eps [m/s^2 | rad/s^2] = 0.05"));
+}
+
+TEST(ControllerParametersTest, AggregatesRoundTripThroughJson) {
+  SmcBlParameters p;
+  p.phi[3] = 0.02;
+  p.k = 12.0;
+  const nlohmann::json j = p;
+  EXPECT_EQ(j.get<SmcBlParameters>(), p);
+  EXPECT_EQ(nlohmann::json(PidParameters{}).get<PidParameters>(), PidParameters{});
+  EXPECT_THROW(nlohmann::json({{"k", -1.0}}).get<SmcEalParameters>(), InputError);
+}
+
+TEST(ControllerParametersTest, ConstructorsHoldCppCallersToTheSameBounds) {
+  SmcEalParameters eal;
+  eal.k = -1.0;
+  EXPECT_THAT(MessageOf([&] { ExponentialReachingSmc(eal, PaperModel()); }),
+              HasSubstr("smc_eal: /k: -1.0"));
+  SmcPrParameters pr;
+  pr.a = 1.0;
+  EXPECT_THROW(PowerRateSmc(pr, PaperModel()), InputError);
+  PidParameters pid;
+  pid.restoring_compensation = 2.0;
+  EXPECT_THROW(PidController(pid, PaperModel()), InputError);
+  EXPECT_THROW(ComputedTorqueController(CtcParameters{}, nullptr), std::invalid_argument);
+}
+
+TEST(ControllerPluginTest, LoadsTheExamplePlugin) {
+  ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const std::vector<std::string> added = LoadControllerPlugin(UVMS_EXAMPLE_PLUGIN_PATH, &registry);
+  EXPECT_EQ(added, std::vector<std::string>{"pd_gravity"});
+  EXPECT_TRUE(registry.Contains("pd_gravity"));
+  EXPECT_EQ(registry.Names().size(), 8u);
+  // Its controllers work and its parameters are checked like the built-ins'.
+  auto controller = registry.Create("pd_gravity", {{"kp", 100.0}}, PaperModel());
+  EXPECT_TRUE(
+      controller->Step(0.0, testing::PaperInitialState(), testing::PaperHelix(0.0)).allFinite());
+  EXPECT_THAT(MessageOf([&] {
+                registry.Create("pd_gravity", {{"kd", 0.0}}, PaperModel());
+              }),
+              HasSubstr("/kd: 0.0"));
+  // Loading it again would register its names twice.
+  EXPECT_THAT(MessageOf([&] { LoadControllerPlugin(UVMS_EXAMPLE_PLUGIN_PATH, &registry); }),
+              HasSubstr("'pd_gravity' is already registered"));
+}
+
+TEST(ControllerPluginTest, ReportsDlopenAndDlsymFailures) {
+  ControllerRegistry registry;
+  const std::string missing =
+      MessageOf([&] { LoadControllerPlugin("/nonexistent/libnothing.so", &registry); });
+  EXPECT_THAT(missing, HasSubstr("controller plugin '/nonexistent/libnothing.so'"));
+  EXPECT_THAT(missing, HasSubstr("dlopen failed"));
+  // A real shared library that is not a plugin.
+  const std::string not_a_plugin = MessageOf([&] { LoadControllerPlugin("libm.so.6", &registry); });
+  EXPECT_THAT(not_a_plugin, HasSubstr("no symbol uvms_controller_plugin_abi_version"));
+  EXPECT_TRUE(registry.Names().empty());
+}
+
+TEST(ControllerRuntimeStateTest, PidIntegratesOverTheStepTimesAndClampsTheIntegral) {
+  PidParameters p;
+  p.restoring_compensation = 0.0;
+  PidController pid(p, PaperModel());
+  PlantState x;  // at rest, level: J = I, so tau = f_xi
+  Reference r;
+  r.xi_d[0] = 0.1;  // 0.1 m surge error
+  pid.Step(0.0, x, r);
+  EXPECT_EQ(pid.integral()[0], 0.0);  // first step: dt = 0
+  pid.Step(0.5, x, r);
+  pid.Step(1.5, x, r);
+  EXPECT_NEAR(pid.integral()[0], 0.1 * 1.5, 1e-15);
+  // Held long enough, the integral stops at integral_limit / ki.
+  Vector8 tau;
+  for (int n = 2; n < 100; ++n) tau = pid.Step(n, x, r);
+  EXPECT_NEAR(p.ki[0] * pid.integral()[0], p.integral_limit[0], 1e-9);
+  EXPECT_NEAR(tau[0], p.kp[0] * 0.1 + p.integral_limit[0], 1e-9);
+  pid.Reset();
+  EXPECT_EQ(pid.integral(), Vector8::Zero());
+}
+
+TEST(ControllerRuntimeStateTest, SuperTwistingIntegratesSignOfSAtTheStepTimes) {
+  SmcStaParameters p;
+  SuperTwistingSmc sta(p, PaperModel());
+  PlantState x;
+  Reference r;
+  r.xi_d[2] = 0.3;  // s_z = c e_z = 0.3 > 0
+  sta.Step(0.0, x, r);
+  EXPECT_EQ(sta.w()[2], 0.0);
+  sta.Step(0.01, x, r);
+  sta.Step(0.03, x, r);
+  EXPECT_NEAR(sta.w()[2], -p.k2[2] * 0.03, 1e-15);
+  EXPECT_EQ(sta.w()[0], 0.0);  // s_x = 0: sgn(0) = 0
+  sta.Reset();
+  EXPECT_EQ(sta.w(), Vector8::Zero());
+}
+
+}  // namespace
+}  // namespace uvms
