@@ -1,0 +1,224 @@
+#include "studies/monte_carlo.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "plant/input_error.h"
+#include "studies/commands.h"
+#include "studies/parallel.h"
+#include "studies/provenance.h"
+#include "studies/statistics.h"
+
+namespace uvms {
+namespace {
+
+nlohmann::json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+double RowMetric(const nlohmann::json& row, const std::string& name) {
+  const nlohmann::json& metrics = row.at("metrics");
+  const auto it = metrics.find(name);
+  if (it == metrics.end() || !it->is_number()) return std::nan("");
+  return it->get<double>();
+}
+
+}  // namespace
+
+nlohmann::json TrialRow(const Study& study, const TrialResult& result) {
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const auto& [name, value] : ScalarMetrics(result.metrics)) {
+    metrics[name] = NumberOrNull(value);
+  }
+  return {
+      {"controller", study.controllers[result.controller].label},
+      {"trial", result.trial},
+      {"status", result.ok ? "ok" : "failed"},
+      {"failure_time_s", result.ok ? nlohmann::json() : NumberOrNull(result.failure_time_s)},
+      {"failure_reason", result.failure_reason},
+      {"metrics", metrics},
+      {"solver", nlohmann::json(result.solver)},
+  };
+}
+
+std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegistry& registry,
+                                      int threads, bool show_progress,
+                                      std::vector<double>* wall_times_s) {
+  const TrialRunner runner(study, registry);
+  const std::int64_t trials = study.trials;
+  const std::int64_t total = static_cast<std::int64_t>(study.controllers.size()) * trials;
+  const auto start = std::chrono::steady_clock::now();
+  const auto progress = [&](std::int64_t done, std::int64_t n) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = done / std::max(elapsed, 1e-9);
+    std::fprintf(stderr, "\r%s: %lld/%lld trials, %.1f trials/s, ETA %.0f s   ",
+                 study.name.c_str(), static_cast<long long>(std::min(done, n)),
+                 static_cast<long long>(n), rate, std::max(0.0, (n - done) / rate));
+    if (done >= n) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+  const std::vector<std::string> texts = parallel::DistributedMap(
+      total, threads,
+      [&](std::int64_t w) {
+        const TrialResult result =
+            runner.Run(static_cast<std::size_t>(w / trials), w % trials, nullptr);
+        // The wall time travels with the row but is split off before the row is published.
+        nlohmann::json row = TrialRow(study, result);
+        row["wall_time_s"] = result.wall_time_s;
+        return row.dump();
+      },
+      show_progress ? std::function<void(std::int64_t, std::int64_t)>(progress) : nullptr);
+  std::vector<nlohmann::json> rows;
+  rows.reserve(texts.size());
+  for (const std::string& text : texts) {
+    nlohmann::json row = nlohmann::json::parse(text);
+    if (wall_times_s != nullptr) wall_times_s->push_back(row.at("wall_time_s").get<double>());
+    row.erase("wall_time_s");
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+const std::vector<std::string>& HeadlineMetrics() {
+  static const std::vector<std::string> names = {
+      "rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg",
+      "tv_tau_per_s", "effort_N2_s"};
+  return names;
+}
+
+nlohmann::json SummarizeControllers(const Study& study, const std::vector<nlohmann::json>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  const std::size_t trials = static_cast<std::size_t>(study.trials);
+  for (std::size_t c = 0; c < study.controllers.size(); ++c) {
+    const ControllerSpec& spec = study.controllers[c];
+    nlohmann::json failures = nlohmann::json::array();
+    std::map<std::string, std::vector<double>> samples;
+    std::vector<std::string> order;
+    for (std::size_t i = 0; i < trials; ++i) {
+      const nlohmann::json& row = rows[c * trials + i];
+      if (row.at("status") != "ok") {
+        failures.push_back({{"trial", row.at("trial")},
+                            {"time_s", row.at("failure_time_s")},
+                            {"reason", row.at("failure_reason")}});
+      }
+      for (auto it = row.at("metrics").begin(); it != row.at("metrics").end(); ++it) {
+        if (!samples.count(it.key())) order.push_back(it.key());
+        samples[it.key()].push_back(it->is_number() ? it->get<double>() : std::nan(""));
+      }
+    }
+    nlohmann::json statistics = nlohmann::json::object();
+    for (const std::string& name : order) statistics[name] = ToJson(Summarize(samples[name]));
+    out.push_back({{"label", spec.label},
+                   {"name", spec.name},
+                   {"params", spec.params},
+                   {"trials", trials},
+                   {"failed", failures.size()},
+                   {"failures", failures},
+                   {"statistics", statistics}});
+  }
+  return out;
+}
+
+nlohmann::json PairedDifferences(const Study& study, const std::vector<nlohmann::json>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  const std::size_t trials = static_cast<std::size_t>(study.trials);
+  const std::size_t n = study.controllers.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      for (const std::string& metric : HeadlineMetrics()) {
+        std::vector<double> x(trials), y(trials);
+        for (std::size_t i = 0; i < trials; ++i) {
+          x[i] = RowMetric(rows[a * trials + i], metric);
+          y[i] = RowMetric(rows[b * trials + i], metric);
+        }
+        nlohmann::json entry = ToJson(ComparePaired(x, y));
+        entry["a"] = study.controllers[a].label;
+        entry["b"] = study.controllers[b].label;
+        entry["metric"] = metric;
+        out.push_back(std::move(entry));
+      }
+    }
+  }
+  return out;
+}
+
+std::string FormatResultTable(const nlohmann::json& head, const std::vector<nlohmann::json>& rows,
+                              const nlohmann::json& timing, const nlohmann::json& provenance) {
+  std::string text = "{\n";
+  for (auto it = head.begin(); it != head.end(); ++it) {
+    text += "  " + nlohmann::json(it.key()).dump() + ": " + it->dump(2) + ",\n";
+  }
+  text += "  \"trials\": [\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    text += "    " + rows[i].dump() + (i + 1 < rows.size() ? ",\n" : "\n");
+  }
+  text += "  ],\n";
+  text += "  \"timing\": " + timing.dump() + ",\n";
+  text += "  \"provenance\": " + provenance.dump() + "\n}\n";
+  return text;
+}
+
+namespace cli {
+
+int RunRunCommand(Arguments& args, const ControllerRegistry& registry) {
+  const std::optional<std::string> out = args.Option("--out");
+  const std::optional<std::string> threads_text = args.Option("--threads");
+  const std::vector<std::string> overrides = args.Repeated("--set");
+  const std::optional<std::string> study_path = args.Positional();
+  args.ExpectNoneLeft("run");
+  if (!study_path || !out) {
+    throw InputError(FormatInputError("command line", "run", "missing arguments",
+                                      "uvmsbench run STUDY.json --out FILE.json"));
+  }
+  int threads = parallel::DefaultThreads();
+  if (threads_text) {
+    try {
+      threads = std::stoi(*threads_text);
+    } catch (const std::exception&) {
+      threads = 0;
+    }
+    if (threads < 1 || threads > 1024) {
+      throw InputError(FormatInputError("command line", "--threads", *threads_text,
+                                        "an integer in [1, 1024]"));
+    }
+  }
+  nlohmann::json document = ReadJsonFile(*study_path);
+  for (const std::string& o : overrides) ApplyOverride(&document, o);
+  const Study study = ParseStudy(document, *study_path, registry);
+
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<double> wall_times;
+  const bool progress = parallel::Rank() == 0 && isatty(STDERR_FILENO);
+  const std::vector<nlohmann::json> rows = RunTrials(study, registry, threads, progress, &wall_times);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (parallel::Rank() != 0) return 0;
+
+  double trial_seconds = 0.0;
+  for (double w : wall_times) trial_seconds += w;
+  const nlohmann::json head = {
+      {"schema", "uvmsbench.result/1"},
+      {"study", ToJson(study)},
+      {"controllers", SummarizeControllers(study, rows)},
+      {"paired_differences", PairedDifferences(study, rows)},
+  };
+  const nlohmann::json timing = {
+      {"wall_time_s", wall},
+      {"threads", threads},
+      {"ranks", parallel::Ranks()},
+      {"trials_run", rows.size()},
+      {"trials_per_s", rows.size() / std::max(wall, 1e-9)},
+      {"mean_trial_wall_time_s", trial_seconds / std::max<std::size_t>(rows.size(), 1)},
+  };
+  cli::WriteFileAtomically(*out, FormatResultTable(head, rows, timing, BuildProvenance()));
+  std::cerr << "wrote " << *out << " (" << rows.size() << " trials, " << wall << " s)\n";
+  return 0;
+}
+
+}  // namespace cli
+}  // namespace uvms

@@ -1,0 +1,45 @@
+#pragma once
+// Monte Carlo over a study: every controller on trials 0..N-1 (common random numbers: trial i
+// is the same current, noise and mismatch under every controller), spread over threads and MPI
+// ranks, summarised per controller and metric, and compared pairwise on the same trials.
+//
+// The result table (schema uvmsbench.result/1, described by results/result.schema.json):
+//   schema, study (echoed with every default), controllers (parameters, statistics, failures),
+//   paired_differences, trials (one row per controller and trial), timing, provenance.
+// Everything outside `timing` and `provenance` is a function of the study alone: the same on
+// any number of threads or ranks, byte for byte.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/study.h"
+#include "studies/trial.h"
+
+namespace uvms {
+
+/// A trial's row: controller label, trial index, status, failure, every scalar metric, the
+/// solver statistics. Deterministic (no timings).
+nlohmann::json TrialRow(const Study& study, const TrialResult& result);
+
+/// Runs every (controller, trial) of the study; rows ordered by controller, then trial.
+/// `wall_times_s` (optional) receives each row's wall time.
+std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegistry& registry,
+                                      int threads, bool show_progress,
+                                      std::vector<double>* wall_times_s = nullptr);
+
+/// Statistics of every metric for each controller, and paired differences between
+/// controllers on the headline metrics.
+nlohmann::json SummarizeControllers(const Study& study, const std::vector<nlohmann::json>& rows);
+nlohmann::json PairedDifferences(const Study& study, const std::vector<nlohmann::json>& rows);
+
+/// The metrics the README table and the paired comparisons report.
+const std::vector<std::string>& HeadlineMetrics();
+
+/// The complete table as text: rows one per line, so the file diffs well.
+std::string FormatResultTable(const nlohmann::json& head, const std::vector<nlohmann::json>& rows,
+                              const nlohmann::json& timing, const nlohmann::json& provenance);
+
+}  // namespace uvms

@@ -1,0 +1,152 @@
+#include "studies/parallel.h"
+
+#include <atomic>
+#include <cstdlib>
+#include <algorithm>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#ifdef UVMS_WITH_MPI
+// The C API only: Open MPI's deprecated C++ bindings would need libmpi_cxx.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+
+namespace uvms::parallel {
+namespace {
+
+int g_rank = 0;
+int g_ranks = 1;
+
+bool LaunchedByMpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
+         std::getenv("PMI_RANK") != nullptr;
+}
+
+}  // namespace
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+#ifdef UVMS_WITH_MPI
+  if (LaunchedByMpirun()) {
+    MPI_Init(argc, argv);
+    initialized_ = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+#else
+  (void)argc;
+  (void)argv;
+#endif
+  g_rank = rank_;
+  g_ranks = size_;
+}
+
+MpiSession::~MpiSession() {
+#ifdef UVMS_WITH_MPI
+  if (initialized_) MPI_Finalize();
+#endif
+}
+
+int Rank() { return g_rank; }
+int Ranks() { return g_ranks; }
+
+int DefaultThreads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+}
+
+std::vector<std::string> DistributedMap(
+    std::int64_t n, int threads, const std::function<std::string(std::int64_t)>& work,
+    const std::function<void(std::int64_t, std::int64_t)>& progress) {
+  const int rank = Rank(), ranks = Ranks();
+  std::vector<std::int64_t> mine;
+  for (std::int64_t i = rank; i < n; i += ranks) mine.push_back(i);
+  std::vector<std::string> local(mine.size());
+
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::int64_t> done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  const auto worker = [&]() {
+    while (true) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= mine.size()) return;
+      try {
+        local[k] = work(mine[k]);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next.store(mine.size());
+        return;
+      }
+      const std::int64_t finished = done.fetch_add(1) + 1;
+      if (progress && rank == 0) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(finished * ranks, n);
+      }
+    }
+  };
+  const int count = std::max(1, std::min<int>(threads, static_cast<int>(mine.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < count; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+
+  if (ranks == 1) return local;
+#ifdef UVMS_WITH_MPI
+  // Every rank gets every result: lengths first, then the bytes, both with Allgatherv.
+  std::vector<long long> lengths(mine.size());
+  std::string bytes;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    lengths[k] = static_cast<long long>(local[k].size());
+    bytes += local[k];
+  }
+  std::vector<int> counts(ranks), displacements(ranks);
+  for (int r = 0; r < ranks; ++r) {
+    counts[r] = static_cast<int>(n > r ? (n - r + ranks - 1) / ranks : 0);
+  }
+  for (int r = 1; r < ranks; ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+  std::vector<long long> all_lengths(static_cast<std::size_t>(n));
+  MPI_Allgatherv(lengths.data(), static_cast<int>(lengths.size()), MPI_LONG_LONG,
+                 all_lengths.data(), counts.data(), displacements.data(), MPI_LONG_LONG,
+                 MPI_COMM_WORLD);
+  std::vector<int> byte_counts(ranks, 0), byte_displacements(ranks, 0);
+  for (int r = 0; r < ranks; ++r) {
+    long long total = 0;
+    for (int k = 0; k < counts[r]; ++k) total += all_lengths[displacements[r] + k];
+    if (total > static_cast<long long>(std::numeric_limits<int>::max())) {
+      throw std::runtime_error("result too large for one MPI gather");
+    }
+    byte_counts[r] = static_cast<int>(total);
+  }
+  for (int r = 1; r < ranks; ++r) {
+    byte_displacements[r] = byte_displacements[r - 1] + byte_counts[r - 1];
+  }
+  std::string all_bytes(static_cast<std::size_t>(byte_displacements[ranks - 1] +
+                                                 byte_counts[ranks - 1]),
+                        '\0');
+  MPI_Allgatherv(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, all_bytes.data(),
+                 byte_counts.data(), byte_displacements.data(), MPI_CHAR, MPI_COMM_WORLD);
+  std::vector<std::string> results(static_cast<std::size_t>(n));
+  for (int r = 0; r < ranks; ++r) {
+    std::size_t offset = static_cast<std::size_t>(byte_displacements[r]);
+    for (int k = 0; k < counts[r]; ++k) {
+      const std::size_t len = static_cast<std::size_t>(all_lengths[displacements[r] + k]);
+      results[static_cast<std::size_t>(r + static_cast<std::int64_t>(k) * ranks)] =
+          all_bytes.substr(offset, len);
+      offset += len;
+    }
+  }
+  return results;
+#else
+  throw std::logic_error("more than one rank without MPI");
+#endif
+}
+
+}  // namespace uvms::parallel

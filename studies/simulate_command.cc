@@ -1,0 +1,85 @@
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "plant/input_error.h"
+#include "studies/commands.h"
+#include "studies/study.h"
+#include "studies/trial.h"
+
+namespace uvms::cli {
+
+int RunListCommand(Arguments& args, const ControllerRegistry& registry) {
+  const bool json = args.Flag("--json");
+  args.ExpectNoneLeft("list");
+  if (json) {
+    std::cout << DescribeRegistry(registry).dump(2) << "\n";
+  } else {
+    std::cout << DescribeRegistryText(registry);
+  }
+  return 0;
+}
+
+nlohmann::json TrialSummary(const Study& study, const TrialResult& result) {
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const auto& [name, value] : ScalarMetrics(result.metrics)) {
+    metrics[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+  }
+  nlohmann::json solver = result.solver;
+  const ControllerSpec& spec = study.controllers[result.controller];
+  return {
+      {"controller", spec.label},
+      {"trial", result.trial},
+      {"status", result.ok ? "ok" : "failed"},
+      {"failure_time_s", result.ok ? nlohmann::json() : nlohmann::json(result.failure_time_s)},
+      {"failure_reason", result.failure_reason},
+      {"metrics", metrics},
+      {"solver", solver},
+  };
+}
+
+int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
+  const std::optional<std::string> controller = args.Option("--controller");
+  const std::vector<std::string> overrides = args.Repeated("--set");
+  const std::optional<std::string> trial_text = args.Option("--trial");
+  const std::optional<std::string> trace_path = args.Option("--trace");
+  const std::optional<std::string> study_path = args.Positional();
+  args.ExpectNoneLeft("simulate");
+  if (!study_path) {
+    throw InputError(FormatInputError("command line", "simulate", "no study file",
+                                      "uvmsbench simulate STUDY.json"));
+  }
+  nlohmann::json document = ReadJsonFile(*study_path);
+  if (controller) {
+    // A controller not in the study runs with its registry defaults.
+    bool listed = false;
+    for (const nlohmann::json& c : document.value("controllers", nlohmann::json::array())) {
+      const std::string name = c.is_string() ? c.get<std::string>() : c.value("name", "");
+      const std::string label = c.is_object() ? c.value("label", name) : name;
+      listed = listed || name == *controller || label == *controller;
+    }
+    if (!listed) document["controllers"] = nlohmann::json::array({*controller});
+  }
+  for (const std::string& o : overrides) ApplyOverride(&document, o);
+  const Study study = ParseStudy(document, *study_path, registry);
+  std::int64_t trial = 0;
+  if (trial_text) {
+    try {
+      std::size_t used = 0;
+      trial = std::stoll(*trial_text, &used);
+      if (used != trial_text->size() || trial < 0) throw std::invalid_argument("trial");
+    } catch (const std::exception&) {
+      throw InputError(FormatInputError("command line", "--trial", *trial_text,
+                                        "a trial index >= 0"));
+    }
+  }
+  const std::size_t index = controller ? study.ControllerIndex(*controller) : 0;
+  const TrialRunner runner(study, registry);
+  TrialRecording recording;
+  const TrialResult result = runner.Run(index, trial, &recording);
+  if (trace_path) WriteTraceCsv(*trace_path, recording);
+  std::cout << TrialSummary(study, result).dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace uvms::cli

@@ -1,0 +1,102 @@
+#pragma once
+// A study file (studies/*.json): the plant, the reference, the disturbances and realism options
+// identical for every controller, the controllers with their parameters, the number of trials
+// and the master seed. docs/study_files.md lists every key with its default.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "controllers/registry.h"
+#include "integrators/plant_integrator.h"
+#include "plant/model_parameters.h"
+#include "plant/ocean_current.h"
+#include "studies/metrics.h"
+#include "studies/trajectory.h"
+
+namespace uvms {
+
+/// Options that make the simulation less ideal; each is off by default and, when on, identical
+/// for every controller of a study (same draws per trial: common random numbers).
+struct RealismOptions {
+  /// Actuator saturation: the plant receives clamp(tau_i, -tau_max_i, tau_max_i).
+  bool saturation_enabled = false;
+  Vector8 tau_max = Vector8::Constant(500.0);  ///< [N | N m]
+  /// Gaussian measurement noise, independent per sample and DOF, added to xi and zeta.
+  bool noise_enabled = false;
+  /// Standard deviations on xi: 2 cm position, 0.2 deg attitude and joints [m | rad].
+  Vector8 xi_noise_std = (Vector8() << 0.02, 0.02, 0.02, 0.0035, 0.0035, 0.0035, 0.0035, 0.0035)
+                             .finished();
+  /// Standard deviations on zeta [m/s | rad/s].
+  Vector8 zeta_noise_std =
+      (Vector8() << 0.01, 0.01, 0.01, 0.0035, 0.0035, 0.0035, 0.0035, 0.0035).finished();
+  /// The controller sees the measurement of this many samples ago (0 or 1) [-].
+  int measurement_delay_samples = 0;
+  /// Model mismatch: each mass, inertia, added mass and drag coefficient of the controller's
+  /// nominal model is the plant's times (1 + spread u), u ~ U(-1, 1), drawn per trial.
+  bool mismatch_enabled = false;
+  double mismatch_spread = 0.2;  ///< [-]
+  bool operator==(const RealismOptions&) const = default;
+};
+
+/// A trial fails when its state leaves these bounds (besides non-finite states, solver
+/// failures and the Euler singularity).
+struct SanityBounds {
+  double max_position_error_m = 100.0;   ///< |xi_d - xi| over x, y, z [m]
+  double max_speed_mps = 50.0;           ///< |nu_linear| [m/s]
+  double max_angular_rate_radps = 50.0;  ///< |omega| and |q_dot| [rad/s]
+  bool operator==(const SanityBounds&) const = default;
+};
+
+struct ControllerSpec {
+  std::string name;         ///< registry name
+  std::string label;        ///< unique within the study; defaults to name
+  nlohmann::json params;    ///< resolved: complete, checked
+};
+
+struct Study {
+  std::string source;  ///< the file, for messages
+  std::string name;
+  std::string description;
+  std::string model_path;          ///< as written in the file
+  std::string resolved_model_path;
+  ModelParameters plant;
+  double duration_s = 100.0;       ///< [s]
+  double control_rate_hz = 100.0;  ///< [Hz]
+  PlantState initial_state;        ///< [m, rad, m/s, rad/s]
+  Trajectory trajectory;
+  IntegratorOptions integrator;
+  OceanCurrentParameters current;
+  RealismOptions realism;
+  SanityBounds sanity;
+  MetricsOptions metrics;
+  std::vector<ControllerSpec> controllers;
+  std::int64_t trials = 1;
+  std::uint64_t seed = 1;
+
+  double sample_period_s() const { return 1.0 / control_rate_hz; }
+  /// Number of control samples: the trial covers [0, duration_s].
+  std::int64_t num_samples() const;
+  /// Index of the controller with this label or name; throws InputError listing the labels.
+  std::size_t ControllerIndex(const std::string& label_or_name) const;
+};
+
+/// Parses a study document; `source` is its file (relative model paths are resolved against
+/// its folder). Validates everything, controllers' parameters included, before any trial runs.
+Study ParseStudy(const nlohmann::json& document, const std::string& source,
+                 const ControllerRegistry& registry);
+/// Reads and parses a study file.
+Study LoadStudy(const std::string& path, const ControllerRegistry& registry);
+/// Reads a JSON file; InputError if unreadable or not JSON.
+nlohmann::json ReadJsonFile(const std::string& path);
+/// Applies `--set key=value` overrides to a study document before parsing: key is a dotted
+/// path ("duration_s", "integrator.kind", "controllers.0.params.eps"); value is parsed as JSON,
+/// or taken as a string if it is not JSON.
+void ApplyOverride(nlohmann::json* document, const std::string& assignment);
+
+/// The study with every default filled in, as results echo it.
+nlohmann::json ToJson(const Study& study);
+
+}  // namespace uvms

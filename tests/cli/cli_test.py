@@ -1,0 +1,228 @@
+#!/usr/bin/env python3
+"""End-to-end checks of the `uvmsbench` program: what a user types, what CI proves.
+
+Each --case is one CTest test. Studies are shortened with --set so the suite stays fast; the
+published, full-length studies are run by scripts/run_studies.sh.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+STUDY = "studies/paper_helix.json"
+MC_STUDY = "studies/compare_current.json"
+
+
+def run(binary, *args, expect=0, env=None):
+    proc = subprocess.run([binary, *args], capture_output=True, text=True, env=env)
+    if proc.returncode != expect:
+        sys.exit(f"FAIL: {' '.join(args)}: exit {proc.returncode}, expected {expect}\n"
+                 f"stdout: {proc.stdout[-2000:]}\nstderr: {proc.stderr[-2000:]}")
+    return proc
+
+
+def check(condition, message):
+    if not condition:
+        sys.exit("FAIL: " + message)
+
+
+def deterministic_part(table):
+    """Everything a result table holds outside timing and provenance."""
+    return {k: v for k, v in table.items() if k not in ("timing", "provenance")}
+
+
+def read_without_timing(path):
+    with open(path) as f:
+        text = f.read()
+    # Byte-for-byte comparison outside the timing and provenance lines, which come last.
+    lines = [l for l in text.splitlines() if not l.startswith('  "timing"')
+             and not l.startswith('  "provenance"')]
+    return "\n".join(lines)
+
+
+def case_model_command(a):
+    state = '{"xi":[1,2,3,0.1,-0.2,0.3,0.4,-0.5],"zeta":[0.1,-0.2,0.3,0.05,-0.04,0.03,0.2,-0.1]}'
+    out = json.loads(run(a.binary, "model", "--state", state).stdout)
+    check(len(out["M"]) == 8 and all(len(r) == 8 for r in out["M"]), "M is 8x8")
+    check(len(out["bias"]) == 8 and len(out["g"]) == 8, "bias and g have 8 entries")
+    for i in range(8):
+        for j in range(8):
+            check(abs(out["M"][i][j] - out["M"][j][i]) <= 1e-12 * max(1, abs(out["M"][i][j])),
+                  f"M symmetric at {i},{j}")
+    rigid = json.loads(run(a.binary, "model", "--rigid", "--state", state).stdout)
+    check(rigid["M"][0][0] < out["M"][0][0], "--rigid removes the added mass")
+    urdf = run(a.binary, "model", "--urdf").stdout
+    check(urdf.count('type="revolute"') == 2 and "<inertia" in urdf, "URDF has 2 revolute joints")
+
+
+def case_bad_input(a):
+    with tempfile.TemporaryDirectory() as tmp:
+        # A study with an unknown key fails before any trial, naming file and path.
+        doc = json.load(open(os.path.join(a.source, STUDY)))
+        doc["model"] = os.path.join(a.source, "plant/models/paper_uvms.json")
+        doc["duration_s_typo"] = 3
+        bad = os.path.join(tmp, "bad.json")
+        json.dump(doc, open(bad, "w"))
+        err = run(a.binary, "run", bad, "--out", os.path.join(tmp, "o.json"), expect=2).stderr
+        check("bad.json" in err and "/duration_s_typo" in err, f"names file and path: {err}")
+        check(len(err.strip().splitlines()) == 1, "one line")
+        check(not os.path.exists(os.path.join(tmp, "o.json")), "no table written")
+        # Out-of-range values and unknown controller parameters.
+        err = run(a.binary, "simulate", os.path.join(a.source, STUDY), "--set", "duration_s=-1",
+                  expect=2).stderr
+        check("/duration_s" in err and "-1" in err, err)
+        err = run(a.binary, "simulate", os.path.join(a.source, STUDY), "--set",
+                  "controllers.0.params.epz=1", expect=2).stderr
+        check("epz" in err, err)
+        err = run(a.binary, "simulate", os.path.join(a.source, STUDY), "--controller", "nope",
+                  expect=2).stderr
+        check("nope" in err, err)
+        # A model file with a negative mass.
+        model = json.load(open(os.path.join(a.source, "plant/models/paper_uvms.json")))
+        model["vehicle"]["mass"]["value"] = -1
+        mpath = os.path.join(tmp, "m.json")
+        json.dump(model, open(mpath, "w"))
+        err = run(a.binary, "model", "--model", mpath, "--urdf", expect=2).stderr
+        check("m.json" in err and "/vehicle/mass/value" in err, err)
+        run(a.binary, "model", "--state", '{"xi":[1]}', expect=2)
+        run(a.binary, "frobnicate", expect=2)
+
+
+def case_simulate_trace(a):
+    with tempfile.TemporaryDirectory() as tmp:
+        trace = os.path.join(tmp, "t.csv")
+        out = json.loads(run(a.binary, "simulate", os.path.join(a.source, STUDY), "--controller",
+                             "smc_eal", "--set", "duration_s=20", "--trace", trace).stdout)
+        check(out["status"] == "ok", "trial ok")
+        rows = list(csv.DictReader(open(trace)))
+        check(len(rows) == 2001, f"2001 samples at 100 Hz over 20 s, got {len(rows)}")
+        for col in ("t_s", "x_m", "d_x_m", "e_x_m", "s_x_m_per_s", "tau_Fz_N", "current_x_mps"):
+            check(col in rows[0], f"trace has column {col}")
+        last = rows[-1]
+        err = sum(float(last[c]) ** 2 for c in ("e_x_m", "e_y_m", "e_z_m")) ** 0.5
+        check(err < 1e-3, f"smc_eal tracks the helix to 1 mm after 20 s (got {err:.3g} m)")
+        check(out["solver"]["rhs_evaluations"] > 0, "solver statistics reported")
+        # The controller rate is a study parameter.
+        fast = os.path.join(tmp, "f.csv")
+        run(a.binary, "simulate", os.path.join(a.source, STUDY), "--controller", "smc_eal",
+            "--set", "duration_s=1", "--set", "control_rate_hz=1000", "--trace", fast)
+        check(len(list(csv.DictReader(open(fast)))) == 1001, "1 kHz gives 1001 samples in 1 s")
+
+
+def shortened_mc(a, tmp, trials=4):
+    doc = json.load(open(os.path.join(a.source, MC_STUDY)))
+    doc["model"] = os.path.join(a.source, "plant/models/paper_uvms.json")
+    doc["trials"] = trials
+    doc["duration_s"] = 6.0
+    doc["metrics"] = {"transient_s": 1.0}
+    doc["controllers"] = ["smc_eal", "smc_bl", "pid"]
+    path = os.path.join(tmp, "mc.json")
+    json.dump(doc, open(path, "w"))
+    return path
+
+
+def case_run_determinism(a):
+    with tempfile.TemporaryDirectory() as tmp:
+        study = shortened_mc(a, tmp)
+        one, two = os.path.join(tmp, "one.json"), os.path.join(tmp, "two.json")
+        run(a.binary, "run", study, "--out", one, "--threads", "1")
+        run(a.binary, "run", study, "--out", two, "--threads", "2")
+        check(read_without_timing(one) == read_without_timing(two),
+              "1 and 2 threads give the same table, byte for byte, outside timing/provenance")
+        table = json.load(open(one))
+        check(table["schema"] == "uvmsbench.result/1", "schema")
+        check(len(table["trials"]) == 12, "3 controllers x 4 trials")
+        check(table["study"]["trials"] == 4 and "integrator" in table["study"], "study echoed")
+        # Common random numbers: the same trial gives different metrics per controller but the
+        # same trial index is used by every controller.
+        trials = {(r["controller"], r["trial"]) for r in table["trials"]}
+        check(len(trials) == 12, "one row per (controller, trial)")
+        for c in table["controllers"]:
+            s = c["statistics"]["rms_position_error_m"]
+            check(s["ci95"][0] <= s["mean"] <= s["ci95"][1], "CI brackets the mean")
+
+
+def case_run_mpi(a):
+    with tempfile.TemporaryDirectory() as tmp:
+        study = shortened_mc(a, tmp, trials=3)
+        serial, ranks = os.path.join(tmp, "serial.json"), os.path.join(tmp, "ranks.json")
+        run(a.binary, "run", study, "--out", serial, "--threads", "1")
+        proc = subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2",
+                               a.binary, "run", study, "--out", ranks, "--threads", "1"],
+                              capture_output=True, text=True)
+        check(proc.returncode == 0, f"mpirun ran: {proc.stderr[-2000:]}")
+        check(json.load(open(ranks))["timing"]["ranks"] == 2, "two ranks took part")
+        check(read_without_timing(serial) == read_without_timing(ranks),
+              "2 MPI ranks give the same table as one process, byte for byte")
+
+
+def case_replay(a):
+    with tempfile.TemporaryDirectory() as tmp:
+        study = shortened_mc(a, tmp, trials=3)
+        table_path = os.path.join(tmp, "t.json")
+        run(a.binary, "run", study, "--out", table_path, "--threads", "2")
+        table = json.load(open(table_path))
+        row = next(r for r in table["trials"] if r["controller"] == "smc_bl" and r["trial"] == 2)
+        replay = json.loads(run(a.binary, "simulate", study, "--controller", "smc_bl", "--trial",
+                                "2").stdout)
+        check(replay["metrics"] == row["metrics"], "replayed trial 2 equals its row exactly")
+        check(replay["solver"] == row["solver"], "and its solver statistics")
+
+
+def case_failed_trial(a):
+    with tempfile.TemporaryDirectory() as tmp:
+        doc = json.load(open(os.path.join(a.source, STUDY)))
+        doc["model"] = os.path.join(a.source, "plant/models/paper_uvms.json")
+        # Huge gains at a tiny rate: the sampled loop is unstable.
+        doc["controllers"] = [{"name": "ctc", "params": {"kp": 1e4, "kd": 1e3}}]
+        doc["control_rate_hz"] = 2.0
+        doc["duration_s"] = 20.0
+        path = os.path.join(tmp, "unstable.json")
+        json.dump(doc, open(path, "w"))
+        out_path = os.path.join(tmp, "o.json")
+        run(a.binary, "run", path, "--out", out_path)
+        table = json.load(open(out_path))
+        row = table["trials"][0]
+        check(row["status"] == "failed" and row["failure_reason"], f"recorded as failed: {row}")
+        check(table["controllers"][0]["failed"] == 1, "counted as failed")
+
+
+def case_plugin(a):
+    if not a.plugin:
+        sys.exit("FAIL: the example plugin was not built")
+    listing = json.loads(run(a.binary, "--plugin", a.plugin, "list", "--json").stdout)
+    names = [c["name"] for c in listing]
+    for n in ("ctc", "pid", "smc_bl", "smc_cr", "smc_eal", "smc_pr", "smc_sta"):
+        check(n in names, f"{n} listed")
+    check(len(names) == 8, f"seven built-ins and the plugin: {names}")
+    for c in listing:
+        for p in c["params"]:
+            check(all(k in p for k in ("name", "unit", "default", "lower", "upper")),
+                  f"{c['name']}.{p.get('name')} described")
+    plugin_name = [n for n in names if n not in ("ctc", "pid", "smc_bl", "smc_cr", "smc_eal",
+                                                 "smc_pr", "smc_sta")][0]
+    out = json.loads(run(a.binary, "--plugin", a.plugin, "simulate",
+                         os.path.join(a.source, STUDY), "--controller", plugin_name, "--set",
+                         "duration_s=2").stdout)
+    check(out["status"] == "ok", "the plugin controller runs a trial")
+    run(a.binary, "--plugin", "/nonexistent.so", "list", expect=2)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--binary", required=True)
+    parser.add_argument("--source", required=True)
+    parser.add_argument("--case", required=True)
+    parser.add_argument("--plugin", default="")
+    parser.add_argument("--mpiexec", default="mpirun")
+    a = parser.parse_args()
+    os.chdir(a.source)
+    globals()["case_" + a.case](a)
+    print("ok:", a.case)
+
+
+if __name__ == "__main__":
+    main()
