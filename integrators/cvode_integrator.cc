@@ -1,0 +1,330 @@
+#include "integrators/cvode_integrator.h"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nonlinearsolver.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+namespace uvms {
+
+namespace {
+
+static_assert(std::is_same_v<sunrealtype, double>, "SUNDIALS must be built with double reals");
+
+// --- RAII for the SUNDIALS C objects. sundials::Context would ignore SUNContext_Create's return
+// code, hence a checked one here.
+struct ContextDeleter {
+  void operator()(SUNContext context) const { SUNContext_Free(&context); }
+};
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct NonlinearSolverDeleter {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+struct CvodeMemoryDeleter {
+  void operator()(void* memory) const { CVodeFree(&memory); }
+};
+using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using LinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
+using NonlinearSolverPtr =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
+using CvodeMemoryPtr = std::unique_ptr<void, CvodeMemoryDeleter>;
+
+// CVodeGetReturnFlagName returns a string the caller must free.
+std::string FlagName(long flag) {
+  std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
+  return name ? std::string(name.get()) : "flag " + std::to_string(flag);
+}
+
+void Check(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + FlagName(flag));
+}
+
+template <typename Pointer>
+Pointer CheckCreated(Pointer p, const char* call) {
+  if (!p) throw std::runtime_error(std::string(call) + " returned null");
+  return p;
+}
+
+constexpr int kStopTimeMaxErrorTestFailures = 30;
+
+enum class RhsFailure { kNone, kNonFiniteState, kNonFiniteDerivative, kException };
+
+}  // namespace
+
+struct CvodeIntegrator::Impl {
+  explicit Impl(const PlantOde& plant_ode) : ode(plant_ode) {}
+
+  const PlantOde& ode;
+  Vector8 tau = Vector8::Zero();  // the held input, read by the callbacks
+  // The callbacks' last failure, for the reason of a failed Advance.
+  RhsFailure rhs_failure = RhsFailure::kNone;
+  double rhs_failure_time = 0.0;
+  std::string exception_message;
+  std::string cvode_message;       // the last error CVODE reported through ErrorHandler
+  SolverStatistics before_reinit;  // counters folded in before CVODE's are zeroed by a reinit
+
+  // Declared in construction order, destroyed in reverse: CVODE's memory before the solvers it
+  // uses, the context last.
+  ContextPtr context;
+  VectorPtr y;
+  MatrixPtr matrix;
+  LinearSolverPtr linear_solver;
+  NonlinearSolverPtr nonlinear_solver;
+  CvodeMemoryPtr cvode;
+  bool newton = false;
+
+  static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data);
+  static int Jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data,
+                      N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
+  static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
+                           void* user_data);
+
+  SolverStatistics CurrentCounters() const;
+};
+
+int CvodeIntegrator::Impl::Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
+  Impl& impl = *static_cast<Impl*>(user_data);
+  try {
+    const Eigen::Map<const Vector16> x(N_VGetArrayPointer(y));
+    if (!x.allFinite()) {
+      impl.rhs_failure = RhsFailure::kNonFiniteState;
+      impl.rhs_failure_time = t;
+      return 1;
+    }
+    const Vector16 f = impl.ode.Derivative(t, x, impl.tau);
+    if (!f.allFinite()) {
+      impl.rhs_failure = RhsFailure::kNonFiniteDerivative;
+      impl.rhs_failure_time = t;
+      return 1;
+    }
+    Eigen::Map<Vector16>(N_VGetArrayPointer(ydot)) = f;
+    return 0;
+  } catch (const std::exception& e) {
+    impl.rhs_failure = RhsFailure::kException;
+    impl.rhs_failure_time = t;
+    try {
+      impl.exception_message = e.what();
+    } catch (...) {
+    }
+    return -1;
+  } catch (...) {
+    impl.rhs_failure = RhsFailure::kException;
+    impl.rhs_failure_time = t;
+    return -1;
+  }
+}
+
+int CvodeIntegrator::Impl::Jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
+                                    void* user_data, N_Vector, N_Vector, N_Vector) {
+  Impl& impl = *static_cast<Impl*>(user_data);
+  try {
+    const Eigen::Map<const Vector16> x(N_VGetArrayPointer(y));
+    const Eigen::Map<const Vector16> f(N_VGetArrayPointer(fy));
+    Matrix16 jacobian;
+    impl.ode.Jacobian(t, x, impl.tau, f, &jacobian);
+    if (!jacobian.allFinite()) return 1;  // CVODE retries the step with a smaller one
+    // SUNDIALS' dense matrix is column-major like Eigen's default.
+    Eigen::Map<Matrix16>(SUNDenseMatrix_Data(J)) = jacobian;
+    return 0;
+  } catch (...) {
+    return -1;
+  }
+}
+
+void CvodeIntegrator::Impl::ErrorHandler(int error_code, const char* /*module*/,
+                                         const char* function, char* msg, void* user_data) {
+  // Warnings (e.g. "t + h = t") are not failures; CVODE's return code decides.
+  if (error_code == CV_WARNING) return;
+  try {
+    static_cast<Impl*>(user_data)->cvode_message =
+        std::string(function != nullptr ? function : "CVODE") + ": " + (msg != nullptr ? msg : "");
+  } catch (...) {
+  }
+}
+
+SolverStatistics CvodeIntegrator::Impl::CurrentCounters() const {
+  void* mem = cvode.get();
+  long nst = 0, nfe = 0, netf = 0, nni = 0, ncfn = 0, nsetups = 0, nje = 0, nfe_ls = 0;
+  Check(CVodeGetNumSteps(mem, &nst), "CVodeGetNumSteps");
+  Check(CVodeGetNumRhsEvals(mem, &nfe), "CVodeGetNumRhsEvals");
+  Check(CVodeGetNumErrTestFails(mem, &netf), "CVodeGetNumErrTestFails");
+  Check(CVodeGetNumNonlinSolvIters(mem, &nni), "CVodeGetNumNonlinSolvIters");
+  Check(CVodeGetNumNonlinSolvConvFails(mem, &ncfn), "CVodeGetNumNonlinSolvConvFails");
+  Check(CVodeGetNumLinSolvSetups(mem, &nsetups), "CVodeGetNumLinSolvSetups");
+  if (newton) {
+    Check(CVodeGetNumJacEvals(mem, &nje), "CVodeGetNumJacEvals");
+    Check(CVodeGetNumLinRhsEvals(mem, &nfe_ls), "CVodeGetNumLinRhsEvals");
+  }
+  SolverStatistics s;
+  s.steps = nst;
+  s.rhs_evaluations = nfe;
+  s.error_test_failures = netf;
+  s.nonlinear_iterations = nni;
+  s.nonlinear_solver_failures = ncfn;
+  s.linear_solver_setups = nsetups;
+  s.jacobian_evaluations = nje;
+  s.jacobian_rhs_evaluations = nfe_ls;
+  return s;
+}
+
+CvodeIntegrator::CvodeIntegrator(const UvmsModel& model, const OceanCurrent* current,
+                                 const CvodeOptions& options)
+    : PlantIntegrator(model, current), options_(options) {
+  ValidateCvodeOptions(options, "cvode options", "");
+
+  impl_ = std::make_unique<Impl>(ode());
+  Impl& impl = *impl_;
+  SUNContext context = nullptr;
+  Check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+  impl.context.reset(CheckCreated(context, "SUNContext_Create"));
+  impl.y.reset(CheckCreated(N_VNew_Serial(kStateSize, context), "N_VNew_Serial"));
+  N_VConst(0.0, impl.y.get());
+
+  const int lmm = options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF;
+  impl.cvode.reset(CheckCreated(CVodeCreate(lmm, context), "CVodeCreate"));
+  void* mem = impl.cvode.get();
+  Check(CVodeSetErrHandlerFn(mem, &Impl::ErrorHandler, &impl), "CVodeSetErrHandlerFn");
+  Check(CVodeInit(mem, &Impl::Rhs, 0.0, impl.y.get()), "CVodeInit");
+  Check(CVodeSetUserData(mem, &impl), "CVodeSetUserData");
+  Check(CVodeSStolerances(mem, options.relative_tolerance, options.absolute_tolerance),
+        "CVodeSStolerances");
+  Check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
+  if (options.max_step_s > 0.0) Check(CVodeSetMaxStep(mem, options.max_step_s), "CVodeSetMaxStep");
+  if (options.zoh_strategy == ZohStrategy::kStopTime) {
+    // Through a jump of the input the first step must shrink to h ~ tol / |jump of f|; with
+    // h cut at most tenfold per failure, CVODE's default of 7 error-test failures per step cannot
+    // get there at tight tolerances (CV_ERR_FAILURE at rtol 1e-10).
+    Check(CVodeSetMaxErrTestFails(mem, kStopTimeMaxErrorTestFailures), "CVodeSetMaxErrTestFails");
+  }
+
+  CvodeIteration iteration = options.iteration;
+  if (iteration == CvodeIteration::kDefault) {
+    iteration = options.method == CvodeMethod::kAdams ? CvodeIteration::kFixedPoint
+                                                      : CvodeIteration::kNewton;
+  }
+  impl.newton = iteration == CvodeIteration::kNewton;
+  if (impl.newton) {
+    impl.nonlinear_solver.reset(
+        CheckCreated(SUNNonlinSol_Newton(impl.y.get(), context), "SUNNonlinSol_Newton"));
+    Check(CVodeSetNonlinearSolver(mem, impl.nonlinear_solver.get()), "CVodeSetNonlinearSolver");
+    impl.matrix.reset(
+        CheckCreated(SUNDenseMatrix(kStateSize, kStateSize, context), "SUNDenseMatrix"));
+    impl.linear_solver.reset(
+        CheckCreated(SUNLinSol_Dense(impl.y.get(), impl.matrix.get(), context), "SUNLinSol_Dense"));
+    Check(CVodeSetLinearSolver(mem, impl.linear_solver.get(), impl.matrix.get()),
+          "CVodeSetLinearSolver");
+    if (options.jacobian == CvodeJacobian::kStructured) {
+      Check(CVodeSetJacFn(mem, &Impl::Jacobian), "CVodeSetJacFn");
+    }
+  } else {
+    // m = 0: plain fixed-point iteration, no Anderson acceleration.
+    impl.nonlinear_solver.reset(
+        CheckCreated(SUNNonlinSol_FixedPoint(impl.y.get(), 0, context), "SUNNonlinSol_FixedPoint"));
+    Check(CVodeSetNonlinearSolver(mem, impl.nonlinear_solver.get()), "CVodeSetNonlinearSolver");
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+std::string CvodeIntegrator::name() const {
+  return options_.method == CvodeMethod::kAdams ? "cvode_adams" : "cvode_bdf";
+}
+
+void CvodeIntegrator::DoReset(double t0, const Vector16& x0) {
+  Impl& impl = *impl_;
+  Eigen::Map<Vector16>(N_VGetArrayPointer(impl.y.get())) = x0;
+  Check(CVodeReInit(impl.cvode.get(), t0, impl.y.get()), "CVodeReInit");
+  impl.before_reinit = SolverStatistics{};
+  impl.before_reinit.reinitializations = 1;
+  mutable_statistics().reinitializations = 1;
+}
+
+AdvanceResult CvodeIntegrator::DoAdvance(double t0, double t1, const Vector8& tau, Vector16* x) {
+  Impl& impl = *impl_;
+  void* mem = impl.cvode.get();
+  impl.tau = tau;
+  impl.rhs_failure = RhsFailure::kNone;
+  impl.cvode_message.clear();
+  N_Vector y = impl.y.get();
+  Eigen::Map<Vector16> y_map(N_VGetArrayPointer(y));
+
+  auto failure = [&](const std::string& what, double t) {
+    std::ostringstream reason;
+    reason << "CVODE " << name().substr(6) << ": " << what << " at t = " << t << " s";
+    switch (impl.rhs_failure) {
+      case RhsFailure::kNone:
+        break;
+      case RhsFailure::kNonFiniteState:
+        reason << "; last right-hand side failure: non-finite state at t = "
+               << impl.rhs_failure_time << " s";
+        break;
+      case RhsFailure::kNonFiniteDerivative:
+        reason << "; last right-hand side failure: non-finite derivative at t = "
+               << impl.rhs_failure_time << " s";
+        break;
+      case RhsFailure::kException:
+        reason << "; right-hand side threw at t = " << impl.rhs_failure_time
+               << " s: " << impl.exception_message;
+        break;
+    }
+    if (!impl.cvode_message.empty()) reason << " (" << impl.cvode_message << ")";
+    return AdvanceResult{false, reason.str(), t};
+  };
+
+  SolverStatistics& statistics = mutable_statistics();
+  try {
+    if (options_.zoh_strategy == ZohStrategy::kReinitEachSample &&
+        statistics.advances > 0) {  // Reset() has just re-initialised for the first sample
+      impl.before_reinit = statistics;
+      impl.before_reinit.advances = 0;
+      ++impl.before_reinit.reinitializations;
+      y_map = *x;
+      const int flag = CVodeReInit(mem, t0, y);
+      if (flag < 0) return failure("CVodeReInit returned " + FlagName(flag), t0);
+    }
+    // Never step past the sample with the old input, whatever the strategy.
+    int flag = CVodeSetStopTime(mem, t1);
+    if (flag < 0) return failure("CVodeSetStopTime returned " + FlagName(flag), t0);
+    sunrealtype t_reached = t0;
+    flag = CVode(mem, t1, y, &t_reached, CV_NORMAL);
+
+    const long long advances = statistics.advances;
+    statistics = impl.before_reinit;
+    statistics += impl.CurrentCounters();
+    statistics.advances = advances;
+
+    if (flag < 0) {
+      if (y_map.allFinite()) *x = y_map;
+      return failure(FlagName(flag), t_reached);
+    }
+    *x = y_map;
+    return AdvanceResult{true, {}, t1};
+  } catch (const std::exception& e) {
+    return failure(std::string("exception: ") + e.what(), t0);
+  }
+}
+
+}  // namespace uvms

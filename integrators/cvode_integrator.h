@@ -1,0 +1,45 @@
+#pragma once
+// SUNDIALS CVODE (Hindmarsh et al. 2005, ACM TOMS 31(3); SUNDIALS 6.4) on the plant ODE of
+// integrators/plant_ode.h: variable-order, variable-step Adams-Moulton (orders 1-12) or BDF
+// (orders 1-5) with the local error test
+//   || e_n ||_WRMS <= 1,   w_i = 1 / (rtol |x_i| + atol).
+// The corrector is a fixed-point iteration or Newton with a dense linear solver and the
+// structured difference Jacobian PlantOde::Jacobian (or CVODE's own difference quotient).
+//
+// The input is held over a sample and jumps at its end; ZohStrategy chooses whether CVODE is
+// re-initialised at every sample or integrates through with a stop time. In both cases the stop
+// time is t1, so CVODE never steps past a sample with the old input.
+//
+// Every SUNDIALS object is owned by a unique_ptr with its destroy function; every return code is
+// checked (construction throws std::runtime_error naming the call and the flag; Advance reports
+// failures in its result). The C callbacks never let an exception out: a non-finite state or
+// derivative is a recoverable failure (> 0, CVODE retries with a smaller step), an exception
+// unrecoverable (< 0).
+
+#include <memory>
+#include <string>
+
+#include "integrators/plant_integrator.h"
+
+namespace uvms {
+
+class CvodeIntegrator final : public PlantIntegrator {
+ public:
+  /// Throws InputError for options out of bound, std::runtime_error if SUNDIALS fails to set up.
+  CvodeIntegrator(const UvmsModel& model, const OceanCurrent* current, const CvodeOptions& options);
+  ~CvodeIntegrator() override;
+
+  const CvodeOptions& options() const { return options_; }
+  std::string name() const override;
+
+  struct Impl;  // SUNDIALS objects and the C callbacks' context, kept out of this header
+
+ private:
+  void DoReset(double t0, const Vector16& x0) override;
+  AdvanceResult DoAdvance(double t0, double t1, const Vector8& tau, Vector16* x) override;
+
+  CvodeOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace uvms

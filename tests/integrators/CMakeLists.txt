@@ -1,0 +1,12 @@
+# Suites for integrators/ and for the randomness and ocean current of plant/ (those two plant
+# suites live here because they come with the simulation engine).
+uvms_add_test(integrators_random_test SOURCES random_test.cc LIBS uvms_plant)
+uvms_add_test(integrators_ocean_current_test SOURCES ocean_current_test.cc
+  LIBS uvms_plant uvms_test_support)
+uvms_add_test(integrators_test SOURCES integrators_test.cc
+  LIBS uvms_integrators uvms_test_support)
+
+# Not a test: the measurement behind the ZOH strategy default (docs/integrators.md).
+add_executable(integrators_zoh_measurement zoh_measurement.cc)
+target_link_libraries(integrators_zoh_measurement PRIVATE uvms_integrators)
+target_include_directories(integrators_zoh_measurement PRIVATE ${UVMS_SOURCE_ROOT})
