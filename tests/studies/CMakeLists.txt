@@ -1,0 +1,3 @@
+# Suites for studies/: reference trajectories, trial metrics, Monte Carlo statistics.
+uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
+  LIBS uvms_studies uvms_test_support)
