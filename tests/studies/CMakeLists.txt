@@ -1,3 +1,4 @@
 # Suites for studies/: reference trajectories, trial metrics, Monte Carlo statistics.
 uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
   LIBS uvms_studies uvms_test_support)
+uvms_add_test(studies_metrics_test SOURCES metrics_test.cc LIBS uvms_studies)

@@ -1,0 +1,164 @@
+#pragma once
+// Metrics of one trial, computed from its recorded trace: tracking error, control effort and
+// chattering. docs/metrics.md writes every formula beside its reference; the comments here give
+// the short form.
+//
+// Conventions (all fixed here, so that two controllers are always measured the same way):
+//  - Sample k holds t_k, the plant's xi_k and zeta_k at t_k, the reference xi_d,k, and the input
+//    tau_k that the controller computed at t_k and held (ZOH) on [t_k, t_k+1). The last sample's
+//    input is never applied within the trace, so it enters no time integral.
+//  - Tracking error e = xi_d - xi (seed paper eq. 7); attitude errors are wrapped to [-180, 180)
+//    deg, so that a yaw error of 359 deg counts as -1 deg. Position in [m], attitude and joints
+//    in [deg].
+//  - The metric window is the samples with t_k >= t_0 + transient_s; it runs from t_w (its first
+//    sample) to t_end (the last sample), duration T = t_end - t_w. Settling times alone look at
+//    the whole trace, because they measure the transient that the window leaves out.
+//  - Integrals of the error (continuous between samples) use the trapezoidal rule; integrals of
+//    the held input use the ZOH rectangle rule, which is exact for a held tau.
+//  - A metric that cannot be computed is NaN (written as JSON null); a default-constructed
+//    TrialMetrics is all NaN, which is how a failed trial's row reads.
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "plant/types.h"
+
+namespace uvms {
+
+inline constexpr double kMetricNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The per-sample record of one trial, one std::vector per column. The trial loop reserves every
+/// column up front (Reserve) and appends one entry per column per sample, so that recording
+/// allocates nothing inside the loop.
+struct Trace {
+  std::vector<double> t;      ///< sample times t_k, strictly increasing [s]
+  std::vector<Vector8> xi;    ///< plant configuration at t_k [m, rad]
+  std::vector<Vector8> xi_d;  ///< reference at t_k [m, rad]
+  std::vector<Vector8> tau;   ///< input computed at t_k, held on [t_k, t_k+1) [N, N m]
+  std::vector<Vector8> zeta;  ///< plant velocity at t_k, for the mechanical power [m/s, rad/s]
+  /// Sliding variable s = c e + e_dot at t_k [m/s, rad/s]; left empty by a controller without
+  /// one, and then the s-based metrics are absent.
+  std::vector<Vector8> s;
+  /// Boundary-layer width phi_i at t_k, in the unit of s; empty where there is no boundary layer.
+  std::vector<Vector8> boundary_layer;
+
+  /// Reserves `samples` entries in every column.
+  void Reserve(std::size_t samples);
+  /// Empties every column, keeping the capacity for the next trial.
+  void Clear();
+  std::size_t size() const { return t.size(); }
+};
+
+/// How a trace is measured. Plain aggregate; study files set it under "metrics".
+struct MetricsOptions {
+  /// Samples before t_0 + transient_s are left out of every metric but the settling times [s].
+  double transient_s = 0.0;
+  /// Settling bands: a group has settled once the norm of its error stays at or below these.
+  double settling_band_position_m = 0.01;   ///< [m]
+  double settling_band_attitude_deg = 0.5;  ///< [deg]
+  double settling_band_joint_deg = 0.5;     ///< [deg]
+  /// Chattering cut-off: power of tau at or above this frequency counts as high-frequency. The
+  /// default, 5 Hz, is a decade below the 50 Hz Nyquist frequency of the default 100 Hz
+  /// controller and more than two decades above the paper's helix (0.02 Hz) [Hz].
+  double hf_cutoff_hz = 5.0;
+  /// Welch segment length: the largest power of two of samples not exceeding this duration
+  /// (nor the window); the frequency resolution is 1 to 2 / hf_segment_s [s].
+  double hf_segment_s = 10.0;
+
+  bool operator==(const MetricsOptions&) const = default;
+};
+
+/// Reads a study file's "metrics" object; missing keys keep the defaults above. Throws
+/// InputError naming `source`, the JSON path, the value and the bound.
+MetricsOptions MetricsOptionsFromJson(const nlohmann::json& object, const std::string& source,
+                                      const std::string& json_path = "/metrics");
+nlohmann::json ToJson(const MetricsOptions& options);
+
+/// Tracking metrics of one error signal: a single DOF's |e_i|, or a group's Euclidean norm
+/// |e_g| (position [m]; attitude, joints [deg]). Unit u = m or deg.
+struct ErrorMetrics {
+  double rms = kMetricNaN;      ///< sqrt((1/T) int_w e^2 dt) [u]
+  double iae = kMetricNaN;      ///< int_w |e| dt [u s]
+  double itae = kMetricNaN;     ///< int_w (t - t_w) |e| dt, t from the window start [u s^2]
+  double max_abs = kMetricNaN;  ///< max_w |e| [u]
+  /// From t_0 to the first instant after which |e| stays within the band, the crossing
+  /// interpolated linearly between samples; 0 if it never leaves, NaN if it ends outside [s].
+  double settling_time_s = kMetricNaN;
+};
+
+/// Every metric of one trial. Index i runs over xi (x y z phi theta psi q1 q2) for error and s
+/// metrics, and over tau (Fx Fy Fz Wx Wy Wz tau1 tau2) for input metrics.
+struct TrialMetrics {
+  double window_start_s = kMetricNaN;     ///< t_w [s]
+  double window_duration_s = kMetricNaN;  ///< T [s]
+
+  std::array<ErrorMetrics, kNumDof> error;  ///< per DOF [m | deg]
+  ErrorMetrics position_error;              ///< |e_xyz| [m]
+  ErrorMetrics attitude_error;              ///< |e_phi,theta,psi| [deg]
+  ErrorMetrics joint_error;                 ///< |e_q| [deg]
+
+  /// int_w tau_i^2 dt [N^2 s | N^2 m^2 s], and the sum over DOFs int_w ||tau||^2 dt (units
+  /// mixed as tau's are, conventionally quoted in N^2 s), and its force, moment, joint parts.
+  Vector8 effort = Vector8::Constant(kMetricNaN);
+  double effort_total = kMetricNaN;
+  double effort_force = kMetricNaN;   ///< [N^2 s]
+  double effort_moment = kMetricNaN;  ///< [N^2 m^2 s]
+  double effort_joint = kMetricNaN;   ///< [N^2 m^2 s]
+  /// int_w |tau . zeta| dt, tau held and |tau_k . zeta| trapezoidal over each hold [J].
+  double mechanical_energy_J = kMetricNaN;
+
+  /// Total variation per second: sum_w |tau_i,k+1 - tau_i,k| / T [N/s | N m/s]; the sum over
+  /// DOFs (mixed units) and over the force, moment and joint DOFs.
+  Vector8 tv_per_s = Vector8::Constant(kMetricNaN);
+  double tv_total_per_s = kMetricNaN;
+  double tv_force_per_s = kMetricNaN;   ///< [N/s]
+  double tv_moment_per_s = kMetricNaN;  ///< [N m/s]
+  double tv_joint_per_s = kMetricNaN;   ///< [N m/s]
+  /// tv_per_s_i / RMS_w(tau_i): variation per second in units of the input's own size, so that
+  /// DOFs can be compared and averaged; 0 when tau_i is identically 0 [1/s].
+  Vector8 tv_normalised_per_s = Vector8::Constant(kMetricNaN);
+  double tv_normalised_mean_per_s = kMetricNaN;  ///< mean over the 8 DOFs [1/s]
+
+  /// Fraction of the (mean-removed) power of tau_i at or above hf_cutoff_hz, from a Welch
+  /// periodogram (Hann, >= 50 % overlap); NaN if the cut-off is at or above Nyquist [-].
+  Vector8 hf_fraction = Vector8::Constant(kMetricNaN);
+  double hf_fraction_mean = kMetricNaN;  ///< mean over the 8 DOFs [-]
+
+  /// Present when the trace has s: changes of sign of s_i (exact zeros skipped) per second of
+  /// window [1/s].
+  std::optional<Vector8> zero_crossing_rate_per_s;
+  std::optional<double> zero_crossing_rate_mean_per_s;
+  /// Present when the trace has s and a boundary layer: the fraction of the window's time, each
+  /// sample holding for its interval, with |s_i| <= phi_i [-].
+  std::optional<Vector8> boundary_layer_fraction;
+  std::optional<double> boundary_layer_fraction_mean;
+};
+
+/// Measures a trace. Throws std::invalid_argument when the columns differ in length, t is not
+/// strictly increasing, or the window holds fewer than 2 samples. Non-finite samples propagate
+/// as NaN metrics. About 2 ms for 10,000 samples.
+TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options);
+
+/// Every metric of `metrics` by name, in a fixed order: the names are JSON keys that carry their
+/// unit (factors joined by '_', e.g. effort_N2_s = N^2 s; "per" divides). The s-based metrics
+/// appear only when present. This is how Monte Carlo statistics and the tuner address a metric.
+std::vector<std::pair<std::string, double>> ScalarMetrics(const TrialMetrics& metrics);
+
+/// Every name ScalarMetrics can return (with the s-based ones), in its order.
+std::vector<std::string> MetricNames();
+
+/// The value of one named metric; throws std::out_of_range for a name that is not there.
+double MetricValue(const TrialMetrics& metrics, std::string_view name);
+
+/// A flat object {name: value} of ScalarMetrics; NaN is written as null. nlohmann::json keeps
+/// its keys sorted, so the order is stable (alphabetical, not ScalarMetrics').
+nlohmann::json ToJson(const TrialMetrics& metrics);
+
+}  // namespace uvms
