@@ -2,3 +2,4 @@
 uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
   LIBS uvms_studies uvms_test_support)
 uvms_add_test(studies_metrics_test SOURCES metrics_test.cc LIBS uvms_studies)
+uvms_add_test(studies_statistics_test SOURCES statistics_test.cc LIBS uvms_studies)
