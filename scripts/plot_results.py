@@ -1,0 +1,567 @@
+#!/usr/bin/python3
+"""Figures (PNG) from uvmsbench result tables and traces.
+
+    plot_results.py [--results DIR] [--traces DIR] [--out DIR] [--controller LABEL]
+                    [--overlay LABEL] [--zoom T0 T1] [--quiet]
+
+Inputs (docs/results.md describes them):
+  --results DIR  result tables (uvmsbench.result/1) and tune tables (uvmsbench.tune/1), *.json
+                 (default: results)
+  --traces DIR   traces of single trials, `uvmsbench simulate STUDY.json --controller LABEL
+                 --trace DIR/<study>_<label>.csv` (default: results/traces)
+  --out DIR      where the PNGs go (default: results/figures)
+
+Figures, for each study <s> (names are fixed so that README links stay valid):
+  <s>_trajectory_3d.png        desired and actual 3-D path (the seed paper's Fig. 4)
+  <s>_inputs_position.png      Fx, Fy, Fz over time, one panel per DOF (Fig. 5)
+  <s>_inputs_attitude.png      Wx, Wy, Wz (Fig. 6)
+  <s>_inputs_joints.png        tau1, tau2 (Fig. 7)
+  <s>_tracking_errors.png      position, attitude and joint error norms over time
+  <s>_sliding_surface.png      |s_i(t)| per DOF for every sliding-mode controller, log scale
+  <s>_boxplots.png             per-trial RMS errors, chattering and effort across controllers
+                               (studies with more than one trial)
+  <s>_tracking_vs_chattering.png  mean RMS position error against mean TV/s, 95 % CI bars
+  tune_pareto.png              the tuners' Pareto fronts, RMS error against TV/s
+The trace figures use --controller (default smc_eal) and optionally --overlay; each input panel
+has the whole run on the left and a zoom (--zoom, default 50-50.5 s) on the right, where
+switching is visible. A figure whose input is missing is skipped with a note on stderr.
+
+Reproducible: Agg backend, fixed sizes, dpi and fonts, no timestamp or software tag in the PNG
+(savefig metadata), data in sorted order: the same inputs give the same bytes with the same
+matplotlib. Uses only python3-numpy and python3-matplotlib from Debian.
+"""
+
+import argparse
+import glob
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from validate_results import load_tables  # noqa: E402  (the shared table reader)
+
+DPI = 110
+XI = ["x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad", "q1_rad", "q2_rad"]
+XI_LABEL = ["x", "y", "z", "φ", "θ", "ψ", "q₁", "q₂"]
+TAU = ["tau_Fx_N", "tau_Fy_N", "tau_Fz_N", "tau_Wx_Nm", "tau_Wy_Nm", "tau_Wz_Nm",
+       "tau_tau1_Nm", "tau_tau2_Nm"]
+TAU_LABEL = ["$F_x$ [N]", "$F_y$ [N]", "$F_z$ [N]", "$W_x$ [N m]", "$W_y$ [N m]",
+             "$W_z$ [N m]", r"$\tau_1$ [N m]", r"$\tau_2$ [N m]"]
+S_UNIT = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad/s", "rad/s"]
+INPUT_GROUPS = [("position", [0, 1, 2], "Fig. 5: position control inputs"),
+                ("attitude", [3, 4, 5], "Fig. 6: attitude control inputs"),
+                ("joints", [6, 7], "Fig. 7: joint control inputs")]
+# One colour per built-in controller, the same in every figure; others take the rest in order.
+COLORS = {"smc_eal": "#d62728", "smc_cr": "#ff7f0e", "smc_bl": "#2ca02c", "smc_pr": "#9467bd",
+          "smc_sta": "#8c564b", "pid": "#1f77b4", "ctc": "#7f7f7f"}
+SPARE_COLORS = ["#e377c2", "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39"]
+MARKERS = ["o", "s", "^", "v", "D", "P", "X", "<", ">", "h"]
+LOG_RATIO = 10.0  # an axis goes logarithmic when its positive data span more than this factor
+HEADLINE = [("rms_position_error_m", "RMS position error [m]"),
+            ("rms_attitude_error_deg", "RMS attitude error [deg]"),
+            ("tv_tau_per_s", "chattering: TV(τ) per second [N/s, N m/s summed]"),
+            ("effort_N2_s", "effort ∫‖τ‖² dt [N² s, mixed]")]
+
+STYLE = {
+    "font.family": "DejaVu Sans",
+    "font.size": 9,
+    "axes.titlesize": 10,
+    "axes.labelsize": 9,
+    "legend.fontsize": 8,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "lines.linewidth": 1.0,
+    "figure.dpi": DPI,
+    "savefig.dpi": DPI,
+    "path.simplify": True,
+    "agg.path.chunksize": 20000,
+}
+
+
+def note(message):
+    if not QUIET:
+        print(f"plot_results: {message}", file=sys.stderr)
+
+
+QUIET = False
+
+
+# --- inputs ------------------------------------------------------------------------------------
+
+def load_trace(path):
+    """{column: array} of a trace CSV (studies/trial.cc WriteTraceCsv)."""
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.shape[1] != len(header):
+        raise ValueError(f"{path}: {data.shape[1]} columns, header names {len(header)}")
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def split_trace_name(stem, studies):
+    """(study, label) of a trace file stem "<study>_<label>": the longest study name of a result
+    table that prefixes it, else the prefix before a built-in controller name (optionally with
+    a "_tuned" suffix) that ends it; None if neither."""
+    for study in sorted(studies, key=len, reverse=True):
+        if stem.startswith(study + "_") and len(stem) > len(study) + 1:
+            return study, stem[len(study) + 1:]
+    for name in sorted(COLORS, key=len, reverse=True):
+        for label in (name + "_tuned", name):
+            if stem.endswith("_" + label) and len(stem) > len(label) + 1:
+                return stem[: -len(label) - 1], label
+    return None
+
+
+def find_traces(folder, studies):
+    """{study: {label: trace}} for folder/<study>_<label>.csv (see split_trace_name)."""
+    out = {}
+    for path in sorted(glob.glob(os.path.join(folder, "*.csv"))):
+        stem = os.path.splitext(os.path.basename(path))[0]
+        parts = split_trace_name(stem, studies)
+        if parts is None:
+            note(f"{path}: skipped, its name is not <study>_<label>.csv")
+            continue
+        try:
+            out.setdefault(parts[0], {})[parts[1]] = load_trace(path)
+        except (OSError, ValueError) as e:
+            note(f"{path}: skipped ({e})")
+    return out
+
+
+def controller_names(doc):
+    """label -> registry name, from a result table."""
+    return {c["label"]: c["name"] for c in doc["study"]["controllers"]}
+
+
+def log_axes(ax, xs, ys):
+    """Logarithmic axes where the positive data span more than LOG_RATIO; minor ticks labelled
+    when the span is under two decades, so that a narrow log axis still has numbers."""
+    for values, set_scale, axis in ((xs, ax.set_xscale, ax.xaxis), (ys, ax.set_yscale, ax.yaxis)):
+        values = [v for v in values if v is not None]
+        if values and min(values) > 0 and max(values) / min(values) > LOG_RATIO:
+            set_scale("log")
+            if max(values) / min(values) < 100:
+                axis.set_minor_formatter(matplotlib.ticker.LogFormatterSciNotation(
+                    labelOnlyBase=False, minor_thresholds=(2, 0.5)))
+
+
+def lighten(hex_color, amount):
+    rgb = np.array(matplotlib.colors.to_rgb(hex_color))
+    return matplotlib.colors.to_hex(rgb + (1.0 - rgb) * amount)
+
+
+# --- output ------------------------------------------------------------------------------------
+
+def save(fig, out, name, written):
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=DPI, metadata={"Software": None})
+    plt.close(fig)
+    written.append(path)
+    note(f"wrote {path}")
+
+
+def transient_of(doc):
+    try:
+        return float(doc["study"]["metrics"]["transient_s"])
+    except (KeyError, TypeError, ValueError):
+        return 0.0
+
+
+# --- trace figures ------------------------------------------------------------------------------
+
+def fig_trajectory(study, traces, labels, out, written):
+    """Fig. 4: the 3-D desired path and the path of each listed controller (NED: z down)."""
+    fig = plt.figure(figsize=(6.4, 5.6))
+    ax = fig.add_subplot(projection="3d")
+    first = traces[labels[0]]
+    ax.plot(first["d_x_m"], first["d_y_m"], first["d_z_m"], "k--", lw=1.2, label="desired")
+    for label, color in labels_colors(labels):
+        tr = traces[label]
+        ax.plot(tr["x_m"], tr["y_m"], tr["z_m"], color=color, lw=1.2, label=f"actual, {label}")
+    ax.scatter([first["x_m"][0]], [first["y_m"][0]], [first["z_m"][0]], color="k", s=14,
+               marker="o", label="start")
+    ax.set_xlabel("x (north) [m]")
+    ax.set_ylabel("y (east) [m]")
+    ax.set_zlabel("z (down) [m]")
+    ax.invert_zaxis()
+    ax.view_init(elev=22, azim=-60)
+    ax.set_title(f"{study}: desired and actual trajectory (cf. paper Fig. 4)")
+    ax.legend(loc="upper left")
+    fig.tight_layout()
+    save(fig, out, f"{study}_trajectory_3d.png", written)
+
+
+_LABEL_COLORS = {}
+
+
+def labels_colors(labels):
+    return [(label, _LABEL_COLORS.get(label, "#000000")) for label in labels]
+
+
+def steady_limits(traces, labels, column, after):
+    """y-limits covering every listed trace's `column` for t >= after, with a margin; and the
+    largest |value| before, if it lies outside them (the clipped initial peak)."""
+    lo, hi, peak = math.inf, -math.inf, (0.0, 0.0)
+    for label in labels:
+        t, u = traces[label]["t_s"], traces[label][column]
+        late = u[t >= after]
+        if late.size:
+            lo, hi = min(lo, float(late.min())), max(hi, float(late.max()))
+        k = int(np.argmax(np.abs(u)))
+        if abs(u[k]) > abs(peak[0]):
+            peak = (float(u[k]), float(t[k]))
+    if not math.isfinite(lo):
+        return None, None
+    margin = 0.08 * max(hi - lo, 1e-9 * max(abs(lo), abs(hi), 1.0))
+    limits = (lo - margin, hi + margin)
+    clipped = peak if not limits[0] <= peak[0] <= limits[1] else None
+    return limits, clipped
+
+
+def fig_inputs(study, traces, labels, zoom, after, out, written):
+    """Figs 5-7: control inputs, one row per DOF; whole run left (its y-range that of t >=
+    `after`, the initial peak clipped and quoted), zoom right."""
+    for group, dofs, title in INPUT_GROUPS:
+        fig, axes = plt.subplots(len(dofs), 2, figsize=(9.0, 1.9 * len(dofs) + 0.6),
+                                 sharex="col", squeeze=False,
+                                 gridspec_kw={"width_ratios": [2.2, 1.0]})
+        for row, i in enumerate(dofs):
+            for col in range(2):
+                ax = axes[row][col]
+                for label, color in labels_colors(labels):
+                    tr = traces[label]
+                    t, u = tr["t_s"], tr[TAU[i]]
+                    if col == 1:
+                        mask = (t >= zoom[0]) & (t <= zoom[1])
+                        t, u = t[mask], u[mask]
+                        ax.step(t, u, where="post", color=color, lw=0.9, label=label)
+                    else:
+                        ax.plot(t, u, color=color, lw=0.6, label=label)
+                if col == 0:
+                    ax.set_ylabel(TAU_LABEL[i])
+                    limits, clipped = steady_limits(traces, labels, TAU[i], after)
+                    if limits is not None and clipped is not None:
+                        ax.set_ylim(*limits)
+                        unit = TAU_LABEL[i].split("[")[1].rstrip("]")
+                        ax.text(0.99, 0.04, f"clipped: initial peak {clipped[0]:.4g} {unit} "
+                                f"at t = {clipped[1]:.3g} s", transform=ax.transAxes,
+                                ha="right", va="bottom", fontsize=7,
+                                bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
+                if row == len(dofs) - 1:
+                    ax.set_xlabel("time [s]" if col == 0 else f"time [s], zoom {zoom[0]:g}-{zoom[1]:g} s")
+        axes[0][0].legend(loc="upper right")
+        axes[0][0].set_title(f"whole run (y-range of t ≥ {after:g} s)")
+        axes[0][1].set_title("zoom (held input, zero-order hold)")
+        fig.suptitle(f"{study}: {title}")
+        fig.tight_layout()
+        save(fig, out, f"{study}_inputs_{group}.png", written)
+
+
+def angle_error_deg(e_rad):
+    return np.degrees((e_rad + np.pi) % (2 * np.pi) - np.pi)
+
+
+def fig_errors(study, traces, order, transient, out, written):
+    """Error norms over time for every controller with a trace (log scale)."""
+    fig, axes = plt.subplots(3, 1, figsize=(8.0, 7.0), sharex=True)
+    parts = [("position error ‖e_xyz‖ [m]", lambda tr: np.sqrt(sum(tr["e_" + c] ** 2 for c in XI[:3]))),
+             ("attitude error ‖e_φθψ‖ [deg]",
+              lambda tr: np.sqrt(sum(angle_error_deg(tr["e_" + c]) ** 2 for c in XI[3:6]))),
+             ("joint error ‖e_q‖ [deg]", lambda tr: np.sqrt(sum(np.degrees(tr["e_" + c]) ** 2 for c in XI[6:])))]
+    for ax, (ylabel, norm) in zip(axes, parts):
+        for label, color in labels_colors(order):
+            tr = traces[label]
+            ax.semilogy(tr["t_s"], np.maximum(norm(tr), 1e-12), color=color, lw=0.8, label=label)
+        if transient > 0:
+            ax.axvline(transient, color="k", lw=0.8, ls=":")
+        ax.set_ylabel(ylabel)
+    axes[0].legend(loc="upper right", ncol=4)
+    axes[-1].set_xlabel("time [s]" + (f" (dotted: end of the {transient:g} s transient window)"
+                                      if transient > 0 else ""))
+    fig.suptitle(f"{study}: tracking error norms")
+    fig.tight_layout()
+    save(fig, out, f"{study}_tracking_errors.png", written)
+
+
+def window_max(t, x, width_s):
+    """(window centre times, max of x per window) over consecutive windows of width_s."""
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
+    n = max(1, int(round(width_s / dt)))
+    m = (x.size // n) * n
+    if m == 0:
+        return t, x
+    return t[:m].reshape(-1, n).mean(axis=1), x[:m].reshape(-1, n).max(axis=1)
+
+
+SLIDING_WINDOW_S = 0.25
+
+
+def fig_sliding(study, traces, order, transient, out, written):
+    """|s_i(t)| per DOF for every sliding-mode controller with s in its trace: the maximum over
+    0.25 s windows, so that chattering bands of several controllers stay readable."""
+    smc = [l for l in order if "s_x_m_per_s" in traces[l]]
+    if not smc:
+        note(f"{study}: no trace has s columns; no sliding-surface figure")
+        return
+    fig, axes = plt.subplots(4, 2, figsize=(9.0, 8.4), sharex=True)
+    for i in range(8):
+        ax = axes[i // 2][i % 2]
+        for label, color in labels_colors(smc):
+            tr = traces[label]
+            tw, s = window_max(tr["t_s"], np.abs(tr[f"s_{XI[i]}_per_s"]), SLIDING_WINDOW_S)
+            ax.semilogy(tw, np.maximum(s, 1e-12), color=color, lw=0.9, label=label)
+        ax.set_ylabel(f"|s| {XI_LABEL[i]} [{S_UNIT[i]}]")
+        ax.set_ylim(bottom=max(1e-9, ax.get_ylim()[0]))
+        if transient > 0:
+            ax.axvline(transient, color="k", lw=0.8, ls=":")
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    axes[0][0].legend(loc="upper right", ncol=3)
+    fig.suptitle(f"{study}: sliding variables s = c e + ė, max |s| over {SLIDING_WINDOW_S:g} s "
+                 "windows (log scale)")
+    fig.tight_layout()
+    save(fig, out, f"{study}_sliding_surface.png", written)
+
+
+# --- table figures ------------------------------------------------------------------------------
+
+def per_trial(doc, label, metric):
+    values = [r["metrics"].get(metric) for r in doc["trials"] if r["controller"] == label]
+    return np.array([v for v in values if v is not None], dtype=float)
+
+
+def fig_boxplots(study, doc, out, written):
+    labels = [c["label"] for c in doc["controllers"]]
+    fig, axes = plt.subplots(2, 2, figsize=(9.5, 7.0))
+    for ax, (metric, title) in zip(axes.flat, HEADLINE):
+        data = [per_trial(doc, l, metric) for l in labels]
+        present = [(l, d) for l, d in zip(labels, data) if d.size]
+        if not present:
+            ax.set_visible(False)
+            continue
+        box = ax.boxplot([d for _, d in present], whis=(5, 95), showfliers=True,
+                         flierprops={"markersize": 2, "alpha": 0.5}, patch_artist=True,
+                         medianprops={"color": "k"})
+        for patch, (l, _) in zip(box["boxes"], present):
+            patch.set_facecolor(_LABEL_COLORS.get(l, "#cccccc"))
+            patch.set_alpha(0.6)
+        ax.set_xticks(range(1, len(present) + 1), [l for l, _ in present], rotation=30, ha="right")
+        log_axes(ax, [], list(np.concatenate([d for _, d in present])))
+        ax.set_ylabel(title, fontsize=8)
+    trials = doc["study"]["trials"]
+    fig.suptitle(f"{study}: per-trial metrics over {trials} Monte Carlo trials "
+                 "(box: quartiles, whiskers: 5-95 %, dots: beyond)")
+    fig.tight_layout()
+    save(fig, out, f"{study}_boxplots.png", written)
+
+
+def stat(entry, metric):
+    s = entry["statistics"].get(metric)
+    if not s or s.get("mean") is None:
+        return None
+    lo, hi = s.get("ci_low"), s.get("ci_high")
+    return s["mean"], lo, hi
+
+
+def fig_scatter(study, doc, out, written):
+    fig, ax = plt.subplots(figsize=(7.0, 5.2))
+    plotted = 0
+    xs, ys = [], []
+    for entry in doc["controllers"]:
+        x, y = stat(entry, "tv_tau_per_s"), stat(entry, "rms_position_error_m")
+        if x is None or y is None:
+            continue
+        label = entry["label"]
+        xerr = None if x[1] is None else [[x[0] - x[1]], [x[2] - x[0]]]
+        yerr = None if y[1] is None else [[y[0] - y[1]], [y[2] - y[0]]]
+        ax.errorbar([x[0]], [y[0]], xerr=xerr, yerr=yerr, fmt=MARKERS[plotted % len(MARKERS)],
+                    ms=7, capsize=3, color=_LABEL_COLORS.get(label, "#000000"), label=label)
+        xs.append(x[0])
+        ys.append(y[0])
+        plotted += 1
+    if not plotted:
+        plt.close(fig)
+        note(f"{study}: no controller with both headline means; no scatter")
+        return
+    log_axes(ax, xs, ys)
+    ax.set_xlabel("chattering: mean TV(τ) per second [N/s, N m/s summed]")
+    ax.set_ylabel("mean RMS position error [m]")
+    trials = doc["study"]["trials"]
+    bars = "error bars: 95 % CI of the mean" if trials > 1 else "one trial: no interval"
+    ax.set_title(f"{study}: tracking against chattering ({trials} trial{'s' if trials > 1 else ''}; {bars})")
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    save(fig, out, f"{study}_tracking_vs_chattering.png", written)
+
+
+# --- tuning -------------------------------------------------------------------------------------
+
+AXIS_LABELS = {
+    "tv_tau_per_s": "chattering: mean TV(τ) per second [N/s, N m/s summed]",
+    "rms_position_error_m": "mean RMS position error [m]",
+    "rms_attitude_error_deg": "mean RMS attitude error [deg]",
+    "rms_joint_error_deg": "mean RMS joint error [deg]",
+    "effort_N2_s": "mean effort ∫‖τ‖² dt [N² s, mixed]",
+}
+
+
+def number(x):
+    return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else None
+
+
+def fig_pareto(tunes, out, written):
+    """The Pareto fronts of every tuning with a `pareto` part (uvmsbench.tune/1)."""
+    series = []
+    for doc in sorted(tunes, key=lambda d: d["_path"]):
+        tunings = doc.get("controllers")
+        if not isinstance(tunings, list):
+            note(f"{doc['_path']}: no list of tunings under 'controllers'; skipped")
+            continue
+        for tuning in tunings:
+            pareto = tuning.get("pareto") if isinstance(tuning, dict) else None
+            if isinstance(pareto, dict):
+                series.append((tuning, pareto))
+    if not series:
+        note("no Pareto front in the tune tables; no tune_pareto.png")
+        return
+    x_metric = series[0][1].get("x_metric", series[0][1].get("metric", "tv_tau_per_s"))
+    y_metric = series[0][1].get("y_metric", "rms_position_error_m")
+    fig, ax = plt.subplots(figsize=(7.6, 5.8))
+    xs, ys = [], []
+    for k, (tuning, pareto) in enumerate(series):
+        if pareto.get("x_metric", pareto.get("metric")) != x_metric or pareto.get("y_metric") != y_metric:
+            note(f"{tuning.get('controller')}: Pareto axes differ from the first tuning's; skipped")
+            continue
+        name = tuning.get("controller", f"tuning {k}")
+        color = COLORS.get(name, SPARE_COLORS[k % len(SPARE_COLORS)])
+        front = [(number(f.get(x_metric)), number(f.get(y_metric))) for f in pareto.get("front", [])]
+        front = [p for p in front if None not in p]
+        if front:
+            ax.plot([p[0] for p in front], [p[1] for p in front], "-", color=color, lw=1.0,
+                    marker=".", ms=4, alpha=0.7, label=f"{name}: front (training)")
+        for point in pareto.get("points", []):
+            v = point.get("validation", {})
+            sx, sy = v.get(x_metric), v.get(y_metric)
+            if not isinstance(sx, dict) or not isinstance(sy, dict) or None in (sx.get("mean"), sy.get("mean")):
+                continue
+            x, y = sx["mean"], sy["mean"]
+            xerr = None if sx.get("ci_low") is None else [[x - sx["ci_low"]], [sx["ci_high"] - x]]
+            yerr = None if sy.get("ci_low") is None else [[y - sy["ci_low"]], [sy["ci_high"] - y]]
+            ax.errorbar([x], [y], xerr=xerr, yerr=yerr, fmt="o", ms=5, capsize=2, color=color,
+                        mfc="white")
+            swept = point.get("weight", point.get("bound"))
+            if swept is not None:
+                ax.annotate(f"{swept:g}", (x, y), textcoords="offset points", xytext=(5, 3),
+                            fontsize=7, color=color)
+            xs.append(x)
+            ys.append(y)
+        default = pareto.get("default", {})
+        d = (number(default.get(x_metric)), number(default.get(y_metric)))
+        if None not in d:
+            ax.plot([d[0]], [d[1]], "X", color=color, ms=9, mec="k", label=f"{name}: default")
+            xs.append(d[0])
+            ys.append(d[1])
+        evaluations = tuning.get("evaluations", [])
+        best = tuning.get("best", {}).get("evaluation")
+        if isinstance(best, int) and 0 <= best < len(evaluations):
+            m = evaluations[best].get("metrics", {})
+            b = (number(m.get(x_metric)), number(m.get(y_metric)))
+            if None not in b:
+                ax.plot([b[0]], [b[1]], "*", color=color, ms=13, mec="k", label=f"{name}: tuned")
+                xs.append(b[0])
+                ys.append(b[1])
+        xs += [p[0] for p in front]
+        ys += [p[1] for p in front]
+    log_axes(ax, xs, ys)
+    ax.set_xlabel(AXIS_LABELS.get(x_metric, x_metric))
+    ax.set_ylabel(AXIS_LABELS.get(y_metric, y_metric))
+    sweep = series[0][1].get("sweep", "weight")
+    ax.set_title("Pareto fronts of the tuned controllers\nline: non-dominated evaluations (training "
+                 f"means); circles: sweep points on the held-out trials,\n95 % CI, labelled by the "
+                 f"swept {sweep}", fontsize=9)
+    ax.legend(loc="best", fontsize=7)
+    fig.tight_layout()
+    save(fig, out, "tune_pareto.png", written)
+
+
+# --- main ---------------------------------------------------------------------------------------
+
+def main(argv=None):
+    global QUIET
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", default="results", help="folder of result and tune tables")
+    parser.add_argument("--traces", default=os.path.join("results", "traces"),
+                        help="folder of <study>_<label>.csv traces")
+    parser.add_argument("--out", default=os.path.join("results", "figures"), help="PNG folder")
+    parser.add_argument("--controller", default="smc_eal",
+                        help="controller label of the trajectory and input figures")
+    parser.add_argument("--overlay", default=None,
+                        help="a second controller label drawn in the trajectory and input figures")
+    parser.add_argument("--zoom", nargs=2, type=float, default=[50.0, 50.5], metavar=("T0", "T1"),
+                        help="time window of the zoomed input panels [s]")
+    parser.add_argument("--quiet", action="store_true")
+    args = parser.parse_args(argv)
+    QUIET = args.quiet
+    plt.rcdefaults()
+    plt.rcParams.update(STYLE)
+
+    tables, tune_tables = load_tables(args.results, note)
+    results = {study: doc for study, (_, doc) in tables.items()}
+    tunes = [dict(doc, _path=path) for path, doc in tune_tables]
+    traces = find_traces(args.traces, results) if os.path.isdir(args.traces) else {}
+    os.makedirs(args.out, exist_ok=True)
+    written = []
+
+    for study in sorted(set(results) | set(traces)):
+        doc = results.get(study)
+        names = controller_names(doc) if doc else {}
+        order = [c["label"] for c in doc["controllers"]] if doc else sorted(traces.get(study, {}))
+        _LABEL_COLORS.clear()
+        spare = 0
+        for label in order + sorted(set(traces.get(study, {})) - set(order)):
+            name = names.get(label, label)
+            if label in COLORS:
+                _LABEL_COLORS[label] = COLORS[label]
+            elif name in COLORS:
+                _LABEL_COLORS[label] = lighten(COLORS[name], 0.45)
+            else:
+                _LABEL_COLORS[label] = SPARE_COLORS[spare % len(SPARE_COLORS)]
+                spare += 1
+        transient = transient_of(doc) if doc else 0.0
+
+        study_traces = traces.get(study, {})
+        with_trace = [l for l in order if l in study_traces] + \
+            sorted(l for l in study_traces if l not in order)
+        if study_traces:
+            main_label = args.controller if args.controller in study_traces else with_trace[0]
+            if main_label != args.controller:
+                note(f"{study}: no trace of {args.controller}; using {main_label}")
+            shown = [main_label] + ([args.overlay] if args.overlay in study_traces
+                                    and args.overlay != main_label else [])
+            fig_trajectory(study, study_traces, shown, args.out, written)
+            fig_inputs(study, study_traces, shown, args.zoom,
+                       transient if transient > 0 else 5.0, args.out, written)
+            fig_errors(study, study_traces, with_trace, transient, args.out, written)
+            fig_sliding(study, study_traces, with_trace, transient, args.out, written)
+        if doc:
+            if doc["study"]["trials"] > 1:
+                fig_boxplots(study, doc, args.out, written)
+            fig_scatter(study, doc, args.out, written)
+    if tunes:
+        fig_pareto(tunes, args.out, written)
+    note(f"{len(written)} figure(s) in {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

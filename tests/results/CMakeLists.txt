@@ -1,0 +1,23 @@
+# The results tooling (docs/results.md): JSON Schema validation of every published table, the
+# validator's refusal of broken copies, and a smoke test of the figure and README scripts on
+# synthetic inputs. Plain CTest tests on Debian's python3 (standard library, python3-numpy,
+# python3-matplotlib); nothing to build.
+set(UVMS_PYTHON /usr/bin/python3)
+
+# Every results/*.json against the schema its "schema" field names.
+add_test(NAME results_schema_published
+  COMMAND ${UVMS_PYTHON} ${UVMS_SOURCE_ROOT}/scripts/validate_results.py --quiet
+          ${UVMS_SOURCE_ROOT}/results)
+
+# Broken copies (in a temporary folder) must fail, naming the JSON path; valid ones must pass.
+add_test(NAME results_schema_rejects_broken
+  COMMAND ${UVMS_PYTHON} ${UVMS_SOURCE_ROOT}/tests/results/validate_test.py ${UVMS_SOURCE_ROOT})
+
+# plot_results.py and update_readme.py: every figure, reproducible bytes, markers handled.
+add_test(NAME results_tools_smoke
+  COMMAND ${UVMS_PYTHON} ${UVMS_SOURCE_ROOT}/tests/results/tools_test.py ${UVMS_SOURCE_ROOT})
+
+set_tests_properties(results_schema_published results_schema_rejects_broken PROPERTIES
+  LABELS results TIMEOUT 120)
+set_tests_properties(results_tools_smoke PROPERTIES LABELS results TIMEOUT 300
+  ENVIRONMENT "MPLBACKEND=Agg")

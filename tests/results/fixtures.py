@@ -1,0 +1,245 @@
+"""Small synthetic inputs for the results tooling tests: a result table (uvmsbench.result/1), a
+tune table (uvmsbench.tune/1) and trace CSVs, shaped exactly like the C++ writers' output
+(studies/monte_carlo.cc, studies/tuning.cc, studies/trial.cc WriteTraceCsv) but tiny, so that
+the tests need no simulation and run in about a second."""
+
+import json
+import math
+import os
+import random
+
+HEADLINE = ["rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg",
+            "tv_tau_per_s", "effort_N2_s"]
+XI = ["x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad", "q1_rad", "q2_rad"]
+TAU = ["Fx_N", "Fy_N", "Fz_N", "Wx_Nm", "Wy_Nm", "Wz_Nm", "tau1_Nm", "tau2_Nm"]
+CONTROLLERS = [
+    ("smc_eal", {"c": [1.0] * 8, "eps": [0.05] * 8, "k": 20.0}),
+    ("pid", {"kp": [1400.0, 4000.0, 6600.0, 450.0, 630.0, 730.0, 3.0, 3.0],
+             "restoring_compensation": 1.0}),
+    ("ctc", {"kd": [10.0] * 8, "kp": [25.0] * 8}),
+]
+
+
+def quantile(sorted_values, p):
+    if not sorted_values:
+        return None
+    h = (len(sorted_values) - 1) * p
+    lo = math.floor(h)
+    hi = min(lo + 1, len(sorted_values) - 1)
+    return sorted_values[lo] + (h - lo) * (sorted_values[hi] - sorted_values[lo])
+
+
+def summarize(values):
+    finite = sorted(v for v in values if v is not None)
+    n = len(finite)
+    out = {"count": n, "excluded": len(values) - n, "ci_level": 0.95}
+    if n == 0:
+        out.update({k: None for k in ("mean", "std", "median", "p5", "p95", "min", "max",
+                                      "ci_low", "ci_high")})
+        return out
+    mean = sum(finite) / n
+    std = math.sqrt(sum((v - mean) ** 2 for v in finite) / (n - 1)) if n > 1 else None
+    half = None if std is None else 2.0 * std / math.sqrt(n)  # roughly Student's for small n
+    out.update({"mean": mean, "std": std, "median": quantile(finite, 0.5),
+                "p5": quantile(finite, 0.05), "p95": quantile(finite, 0.95),
+                "min": finite[0], "max": finite[-1],
+                "ci_low": None if half is None else mean - half,
+                "ci_high": None if half is None else mean + half})
+    return out
+
+
+def paired(a, b):
+    pairs = [(x, y) for x, y in zip(a, b) if x is not None and y is not None]
+    d = [x - y for x, y in pairs]
+    s = summarize(d)
+    a_less = sum(1 for x, y in pairs if x < y)
+    b_less = sum(1 for x, y in pairs if y < x)
+    ties = len(pairs) - a_less - b_less
+    return {"pairs": len(pairs), "excluded": len(a) - len(pairs), "mean_difference": s["mean"],
+            "ci_low": s["ci_low"], "ci_high": s["ci_high"], "ci_level": 0.95, "difference": s,
+            "a_less": a_less, "b_less": b_less, "ties": ties,
+            "fraction_a_less": (a_less + ties / 2) / len(pairs) if pairs else None,
+            "sign_test_p": 1.0}
+
+
+def study(name="fixture_study", trials=3, controllers=CONTROLLERS):
+    return {
+        "schema": "uvmsbench.study/1", "name": name, "description": "a synthetic study",
+        "model": "../plant/models/paper_uvms.json", "duration_s": 2.0, "control_rate_hz": 100.0,
+        "initial_state": {"xi": [2.0, 2.0, 0.0, 0.17, 0.35, 0.0, 0.0, 0.0], "zeta": [0.0] * 8},
+        "trajectory": {"type": "helix", "radius_m": 4.0, "period_s": 50.0, "descent_rate_mps": 0.5,
+                       "center_m": [0.0, 0.0, 0.0], "attitude_rad": [0.0, 0.0, 0.0],
+                       "joints_rad": [0.17, 0.35]},
+        "integrator": {"kind": "cvode", "cvode": {"method": "adams"}, "rk4": {"max_substep_s": 0.005}},
+        "current": {"enabled": False, "mean_speed_mps": 0.3},
+        "realism": {"saturation": {"enabled": False, "tau_max": [500.0] * 8},
+                    "measurement_noise": {"enabled": False, "xi_std": [0.02] * 8, "zeta_std": [0.01] * 8},
+                    "measurement_delay_samples": 0,
+                    "model_mismatch": {"enabled": False, "spread": 0.2}},
+        "sanity": {"max_position_error_m": 100.0, "max_speed_mps": 50.0, "max_angular_rate_radps": 50.0},
+        "metrics": {"transient_s": 0.5, "hf_cutoff_hz": 5.0},
+        "controllers": [{"name": n, "label": n, "params": p} for n, p in controllers],
+        "trials": trials, "seed": 1,
+    }
+
+
+PROVENANCE = {"build_type": "Release", "commit": "0" * 40, "compiler": "GNU 12.2.0",
+              "date_utc": "2026-01-01T00:00:00Z", "flags": " -O3", "host": "fixture",
+              "tree_dirty": False}
+
+
+def result_table(name="fixture_study", trials=3, fail=("pid", 1)):
+    """A complete, valid result table; `fail` = (label, trial) marks one failed trial."""
+    rng = random.Random(7)
+    s = study(name, trials)
+    labels = [c["label"] for c in s["controllers"]]
+    rows = []
+    for i, label in enumerate(labels):
+        for t in range(trials):
+            failed = fail is not None and (label, t) == tuple(fail)
+            metrics = {m: None if failed else (i + 1) * (1.0 + 0.1 * rng.random()) * scale
+                       for m, scale in zip(HEADLINE, (1e-3, 1e-2, 1e-2, 1e4, 1e6))}
+            metrics["window_start_s"] = None if failed else 0.5
+            if label.startswith("smc_"):
+                metrics["s_zero_crossings_mean_per_s"] = None if failed else 49.0
+            rows.append({"controller": label, "trial": t, "status": "failed" if failed else "ok",
+                         "failure_time_s": 1.25 if failed else None,
+                         "failure_reason": "non-finite state" if failed else "",
+                         "metrics": metrics,
+                         "solver": {"advances": 200, "steps": 900, "rhs_evaluations": 2000,
+                                    "jacobian_evaluations": 0}})
+    controllers = []
+    for c in s["controllers"]:
+        mine = [r for r in rows if r["controller"] == c["label"]]
+        names = sorted({m for r in mine for m in r["metrics"]})
+        failures = [{"trial": r["trial"], "time_s": r["failure_time_s"], "reason": r["failure_reason"]}
+                    for r in mine if r["status"] == "failed"]
+        controllers.append({"label": c["label"], "name": c["name"], "params": c["params"],
+                            "trials": trials, "failed": len(failures), "failures": failures,
+                            "statistics": {m: summarize([r["metrics"].get(m) for r in mine])
+                                           for m in names}})
+    pairs = []
+    for a in range(len(labels)):
+        for b in range(a + 1, len(labels)):
+            for m in HEADLINE:
+                x = [r["metrics"][m] for r in rows if r["controller"] == labels[a]]
+                y = [r["metrics"][m] for r in rows if r["controller"] == labels[b]]
+                pairs.append(dict(paired(x, y), a=labels[a], b=labels[b], metric=m))
+    return {"schema": "uvmsbench.result/1", "study": s, "controllers": controllers,
+            "paired_differences": pairs, "trials": rows,
+            "timing": {"wall_time_s": 1.0, "threads": 1, "ranks": 1, "trials_run": len(rows),
+                       "trials_per_s": 9.0, "mean_trial_wall_time_s": 0.1},
+            "provenance": PROVENANCE}
+
+
+def comparison(default, tuned):
+    d, t = summarize(default), summarize(tuned)
+    return {"default": d, "tuned": t, "tuned_minus_default": paired(tuned, default),
+            "relative_change": None if not d["mean"] else (t["mean"] - d["mean"]) / d["mean"]}
+
+
+def tune_table(controller="smc_eal", pareto=True):
+    """A complete, valid tune table for one controller."""
+    metrics = sorted(HEADLINE)
+    evaluations = []
+    for i, (k, phase) in enumerate([(20.0, "default"), (10.0, "global"), (5.0, "local"),
+                                    (2.0, "pareto:0:local"), (40.0, "pareto:1:local")]):
+        evaluations.append({"index": i, "phase": phase, "variables": {"k": k}, "cost": 3.5 - 0.1 * i
+                            if phase != "pareto:1:local" else 3.9,
+                            "feasible": True, "constraint_excess": {}, "failed_trials": 0,
+                            "metrics": {m: (1.0 + 0.01 * k) * (1e-3 if m.startswith("rms") else 1e4)
+                                        for m in metrics}})
+    training = {m: comparison([1.0, 1.1], [0.9, 1.0]) for m in metrics}
+    trial_set = lambda span: {"trials": span, "failed_trials": {"default": 0, "tuned": 0},
+                              "cost": comparison([3.5, 3.6], [3.2, 3.3]), "metrics": training,
+                              "per_trial": {"trial": list(range(*span)), "default_cost": [3.5, 3.6],
+                                            "tuned_cost": [3.2, 3.3]}}
+    entry = {"name": controller, "label": controller + "_tuned", "params": {"c": 1.0, "eps": 0.05, "k": 5.0}}
+    tuning = {
+        "controller": controller,
+        "search_space": [{"name": "k", "parameter": "k", "scale": "log", "lower": 0.1,
+                          "upper": 100.0, "baseline": 20.0}],
+        "default_params": {"c": [1.0] * 8, "eps": [0.05] * 8, "k": 20.0},
+        "cost": {"weights": {"rms_position_error_m": 1.0, "tv_tau_per_s": 1.0}, "constraints": [],
+                 "failure_penalty": 1000.0, "constraint_penalty": 100.0,
+                 "references": {m: 1.0 for m in metrics}},
+        "optimizer": {"phases": [{"phase": "global", "algorithm": "GN_DIRECT_L", "calls": 2,
+                                  "new_evaluations": 1, "native_constraints": False,
+                                  "outcome": "MAXEVAL_REACHED"}],
+                      "evaluations_used": 3, "trials_per_evaluation": 2},
+        "best": {"evaluation": 2, "phase": "local", "variables": {"k": 5.0}, "params": entry["params"],
+                 "improved": True, "training_cost": 3.3, "default_training_cost": 3.5},
+        "tuned_controller": entry,
+        "comparison": {"training": trial_set([0, 2]), "validation": trial_set([100, 102])},
+        "evaluations": evaluations,
+    }
+    if pareto:
+        x, y = "tv_tau_per_s", "rms_position_error_m"
+        tuning["pareto"] = {
+            "sweep": "weight", "metric": x, "x_metric": x, "y_metric": y,
+            "default": {"evaluation": 0, x: evaluations[0]["metrics"][x], y: evaluations[0]["metrics"][y]},
+            "points": [{"weight": w, "evaluation": e, "evaluations_used": 1, "variables": {"k": k},
+                        "params": {"k": k},
+                        "training": {x: evaluations[e]["metrics"][x], y: evaluations[e]["metrics"][y],
+                                     "failed_trials": 0},
+                        "validation": {x: summarize([evaluations[e]["metrics"][x]] * 2),
+                                       y: summarize([evaluations[e]["metrics"][y] * 1.1,
+                                                     evaluations[e]["metrics"][y] * 0.9]),
+                                       "failed_trials": 0}}
+                       for w, e, k in ((0.3, 3, 2.0), (3.0, 4, 40.0))],
+            "front": [{"evaluation": e, x: evaluations[e]["metrics"][x], y: evaluations[e]["metrics"][y]}
+                      for e in (3, 2, 1)],
+        }
+    return {"schema": "uvmsbench.tune/1",
+            "tune": {"schema": "uvmsbench.tune/1", "study": "fixture_study.json", "controller": controller},
+            "settings": {"study": "fixture_study.json", "controllers": [controller],
+                         "parameters": {controller: [{"name": "k"}]}, "per_dof": False,
+                         "cost": {"weights": {"rms_position_error_m": 1.0, "tv_tau_per_s": 1.0},
+                                  "constraints": [], "failure_penalty": 1000.0,
+                                  "constraint_penalty": 100.0, "references": {}},
+                         "training_trials": [0, 2], "validation_trials": [100, 102],
+                         "algorithm": {"global": "GN_DIRECT_L", "local": "LN_SBPLX",
+                                       "global_evaluations": 2, "local_evaluations": 2,
+                                       "xtol_rel": 1e-4, "ftol_rel": 1e-6,
+                                       "local_initial_step": 0.1, "seed": 1},
+                         "pareto": {"metric": "tv_tau_per_s", "y_metric": "rms_position_error_m",
+                                    "local_evaluations": 1, "weights": [0.3, 3.0]}},
+            "pareto_sweep": pareto,
+            "study": study(),
+            "evaluations_used": len(evaluations),
+            "study_controllers": [entry],
+            "controllers": [tuning],
+            "timing": {"wall_time_s": 1.0, "threads": 1, "ranks": 1,
+                       "controllers": [{"controller": controller, "wall_time_s": 1.0,
+                                        "evaluation_wall_times_s": [0.2] * len(evaluations)}]},
+            "provenance": PROVENANCE}
+
+
+def write_trace(path, sliding=True, samples=201, rate_hz=100.0):
+    """A trace CSV with WriteTraceCsv's header; tau switches sign every sample on top of a sine."""
+    header = ["t_s"] + XI + ["d_" + c for c in XI] + ["e_" + c for c in XI]
+    if sliding:
+        header += [f"s_{c}_per_s" for c in XI]
+    header += ["tau_" + c for c in TAU] + ["current_x_mps", "current_y_mps", "current_z_mps"]
+    lines = [",".join(header)]
+    for k in range(samples):
+        t = k / rate_hz
+        d = [4 * math.cos(0.04 * math.pi * t), 4 * math.sin(0.04 * math.pi * t), 0.5 * t,
+             0.0, 0.0, 0.0, 0.17, 0.35]
+        e = [0.01 * math.exp(-t) * (i + 1) for i in range(8)]
+        x = [di - ei for di, ei in zip(d, e)]
+        row = [t] + x + d + e
+        if sliding:
+            row += [ei * 0.5 for ei in e]
+        row += [10.0 * math.sin(t) + (1.0 if k % 2 else -1.0) * (i + 1) for i in range(8)]
+        row += [0.0, 0.0, 0.0]
+        lines.append(",".join(repr(float(v)) for v in row))
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def write_json(path, doc):
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(doc, f, indent=1, sort_keys=True)
+        f.write("\n")

@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""The validator accepts valid tables and refuses broken copies, naming the file and JSON path.
+
+    validate_test.py SOURCE_ROOT
+
+Valid synthetic tables (fixtures.py) must pass; each deliberate breakage of a copy, written to a
+temporary folder, must fail with exit code 1 and the JSON pointer of the break on stderr. A
+published table in results/, if there is one, is broken the same way, so the test would catch a
+validator that accepts everything. A schema with an unsupported keyword must be refused (exit 2).
+"""
+
+import copy
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fixtures  # noqa: E402
+
+ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
+VALIDATOR = os.path.join(ROOT, "scripts", "validate_results.py")
+SCHEMAS = os.path.join(ROOT, "results")
+failures = []
+
+
+def run(folder, schemas=SCHEMAS):
+    p = subprocess.run([sys.executable, VALIDATOR, "--schemas", schemas, folder],
+                       capture_output=True, text=True, timeout=120)
+    return p.returncode, p.stderr
+
+
+def expect(name, folder, code, *needles, schemas=SCHEMAS):
+    got, err = run(folder, schemas)
+    missing = [n for n in needles if n not in err]
+    if got != code or missing:
+        failures.append(f"{name}: exit {got} (expected {code}); missing {missing} in:\n{err}")
+    else:
+        print(f"ok   {name}")
+
+
+def broken(tmp, name, doc, edit, text_edit=None):
+    """A folder holding one broken copy of `doc`, made by edit(doc) (and text_edit on its text)."""
+    folder = os.path.join(tmp, name)
+    os.makedirs(folder)
+    doc = copy.deepcopy(doc)
+    if edit:
+        edit(doc)
+    text = json.dumps(doc, indent=1)
+    if text_edit:
+        text = text_edit(text)
+    with open(os.path.join(folder, "table.json"), "w", encoding="utf-8") as f:
+        f.write(text)
+    return folder
+
+
+def set_path(doc, path, value):
+    node = doc
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="uvms_validate_")
+    try:
+        result = fixtures.result_table()
+        tune = fixtures.tune_table()
+        good = os.path.join(tmp, "good")
+        fixtures.write_json(os.path.join(good, "fixture_study.json"), result)
+        fixtures.write_json(os.path.join(good, "tune_fixture.json"), tune)
+        expect("valid result and tune tables pass", good, 0, "2 of 2 file(s) valid")
+
+        cases = [
+            ("missing provenance", result, lambda d: d.pop("provenance"),
+             ["table.json: /: missing required key 'provenance'"]),
+            ("metric as a string", result,
+             lambda d: set_path(d, ["trials", 0, "metrics", "rms_position_error_m"], "0.1"),
+             ["/trials/0/metrics/rms_position_error_m: expected number or null, got string"]),
+            ("unknown status", result, lambda d: set_path(d, ["trials", 2, "status"], "crashed"),
+             ["/trials/2/status: expected one of"]),
+            ("negative count", result,
+             lambda d: set_path(d, ["controllers", 0, "statistics", "tv_tau_per_s", "count"], -1),
+             ["/controllers/0/statistics/tv_tau_per_s/count: -1 is below the minimum 0"]),
+            ("unexpected key in a row", result, lambda d: set_path(d, ["trials", 0, "extra"], 1),
+             ["/trials/0/extra: unexpected key"]),
+            ("wrong schema name", result, lambda d: set_path(d, ["schema"], "uvmsbench.result/9"),
+             ["/schema: \"uvmsbench.result/9\" names no known schema"]),
+            ("missing headline metric", result,
+             lambda d: d["trials"][4]["metrics"].pop("effort_N2_s"),
+             ["/trials/4/metrics: missing required key 'effort_N2_s'"]),
+            ("a row missing", result, lambda d: d["trials"].pop(),
+             ["/trials: expected 3 controllers x 3 trials = 9 rows, got 8"]),
+            ("rows out of order", result,
+             lambda d: d["trials"].insert(0, d["trials"].pop(1)),
+             ["/trials/0: expected the row of ('smc_eal', trial 0)"]),
+            ("failed count disagrees", result, lambda d: set_path(d, ["controllers", 1, "failed"], 0),
+             ["/controllers/1/failed: 0 but 1 failures listed"]),
+            ("statistic missing for a metric", result,
+             lambda d: d["controllers"][0]["statistics"].pop("s_zero_crossings_mean_per_s"),
+             ["/controllers/0/statistics: no statistics for s_zero_crossings_mean_per_s"]),
+            ("study echo without trials", result, lambda d: d["study"].pop("trials"),
+             ["/study: missing required key 'trials'"]),
+            ("tune: best outside the evaluations", tune,
+             lambda d: set_path(d, ["controllers", 0, "best", "evaluation"], 99),
+             ["/controllers/0/best/evaluation: index 99 outside the 5 evaluations"]),
+            ("tune: null cost", tune,
+             lambda d: set_path(d, ["controllers", 0, "evaluations", 1, "cost"], None),
+             ["/controllers/0/evaluations/1/cost: expected number, got null"]),
+            ("tune: Pareto front missing", tune, lambda d: d["controllers"][0]["pareto"].pop("front"),
+             ["/controllers/0/pareto: missing required key 'front'"]),
+            ("tune: study echo broken", tune, lambda d: set_path(d, ["study", "duration_s"], -1),
+             ["/study/duration_s: -1 is not above 0"]),
+        ]
+        for i, (name, doc, edit, needles) in enumerate(cases):
+            expect(name, broken(tmp, f"case{i}", doc, edit), 1, *needles)
+        expect("NaN is not JSON", broken(tmp, "nan", result, None,
+                                         lambda t: t.replace('"wall_time_s": 1.0', '"wall_time_s": NaN')),
+               1, "table.json: not valid JSON: NaN is not JSON")
+        expect("truncated file", broken(tmp, "cut", result, None, lambda t: t[: len(t) // 2]),
+               1, "table.json: not valid JSON")
+
+        # A published table, if any, broken: the check of results/ is not vacuous.
+        published = sorted(n for n in os.listdir(SCHEMAS)
+                           if n.endswith(".json") and not n.endswith(".schema.json"))
+        for name in published[:2]:
+            with open(os.path.join(SCHEMAS, name), encoding="utf-8") as f:
+                doc = json.load(f)
+            folder = broken(tmp, "published_" + name, doc, lambda d: d.pop("schema"))
+            expect(f"published {name} without its schema key", folder, 1, "/schema")
+            folder = broken(tmp, "published2_" + name, doc, lambda d: d.pop("provenance"))
+            expect(f"published {name} without provenance", folder, 1, "missing required key 'provenance'")
+
+        # A schema using a keyword the validator does not implement is refused, not half-checked.
+        schemas = os.path.join(tmp, "schemas")
+        shutil.copytree(SCHEMAS, schemas, ignore=lambda d, names: [n for n in names if not n.endswith(".schema.json")])
+        with open(os.path.join(schemas, "result.schema.json"), encoding="utf-8") as f:
+            schema = json.load(f)
+        schema["properties"]["trials"]["contains"] = {"type": "object"}
+        with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
+            json.dump(schema, f)
+        expect("unsupported schema keyword refused", good, 2, "unsupported keyword(s) contains",
+               schemas=schemas)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if failures:
+        print("\n".join("FAIL " + f for f in failures), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
