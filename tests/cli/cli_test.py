@@ -108,7 +108,8 @@ def case_simulate_trace(a):
         # The controller rate is a study parameter.
         fast = os.path.join(tmp, "f.csv")
         run(a.binary, "simulate", os.path.join(a.source, STUDY), "--controller", "smc_eal",
-            "--set", "duration_s=1", "--set", "control_rate_hz=1000", "--trace", fast)
+            "--set", "duration_s=1", "--set", "metrics.transient_s=0", "--set", "control_rate_hz=1000",
+            "--trace", fast)
         check(len(list(csv.DictReader(open(fast)))) == 1001, "1 kHz gives 1001 samples in 1 s")
 
 
@@ -142,7 +143,7 @@ def case_run_determinism(a):
         check(len(trials) == 12, "one row per (controller, trial)")
         for c in table["controllers"]:
             s = c["statistics"]["rms_position_error_m"]
-            check(s["ci95"][0] <= s["mean"] <= s["ci95"][1], "CI brackets the mean")
+            check(s["ci_low"] <= s["mean"] <= s["ci_high"], "CI brackets the mean")
 
 
 def case_run_mpi(a):
@@ -206,7 +207,7 @@ def case_plugin(a):
                                                  "smc_pr", "smc_sta")][0]
     out = json.loads(run(a.binary, "--plugin", a.plugin, "simulate",
                          os.path.join(a.source, STUDY), "--controller", plugin_name, "--set",
-                         "duration_s=2").stdout)
+                         "duration_s=2", "--set", "metrics.transient_s=0").stdout)
     check(out["status"] == "ok", "the plugin controller runs a trial")
     run(a.binary, "--plugin", "/nonexistent.so", "list", expect=2)
 
