@@ -1,10 +1,54 @@
 #!/usr/bin/env bash
-# The main job: installs missing packages, builds, then runs the published studies and writes
-# their tables and figures into results/.
+# The main job: installs missing packages, builds, runs the published studies and tunings, and
+# writes their tables (results/*.json), traces (results/traces/, not committed), figures
+# (results/figures/*.png) and the README's results section. Everything published is written
+# here, by the tooling, from the JSON tables.
+#
+#   UVMS_THREADS=N   threads per process (default: every core)
+#   UVMS_RANKS=R     run the Monte Carlo studies under `mpirun -np R` (same tables)
+#   UVMS_SKIP_TUNE=1 reuse the committed tune tables instead of re-tuning
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh"
 build_dir=${UVMS_BUILD_DIR:-$root/build}
 uvmsbench="$build_dir/studies/uvmsbench"
-# The paper's case at its initial state xi0 = [2 2 0 10deg 20deg 0 0 0], at rest.
-"$uvmsbench" model --state '{"xi":[2,2,0,0.17453292519943295,0.3490658503988659,0,0,0],"zeta":[0,0,0,0,0,0,0,0]}'
+threads=${UVMS_THREADS:-$(nproc)}
+cd "$root"
+mkdir -p results/traces results/figures
+
+launch=()
+if [ -n "${UVMS_RANKS:-}" ]; then
+  launch=(mpirun --allow-run-as-root --oversubscribe -np "$UVMS_RANKS")
+fi
+
+for study in paper_helix compare_current; do
+  echo "== study $study" >&2
+  "${launch[@]}" "$uvmsbench" run "studies/$study.json" --out "results/$study.json" \
+    --threads "$threads"
+done
+
+# Traces of trial 0 for the figures: every controller on the paper's case, and smc_eal under the
+# current.
+for label in $(/usr/bin/python3 -c "import json; print(' '.join(c['label'] for c in json.load(open('results/paper_helix.json'))['controllers']))"); do
+  "$uvmsbench" simulate studies/paper_helix.json --controller "$label" \
+    --trace "results/traces/paper_helix_$label.csv" >/dev/null
+done
+for label in smc_eal smc_bl pid; do
+  "$uvmsbench" simulate studies/compare_current.json --controller "$label" \
+    --trace "results/traces/compare_current_$label.csv" >/dev/null
+done
+
+if [ -z "${UVMS_SKIP_TUNE:-}" ]; then
+  for tune in studies/tune_*.json; do
+    name=$(basename "$tune" .json)
+    echo "== tune $name" >&2
+    "${launch[@]}" "$uvmsbench" tune "$tune" --out "results/$name.json" --threads "$threads" --pareto
+  done
+fi
+
+/usr/bin/python3 scripts/validate_results.py results
+/usr/bin/python3 scripts/plot_results.py --results results --traces results/traces \
+  --out results/figures --quiet
+/usr/bin/python3 scripts/update_readme.py --readme README.md --results results \
+  --traces results/traces --figures results/figures
+echo "results/ and README.md updated" >&2
