@@ -204,6 +204,8 @@ struct IntegratorCase {
   const char* name;
   IntegratorOptions options;
 };
+// Names, not bytes, in the test listing.
+void PrintTo(const IntegratorCase& c, std::ostream* os) { *os << c.name; }
 
 IntegratorOptions Rk4Case(double substep) {
   IntegratorOptions o;
@@ -438,6 +440,7 @@ struct AccuracyCase {
   IntegratorOptions options;
   double bound_m;
 };
+void PrintTo(const AccuracyCase& c, std::ostream* os) { *os << c.name; }
 const AccuracyCase kCvodeCases[] = {
     {"AdamsReinit", CvodeCase(CvodeMethod::kAdams, ZohStrategy::kReinitEachSample), 1e-7},
     {"BdfReinit", CvodeCase(CvodeMethod::kBdf, ZohStrategy::kReinitEachSample), 1e-7},
