@@ -1,10 +1,15 @@
-file(GLOB UVMS_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# uvms_benchmarks: one Google Benchmark program for every *_benchmark.cc in this folder (plant
+# dynamics, MuJoCo peers, controllers). `uvms_benchmarks --benchmark_format=json` feeds
+# scripts/benchmark_ratios.py.
+include(${CMAKE_CURRENT_SOURCE_DIR}/mujoco_peer.cmake)
+
+file(GLOB UVMS_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc)
 if(UVMS_BENCHMARK_SOURCES)
   add_executable(uvms_benchmarks ${UVMS_BENCHMARK_SOURCES})
   target_link_libraries(uvms_benchmarks PRIVATE uvms_studies benchmark::benchmark
     benchmark::benchmark_main)
   if(UVMS_WITH_MUJOCO)
-    target_link_libraries(uvms_benchmarks PRIVATE mujoco::mujoco)
+    target_link_libraries(uvms_benchmarks PRIVATE uvms_mujoco_peer)
     target_compile_definitions(uvms_benchmarks PRIVATE UVMS_WITH_MUJOCO=1)
   endif()
 endif()

@@ -1,0 +1,114 @@
+// Vehicle kinematics (Fossen 2011, eqs. 2.18, 2.28-2.29) against independent constructions:
+// rotations composed from Eigen's angle-axis, the Euler-rate matrix against the definition
+// R^T dR/dt = S(omega), J_dot zeta against a finite difference.
+
+#include "plant/kinematics.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "tests/plant/plant_testing.h"
+
+namespace uvms {
+namespace {
+
+using testing::CentralDerivative;
+
+constexpr int kSamples = 500;
+// Products and sums of a handful of O(1) numbers: a few eps each.
+constexpr double kRounding = 1e-14;
+
+Matrix3 Skew(const Vector3& w) {
+  Matrix3 S;
+  S << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return S;
+}
+
+TEST(KinematicsTest, RotationIsZyxCompositionAndOrthonormal) {
+  for (const auto& [xi, zeta, zeta_dot, current] : testing::RandomSamples(31, kSamples)) {
+    const double phi = xi(3), theta = xi(4), psi = xi(5);
+    const Matrix3 R = RotationZyx(phi, theta, psi);
+    const Matrix3 expected =
+        (Eigen::AngleAxisd(psi, Vector3::UnitZ()) * Eigen::AngleAxisd(theta, Vector3::UnitY()) *
+         Eigen::AngleAxisd(phi, Vector3::UnitX()))
+            .toRotationMatrix();
+    EXPECT_LE((R - expected).cwiseAbs().maxCoeff(), kRounding);
+    EXPECT_LE((R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff(), kRounding);
+    EXPECT_NEAR(R.determinant(), 1.0, kRounding);
+  }
+}
+
+// The Euler-angle rates T(phi, theta) omega must make R(eta(t)) turn at the body rate omega:
+// R^T dR/dt = S(omega). An independent definition of T, checked by a fourth-order difference
+// (accurate to ~3e-13; tolerance 1e-10 for |omega| <= 1.7 rad/s and 1/cos(theta) <= 2.8).
+TEST(KinematicsTest, EulerRateMatrixTurnsTheFrameAtTheBodyRate) {
+  for (const auto& [xi, zeta, zeta_dot, current] : testing::RandomSamples(32, kSamples)) {
+    const Vector3 omega = zeta.segment<3>(3);
+    const Vector3 angles = xi.segment<3>(3);
+    const Vector3 rates = EulerRateMatrix(angles(0), angles(1)) * omega;
+    const Matrix3 R_dot = CentralDerivative(
+        [&](double t) {
+          const Vector3 a = angles + t * rates;
+          return RotationZyx(a(0), a(1), a(2));
+        },
+        testing::StepAlong(rates));
+    const Matrix3 R = RotationZyx(angles(0), angles(1), angles(2));
+    EXPECT_LE((R.transpose() * R_dot - Skew(omega)).cwiseAbs().maxCoeff(), 1e-10)
+        << "xi = " << xi.transpose();
+
+    const Matrix3 T = EulerRateMatrix(angles(0), angles(1));
+    const Matrix3 T_inverse = InverseEulerRateMatrix(angles(0), angles(1));
+    EXPECT_LE((T * T_inverse - Matrix3::Identity()).cwiseAbs().maxCoeff(),
+              kRounding * T.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(KinematicsTest, JacobianIsBlockDiagonalAndMatchesXiDot) {
+  for (const auto& [xi, zeta, zeta_dot, current] : testing::RandomSamples(33, kSamples)) {
+    const Matrix8 J = KinematicJacobian(xi);
+    Matrix8 expected = Matrix8::Zero();
+    expected.block<3, 3>(0, 0) = RotationZyx(xi(3), xi(4), xi(5));
+    expected.block<3, 3>(3, 3) = EulerRateMatrix(xi(3), xi(4));
+    expected.block<2, 2>(6, 6).setIdentity();
+    EXPECT_LE((J - expected).cwiseAbs().maxCoeff(), kRounding);
+    const Vector8 xi_dot = XiDot(xi, zeta);
+    EXPECT_LE(testing::ScaledError(xi_dot, J * zeta), kRounding * J.cwiseAbs().maxCoeff());
+    // zeta = J^-1 xi_dot: the round trip loses cond(T) eps, cond(T) <= 10 here.
+    EXPECT_LE(testing::ScaledError(ZetaFromXiDot(xi, xi_dot), zeta), 1e-13)
+        << "xi = " << xi.transpose();
+  }
+}
+
+// xi_ddot = J zeta_dot + J_dot zeta: J_dot zeta is d/dt J(xi(t)) zeta at fixed zeta along
+// xi_dot = J zeta. Fourth-order difference with the step scaled to the motion, accurate to
+// ~3e-13 of |J_dot zeta| (checked: the error falls as h^4); tolerance 1e-10 leaves room for the
+// growth of the fifth derivative, as 1/cos(theta)^5, near theta = 1.2 rad.
+TEST(KinematicsTest, JacobianDotTimesZetaMatchesFiniteDifference) {
+  for (const auto& [xi, zeta, zeta_dot, current] : testing::RandomSamples(34, kSamples)) {
+    const Vector8 xi_dot = XiDot(xi, zeta);
+    const Vector8 expected = CentralDerivative(
+        [&](double t) { return XiDot(xi + t * xi_dot, zeta); }, testing::StepAlong(xi_dot));
+    EXPECT_LE(testing::ScaledError(KinematicJacobianDotTimesZeta(xi, zeta), expected), 1e-10)
+        << "xi = " << xi.transpose();
+  }
+}
+
+TEST(KinematicsTest, EulerSingularityDetectedAtNinetyDegreesOfPitch) {
+  Vector8 xi = Vector8::Zero();
+  xi << 1.0, -2.0, 3.0, 0.3, 0.0, -0.7, 0.2, 0.4;
+  for (const double theta : {testing::kPi / 2, -testing::kPi / 2, testing::kPi / 2 + 1e-7}) {
+    xi(4) = theta;
+    EXPECT_TRUE(IsNearEulerSingularity(xi)) << "theta = " << theta;
+  }
+  // 1 mrad away, cos(theta) = 1e-3 is far above the 1e-6 threshold.
+  for (const double theta : {0.0, 1.2, -1.2, testing::kPi / 2 - 1e-3, testing::kPi / 2 + 1e-3}) {
+    xi(4) = theta;
+    EXPECT_FALSE(IsNearEulerSingularity(xi)) << "theta = " << theta;
+  }
+}
+
+}  // namespace
+}  // namespace uvms

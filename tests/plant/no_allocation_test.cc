@@ -1,0 +1,92 @@
+// No heap allocation in any dynamics call (STYLE.md; Pinocchio unittest/crba.cpp): a counting
+// global operator new and Eigen's run-time no-malloc check both watch each call.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "plant/kinematics.h"
+#include "plant/uvms_model.h"
+#include "plant/xi_form.h"
+#include "tests/plant/plant_testing.h"
+#include "tests/support/allocation_counter.h"
+
+namespace uvms {
+namespace {
+
+using uvms::testing::NoAllocationScope;
+
+class NoAllocationTest : public testing::PaperOrRigidTest {
+ protected:
+  NoAllocationTest() {
+    const testing::Sample s = testing::RandomSamples(61, 1)[0];
+    xi_ = s.xi;
+    zeta_ = s.zeta;
+    zeta_dot_ = s.zeta_dot;
+    current_ = s.current;
+    tau_ = Vector8::Constant(50.0);
+  }
+
+  // Runs `call` under the scope and requires zero allocations; its result is read afterwards so
+  // that the call cannot be optimised away.
+  template <typename Call>
+  void ExpectNoAllocation(const char* what, const Call& call) {
+    std::size_t allocations = 0;
+    double checksum = 0.0;
+    {
+      NoAllocationScope scope;
+      checksum = call();
+      allocations = scope.Allocations();
+    }
+    EXPECT_EQ(allocations, 0u) << what;
+    EXPECT_TRUE(std::isfinite(checksum)) << what;
+  }
+
+  Vector8 xi_, zeta_, zeta_dot_, tau_;
+  CurrentSample current_;
+};
+
+TEST_P(NoAllocationTest, DynamicsCallsAllocateNothing) {
+  ExpectNoAllocation("MassMatrix", [&] { return model_.MassMatrix(xi_).sum(); });
+  ExpectNoAllocation("InverseDynamics",
+                     [&] { return model_.InverseDynamics(xi_, zeta_, zeta_dot_, current_).sum(); });
+  ExpectNoAllocation("Bias", [&] { return model_.Bias(xi_, zeta_, current_).sum(); });
+  ExpectNoAllocation("BiasTerms", [&] {
+    const DynamicsTerms t = model_.BiasTerms(xi_, zeta_, current_);
+    return (t.inertial_bias + t.drag + t.restoring).sum();
+  });
+  ExpectNoAllocation("Restoring", [&] { return model_.Restoring(xi_).sum(); });
+  ExpectNoAllocation("ForwardDynamics",
+                     [&] { return model_.ForwardDynamics(xi_, zeta_, tau_, current_).sum(); });
+  ExpectNoAllocation("KineticEnergy", [&] { return model_.KineticEnergy(xi_, zeta_, current_); });
+  ExpectNoAllocation("PotentialEnergy", [&] { return model_.PotentialEnergy(xi_); });
+  ExpectNoAllocation("ComputeXiForm", [&] {
+    const XiFormDynamics f = ComputeXiForm(model_, xi_, zeta_, current_);
+    return f.mass.sum() + f.coriolis_and_drag.sum() + f.restoring.sum();
+  });
+  ExpectNoAllocation("XiDot", [&] { return XiDot(xi_, zeta_).sum(); });
+  ExpectNoAllocation("ZetaFromXiDot", [&] { return ZetaFromXiDot(xi_, zeta_).sum(); });
+  ExpectNoAllocation("KinematicJacobianDotTimesZeta",
+                     [&] { return KinematicJacobianDotTimesZeta(xi_, zeta_).sum(); });
+}
+
+// The guard itself works: an allocation inside the scope is counted. The pointer escapes
+// through a volatile so that the compiler may not elide the new/delete pair.
+double* volatile g_sink = nullptr;
+
+TEST(NoAllocationScopeTest, CountsAnAllocation) {
+  std::size_t allocations = 0;
+  {
+    NoAllocationScope scope;
+    g_sink = new double(1.0);
+    allocations = scope.Allocations();
+  }
+  delete g_sink;
+  EXPECT_EQ(allocations, 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperAndRigid, NoAllocationTest, ::testing::Bool(),
+                         testing::PaperOrRigidName);
+
+}  // namespace
+}  // namespace uvms
