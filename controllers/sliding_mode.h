@@ -95,7 +95,7 @@ struct SmcCrParameters {
 /// Its reaching speed and its chattering (about 2 eps_i M_ii per sample in the sampled band
 /// |s_i| <= eps_i T) grow together; that trade-off is what the exponential law was designed to
 /// break. eps = 1 reaches from |s(0)| = 1 m/s in 1 s; matching smc_eal's 0.33 s from the paper's
-/// initial state takes eps = 6.
+/// initial state takes eps = 6.8 (tests/controllers/closed_loop_test.cc finds it).
 class ConstantRateSmc final : public SlidingModeController {
  public:
   ConstantRateSmc(const SmcCrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
