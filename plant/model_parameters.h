@@ -57,7 +57,8 @@ ModelParameters ParseModelParameters(const nlohmann::json& document, const std::
 /// Reads and parses a model file. Throws InputError.
 ModelParameters LoadModelParameters(const std::string& path);
 
-/// The same parameters with `rigid` applied: added mass, drag and buoyancy zeroed.
+/// The parameters unchanged if `rigid` is false; if it is true, with added mass, drag and
+/// buoyancy zeroed (set `rigid = true` first to make a model rigid).
 ModelParameters ApplyRigidSwitch(ModelParameters parameters);
 
 /// Path of plant/models/paper_uvms.json in the source tree (compiled in).

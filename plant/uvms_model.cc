@@ -1,6 +1,7 @@
 #include "plant/uvms_model.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -102,7 +103,58 @@ Vector6 ToVector(const Spatial& s) {
   return x;
 }
 
+// Solves A x = b for a symmetric positive-definite 8x8 A by Cholesky factorisation, written out
+// for the fixed size: Eigen's general LLT costs about 1.5 times as much here. Returns NaN if A
+// is not positive definite, which the integrators report as a non-finite state.
+Vector8 SolveSymmetricPositiveDefinite(const Matrix8& A, const Vector8& b) {
+  double L[kNumDof][kNumDof];
+  double inverse_diagonal[kNumDof];
+  for (int j = 0; j < kNumDof; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > 0.0)) return Vector8::Constant(std::numeric_limits<double>::quiet_NaN());
+    L[j][j] = std::sqrt(d);
+    inverse_diagonal[j] = 1.0 / L[j][j];
+    for (int i = j + 1; i < kNumDof; ++i) {
+      double v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v * inverse_diagonal[j];
+    }
+  }
+  double y[kNumDof];
+  for (int i = 0; i < kNumDof; ++i) {
+    double v = b[i];
+    for (int k = 0; k < i; ++k) v -= L[i][k] * y[k];
+    y[i] = v * inverse_diagonal[i];
+  }
+  Vector8 x;
+  for (int i = kNumDof - 1; i >= 0; --i) {
+    double v = y[i];
+    for (int k = i + 1; k < kNumDof; ++k) v -= L[k][i] * x[k];
+    x[i] = v * inverse_diagonal[i];
+  }
+  return x;
+}
+
 }  // namespace
+
+namespace internal {
+struct TreeKinematics {
+  JointTransform X[kNumJoints];  ///< child frame of joint i in its parent
+  Matrix3 R_EB[kNumBodies];      ///< body orientations in E
+};
+}  // namespace internal
+
+internal::TreeKinematics UvmsModel::Kinematics(const Vector8& xi) const {
+  internal::TreeKinematics k;
+  k.R_EB[0] = RotationZyx(xi[3], xi[4], xi[5]);
+  for (int i = 0; i < kNumJoints; ++i) {
+    k.X[i] = {joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
+              joints_[i].origin_m};
+    k.R_EB[i + 1] = k.R_EB[i] * k.X[i].R;
+  }
+  return k;
+}
 
 UvmsModel::UvmsModel(const ModelParameters& parameters)
     : parameters_(ApplyRigidSwitch(parameters)) {
@@ -154,12 +206,12 @@ UvmsModel::UvmsModel(const ModelParameters& parameters)
 }
 
 Matrix8 UvmsModel::MassMatrix(const Vector8& xi) const {
+  return CompositeRigidBody(Kinematics(xi));
+}
+
+Matrix8 UvmsModel::CompositeRigidBody(const internal::TreeKinematics& kinematics) const {
   // Composite-rigid-body algorithm (Featherstone 2008, sec. 6.2) on the three-body chain.
-  JointTransform X[kNumJoints];
-  for (int i = 0; i < kNumJoints; ++i) {
-    X[i] = {joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
-            joints_[i].origin_m};
-  }
+  const JointTransform* X = kinematics.X;
   const RigidInertia link2 = InertiaOf(parameters_.links[1]);
   const RigidInertia composite1 = InertiaOf(parameters_.links[0]).Plus(link2.InParent(X[1].R, X[1].p));
   const RigidInertia composite0_arm = composite1.InParent(X[0].R, X[0].p);
@@ -185,26 +237,22 @@ Matrix8 UvmsModel::MassMatrix(const Vector8& xi) const {
   return M;
 }
 
-Vector8 UvmsModel::RecursiveNewtonEuler(const Vector8& xi, const Vector8& zeta,
-                                        const Vector8& zeta_dot, const CurrentSample& current,
-                                        bool with_inertia, DynamicsTerms* terms) const {
+Vector8 UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinematics,
+                                        const Vector8& zeta, const Vector8& zeta_dot,
+                                        const CurrentSample& current, bool with_inertia,
+                                        DynamicsTerms* terms) const {
   // Featherstone 2008, sec. 5.3, with the vehicle as a floating base whose velocity and
   // acceleration are given in its own frame; hydrodynamics act on the vehicle body.
-  const Matrix3 R_EV = RotationZyx(xi[3], xi[4], xi[5]);
-  JointTransform X[kNumJoints];
-  Matrix3 R_EB[kNumBodies];
-  R_EB[0] = R_EV;
-  for (int i = 0; i < kNumJoints; ++i) {
-    X[i] = {joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
-            joints_[i].origin_m};
-    R_EB[i + 1] = R_EB[i] * X[i].R;
-  }
+  const JointTransform* X = kinematics.X;
+  const Matrix3* R_EB = kinematics.R_EB;
+  const Matrix3& R_EV = R_EB[0];
 
   // Forward pass: velocities and accelerations of each body in its own frame.
+  // The restoring part needs no velocities.
   Spatial v[kNumBodies], a[kNumBodies];
   v[0] = ToSpatial(zeta.head<6>());
-  a[0] = with_inertia ? ToSpatial(zeta_dot.head<6>()) : Spatial{};
-  for (int i = 0; i < kNumJoints; ++i) {
+  a[0] = ToSpatial(zeta_dot.head<6>());
+  for (int i = 0; with_inertia && i < kNumJoints; ++i) {
     const Spatial joint_velocity{Vector3::Zero(), joints_[i].axis * zeta[6 + i]};
     v[i + 1] = X[i].MotionToChild(v[i]);
     v[i + 1].ang += joint_velocity.ang;
@@ -280,32 +328,37 @@ Vector8 UvmsModel::RecursiveNewtonEuler(const Vector8& xi, const Vector8& zeta,
 
 Vector8 UvmsModel::InverseDynamics(const Vector8& xi, const Vector8& zeta,
                                    const Vector8& zeta_dot, const CurrentSample& current) const {
-  return RecursiveNewtonEuler(xi, zeta, zeta_dot, current, true, nullptr);
+  return RecursiveNewtonEuler(Kinematics(xi), zeta, zeta_dot, current, true, nullptr);
 }
 
 Vector8 UvmsModel::Bias(const Vector8& xi, const Vector8& zeta,
                         const CurrentSample& current) const {
-  return RecursiveNewtonEuler(xi, zeta, Vector8::Zero(), current, true, nullptr);
+  return RecursiveNewtonEuler(Kinematics(xi), zeta, Vector8::Zero(), current, true, nullptr);
 }
 
 DynamicsTerms UvmsModel::BiasTerms(const Vector8& xi, const Vector8& zeta,
                                    const CurrentSample& current) const {
   DynamicsTerms terms;
-  RecursiveNewtonEuler(xi, zeta, Vector8::Zero(), current, true, &terms);
-  RecursiveNewtonEuler(xi, zeta, Vector8::Zero(), current, false, &terms);
+  const internal::TreeKinematics kinematics = Kinematics(xi);
+  RecursiveNewtonEuler(kinematics, zeta, Vector8::Zero(), current, true, &terms);
+  RecursiveNewtonEuler(kinematics, zeta, Vector8::Zero(), current, false, &terms);
   return terms;
 }
 
 Vector8 UvmsModel::Restoring(const Vector8& xi) const {
   DynamicsTerms terms;
-  RecursiveNewtonEuler(xi, Vector8::Zero(), Vector8::Zero(), CurrentSample{}, false, &terms);
+  RecursiveNewtonEuler(Kinematics(xi), Vector8::Zero(), Vector8::Zero(), CurrentSample{}, false,
+                       &terms);
   return terms.restoring;
 }
 
 Vector8 UvmsModel::ForwardDynamics(const Vector8& xi, const Vector8& zeta, const Vector8& tau,
                                    const CurrentSample& current) const {
-  const Eigen::LLT<Matrix8> llt(MassMatrix(xi));
-  return llt.solve(tau - Bias(xi, zeta, current));
+  // One set of joint transforms serves both the mass matrix and the bias.
+  const internal::TreeKinematics kinematics = Kinematics(xi);
+  const Vector8 bias =
+      RecursiveNewtonEuler(kinematics, zeta, Vector8::Zero(), current, true, nullptr);
+  return SolveSymmetricPositiveDefinite(CompositeRigidBody(kinematics), tau - bias);
 }
 
 double UvmsModel::KineticEnergy(const Vector8& xi, const Vector8& zeta,

@@ -29,6 +29,10 @@
 
 namespace uvms {
 
+namespace internal {
+struct TreeKinematics;  // joint transforms and body orientations of one configuration
+}  // namespace internal
+
 /// Generalised forces of one state, split by origin (all [N, N m]).
 struct DynamicsTerms {
   Vector8 inertial_bias = Vector8::Zero();  ///< rigid and added-mass Coriolis, current inertia
@@ -91,9 +95,11 @@ class UvmsModel {
     Vector3 axis;            ///< unit, child frame
   };
 
-  Vector8 RecursiveNewtonEuler(const Vector8& xi, const Vector8& zeta, const Vector8& zeta_dot,
-                               const CurrentSample& current, bool with_inertia,
-                               DynamicsTerms* terms) const;
+  internal::TreeKinematics Kinematics(const Vector8& xi) const;
+  Matrix8 CompositeRigidBody(const internal::TreeKinematics& kinematics) const;
+  Vector8 RecursiveNewtonEuler(const internal::TreeKinematics& kinematics, const Vector8& zeta,
+                               const Vector8& zeta_dot, const CurrentSample& current,
+                               bool with_inertia, DynamicsTerms* terms) const;
 
   ModelParameters parameters_;
   std::array<Body, kNumBodies> bodies_;

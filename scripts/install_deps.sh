@@ -7,7 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libsundials-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
   libbenchmark-dev libgtest-dev libgmock-dev
-  libmujoco-dev
+  libmujoco-dev libqhull-dev  # libmujoco-dev's CMake config names libqhull_r headers
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
 )
