@@ -21,7 +21,7 @@ if [ -n "${UVMS_RANKS:-}" ]; then
   launch=(mpirun --allow-run-as-root --oversubscribe -np "$UVMS_RANKS")
 fi
 
-for study in paper_helix compare_current; do
+for study in paper_helix paper_helix_1khz compare_current; do
   echo "== study $study" >&2
   "${launch[@]}" "$uvmsbench" run "studies/$study.json" --out "results/$study.json" \
     --threads "$threads"
