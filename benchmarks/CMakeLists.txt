@@ -8,6 +8,10 @@ if(UVMS_BENCHMARK_SOURCES)
   add_executable(uvms_benchmarks ${UVMS_BENCHMARK_SOURCES})
   target_link_libraries(uvms_benchmarks PRIVATE uvms_studies benchmark::benchmark
     benchmark::benchmark_main)
+  # The example plugin is timed beside the built-ins (controller_benchmark.cc).
+  target_compile_definitions(uvms_benchmarks PRIVATE
+    UVMS_EXAMPLE_PLUGIN_PATH="$<TARGET_FILE:uvms_example_controller_plugin>")
+  add_dependencies(uvms_benchmarks uvms_example_controller_plugin)
   if(UVMS_WITH_MUJOCO)
     target_link_libraries(uvms_benchmarks PRIVATE uvms_mujoco_peer)
     target_compile_definitions(uvms_benchmarks PRIVATE UVMS_WITH_MUJOCO=1)

@@ -6,7 +6,9 @@
 
 Targets (issue 2): our inverse dynamics at most 1/4 of mj_inverse, our forward dynamics below
 1/2 of mj_forward, hydrodynamics included. With --check the exit status is 1 when a target is
-missed. With repetitions, the median aggregate of each benchmark is used.
+missed. With repetitions, the median aggregate of each benchmark is used. With
+--readme README.md the table of every benchmark and the ratios is written into README between
+<!-- benchmarks:begin --> and <!-- benchmarks:end -->.
 """
 
 import argparse
@@ -46,6 +48,7 @@ def main():
     parser.add_argument("--time", choices=["cpu", "real"], default="cpu",
                         help="cpu_time (default; robust on a shared machine) or real_time")
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
+    parser.add_argument("--readme", help="write the tables into this README between markers")
     args = parser.parse_args()
 
     with (sys.stdin if args.json == "-" else open(args.json)) as f:
@@ -64,7 +67,57 @@ def main():
         missed += not met
         print(f"{ours:36s} {times[ours]:8.1f}  {theirs:18s} {times[theirs]:8.1f}  "
               f"{ratio:6.3f}  {'<' if strict else '<='} {target:g} {'met' if met else 'MISSED'}")
+    if args.readme:
+        write_readme(args.readme, args.json, document, times, args.time)
     return 1 if args.check and missed else 0
+
+
+def format_ns(ns):
+    if ns >= 1e6:
+        return f"{ns / 1e6:.1f} ms"
+    if ns >= 1e3:
+        return f"{ns / 1e3:.2f} us"
+    return f"{ns:.0f} ns"
+
+
+def write_readme(readme, source, document, times, field):
+    """Replaces the README's benchmark section with tables made from the JSON."""
+    begin, end = "<!-- benchmarks:begin -->", "<!-- benchmarks:end -->"
+    context = document.get("context", {})
+    lines = [begin, "",
+             f"Written by `scripts/benchmark_ratios.py --readme README.md` from `{source}` "
+             f"(Google Benchmark, {field} time, median; {context.get('num_cpus', '?')} CPUs at "
+             f"{context.get('mhz_per_cpu', '?')} MHz, load average "
+             f"{', '.join(f'{x:.1f}' for x in context.get('load_avg', []))}). Absolute times "
+             "move with the machine's load; the ratios, measured in one run, are what to compare.",
+             "", "| ours | MuJoCo | ratio | target |", "|---|---|---|---|"]
+    for ours, theirs, target, strict in PAIRS:
+        if ours in times and theirs in times:
+            ratio = times[ours] / times[theirs]
+            met = ratio < target if strict else ratio <= target
+            lines.append(f"| {ours} {format_ns(times[ours])} | {theirs} {format_ns(times[theirs])}"
+                         f" | {ratio:.3f} | {'<' if strict else '<='} {target:g} "
+                         f"{'met' if met else 'missed'} |")
+    counters = {}
+    for b in document.get("benchmarks", []):
+        name = b.get("run_name", b["name"])
+        for key in ("trials_per_s", "rhs_evaluations"):
+            if key in b:
+                counters.setdefault(name, {})[key] = b[key]
+    lines += ["", "| benchmark | time per call | |", "|---|---|---|"]
+    for name in sorted(times):
+        extra = ", ".join(f"{k} = {v:.4g}" for k, v in sorted(counters.get(name, {}).items()))
+        lines.append(f"| {name} | {format_ns(times[name])} | {extra} |")
+    lines += ["", end]
+    with open(readme) as f:
+        text = f.read()
+    section = "\n".join(lines)
+    if begin in text and end in text:
+        text = text[:text.index(begin)] + section + text[text.index(end) + len(end):]
+    else:
+        text = text.rstrip("\n") + "\n\n## Performance\n\n" + section + "\n"
+    with open(readme, "w") as f:
+        f.write(text)
 
 
 if __name__ == "__main__":

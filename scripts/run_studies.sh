@@ -14,7 +14,7 @@ build_dir=${UVMS_BUILD_DIR:-$root/build}
 uvmsbench="$build_dir/studies/uvmsbench"
 threads=${UVMS_THREADS:-$(nproc)}
 cd "$root"
-mkdir -p results/traces results/figures
+mkdir -p results/traces results/figures results/benchmarks
 
 launch=()
 if [ -n "${UVMS_RANKS:-}" ]; then
@@ -45,6 +45,12 @@ if [ -z "${UVMS_SKIP_TUNE:-}" ]; then
     "${launch[@]}" "$uvmsbench" tune "$tune" --out "results/$name.json" --threads "$threads" --pareto
   done
 fi
+
+echo "== benchmarks" >&2
+"$build_dir/benchmarks/uvms_benchmarks" --benchmark_repetitions=3 \
+  --benchmark_report_aggregates_only=true --benchmark_format=json \
+  --benchmark_out=results/benchmarks/uvms_benchmarks.json --benchmark_out_format=json >/dev/null
+/usr/bin/python3 scripts/benchmark_ratios.py results/benchmarks/uvms_benchmarks.json --readme README.md
 
 /usr/bin/python3 scripts/validate_results.py results
 /usr/bin/python3 scripts/plot_results.py --results results --traces results/traces \
