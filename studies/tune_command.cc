@@ -1,0 +1,177 @@
+// `uvmsbench tune TUNE.json --out FILE.json [--threads N] [--pareto] [--quiet]`: NLopt gain
+// tuning (studies/tuning.h, docs/tuning.md).
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "plant/input_error.h"
+#include "studies/commands.h"
+#include "studies/parallel.h"
+#include "studies/provenance.h"
+#include "studies/study.h"
+#include "studies/tuning.h"
+
+namespace uvms::cli {
+namespace {
+
+using nlohmann::json;
+
+int ParseThreads(const std::optional<std::string>& text) {
+  if (!text) return parallel::DefaultThreads();
+  try {
+    std::size_t used = 0;
+    const int n = std::stoi(*text, &used);
+    if (used == text->size() && n >= 1 && n <= 1024) return n;
+  } catch (const std::exception&) {
+  }
+  throw InputError(FormatInputError("command line", "--threads", *text, "an integer in [1, 1024]"));
+}
+
+bool AllScalars(const json& array) {
+  for (const json& x : array) {
+    if (x.is_structured()) return false;
+  }
+  return true;
+}
+
+// Indented JSON with arrays of numbers on one line and one evaluation (or front point) per line,
+// so that the file stays readable and diffs well.
+void Write(std::string* out, const json& node, int indent, bool rows) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  if (node.is_object() && !node.empty()) {
+    *out += "{\n";
+    std::size_t k = 0;
+    for (auto it = node.begin(); it != node.end(); ++it, ++k) {
+      *out += pad + "  " + json(it.key()).dump() + ": ";
+      Write(out, it.value(), indent + 2, it.key() == "evaluations" || it.key() == "front");
+      *out += k + 1 < node.size() ? ",\n" : "\n";
+    }
+    *out += pad + "}";
+  } else if (node.is_array() && !node.empty() && !AllScalars(node)) {
+    *out += "[\n";
+    for (std::size_t k = 0; k < node.size(); ++k) {
+      *out += pad + "  ";
+      if (rows) {
+        *out += node[k].dump();
+      } else {
+        Write(out, node[k], indent + 2, false);
+      }
+      *out += k + 1 < node.size() ? ",\n" : "\n";
+    }
+    *out += pad + "]";
+  } else {
+    *out += node.dump();
+  }
+}
+
+// The top-level keys in reading order (nlohmann::json would sort them).
+std::string FormatTuneResult(const std::vector<std::pair<std::string, json>>& parts) {
+  std::string out = "{\n";
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    out += "  " + json(parts[k].first).dump() + ": ";
+    Write(&out, parts[k].second, 2, false);
+    out += k + 1 < parts.size() ? ",\n" : "\n";
+  }
+  return out + "}\n";
+}
+
+std::string Interval(const json& comparison) {
+  std::ostringstream s;
+  const json& d = comparison["tuned_minus_default"];
+  s << std::setprecision(3) << comparison["default"]["mean"].get<double>() << " -> "
+    << comparison["tuned"]["mean"].get<double>() << " (difference "
+    << d["mean_difference"].get<double>() << ", 95 % CI [" << d["ci_low"].get<double>() << ", "
+    << d["ci_high"].get<double>() << "])";
+  return s.str();
+}
+
+}  // namespace
+
+int RunTuneCommand(Arguments& args, const ControllerRegistry& registry) {
+  const std::optional<std::string> out_path = args.Option("--out");
+  const int threads = ParseThreads(args.Option("--threads"));
+  const bool pareto = args.Flag("--pareto");
+  const bool quiet = args.Flag("--quiet");
+  const std::optional<std::string> tune_path = args.Positional();
+  args.ExpectNoneLeft("tune");
+  if (!tune_path) {
+    throw InputError(FormatInputError("command line", "tune", "no tune file",
+                                      "uvmsbench tune TUNE.json --out FILE.json"));
+  }
+  if (!out_path || out_path->empty()) {
+    throw InputError(
+        FormatInputError("command line", "--out", "missing", "--out FILE.json for the result"));
+  }
+  // Refused now rather than after minutes of simulation.
+  const std::filesystem::path folder = std::filesystem::path(*out_path).parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder)) {
+    throw InputError(
+        FormatInputError("command line", "--out", *out_path, "a file in an existing folder"));
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const tuning::TuneSpec spec = tuning::LoadTuneFile(*tune_path, registry);
+  const Study study = ParseStudy(spec.study_document, spec.study_path, registry);
+  const std::vector<std::string> metrics = tuning::TrackedMetrics(spec);
+  const bool talk = !quiet && parallel::Rank() == 0;
+
+  json controllers = json::array(), entries = json::array(), timings = json::array();
+  std::size_t evaluations = 0;
+  for (const std::string& name : spec.controllers) {
+    const json parameters = spec.document.value("parameters", json());
+    const tuning::SearchSpace space(
+        registry.Find(name), tuning::BaselineParameters(study, registry, name),
+        spec.parameters.at(name), spec.grouping, spec.source,
+        parameters.is_object() && parameters.contains(name) ? "/parameters/" + name
+                                                            : "/parameters");
+    const tuning::TrialSetRunner runner =
+        tuning::SimulationRunner(study, registry, name, metrics, threads);
+    const tuning::EvaluationObserver observer = [&](const tuning::Evaluation& e,
+                                                    const tuning::Evaluation& best) {
+      if (talk) {
+        std::cerr << "tune " << name << ": evaluation " << e.index << " cost " << e.value.cost
+                  << (e.value.Feasible() ? "" : " (infeasible)") << ", best " << best.value.cost
+                  << " (" << std::fixed << std::setprecision(1) << e.wall_time_s << " s)"
+                  << std::defaultfloat << std::setprecision(6) << "\n";
+      }
+    };
+    const tuning::ControllerTuning t =
+        tuning::TuneController(spec, space, runner, pareto, observer);
+    json result = tuning::ToJson(spec, space, t, pareto);
+    if (talk) {
+      std::cerr << "tune " << name << ": " << t.evaluations.size() << " evaluations, "
+                << "best " << t.best << "; held-out cost "
+                << Interval(result["comparison"]["validation"]["cost"]) << "\n";
+    }
+    controllers.push_back(std::move(result));
+    entries.push_back(tuning::TunedControllerEntry(space, t));
+    timings.push_back(tuning::TimingJson(t));
+    evaluations += t.evaluations.size();
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (parallel::Rank() == 0) {
+    WriteFileAtomically(*out_path, FormatTuneResult({{"schema", "uvmsbench.tune/1"},
+                                                     {"tune", spec.document},
+                                                     {"settings", tuning::ToJson(spec)},
+                                                     {"pareto_sweep", pareto},
+                                                     {"study", ToJson(study)},
+                                                     {"evaluations_used", evaluations},
+                                                     {"study_controllers", entries},
+                                                     {"controllers", controllers},
+                                                     {"timing",
+                                                      {{"wall_time_s", wall},
+                                                       {"threads", threads},
+                                                       {"ranks", parallel::Ranks()},
+                                                       {"controllers", timings}}},
+                                                     {"provenance", BuildProvenance()}}));
+  }
+  return 0;
+}
+
+}  // namespace uvms::cli

@@ -1,0 +1,110 @@
+// `uvmsbench tune` as a user runs it: exit code 2 for bad input before any trial, and a small
+// real tuning whose output file has the documented layout.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+using nlohmann::json;
+
+#ifdef UVMSBENCH_PATH
+
+class TuneCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = std::filesystem::temp_directory_path() /
+              ("uvms_tune_test_" + std::to_string(::getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(folder_);
+  }
+  void TearDown() override { std::filesystem::remove_all(folder_); }
+
+  // A tune file on the paper's helix, short enough for a test.
+  static json Tune() {
+    return {{"schema", "uvmsbench.tune/1"},
+            {"study", std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json"},
+            {"study_overrides", {{"duration_s", 6}, {"metrics.transient_s", 3}}},
+            {"controller", "smc_eal"},
+            {"parameters", {"eps"}},
+            {"training_trials", {0, 2}},
+            {"validation_trials", {100, 102}},
+            {"algorithm",
+             {{"global", "GN_DIRECT_L"},
+              {"local", "LN_BOBYQA"},
+              {"global_evaluations", 3},
+              {"local_evaluations", 3}}},
+            {"pareto", {{"weights", {0.5, 2}}, {"local_evaluations", 2}}}};
+  }
+
+  // Runs uvmsbench with the tune document and returns its exit code.
+  int Run(const json& tune, const std::string& options) {
+    const std::filesystem::path file = folder_ / "tune.json";
+    std::ofstream(file) << tune.dump(2);
+    const std::string command = std::string(UVMSBENCH_PATH) + " tune " + file.string() + " --out " +
+                                (folder_ / "out.json").string() + " " + options + " 2> " +
+                                (folder_ / "stderr.txt").string();
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  std::string Stderr() const {
+    std::ifstream in(folder_ / "stderr.txt");
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+  std::filesystem::path folder_;
+};
+
+TEST_F(TuneCommand, BadInputExitsWithCodeTwoBeforeAnyTrial) {
+  json unknown_algorithm = Tune();
+  unknown_algorithm["algorithm"]["global"] = "GN_SIMULATED_ANNEALING";
+  json outside_registry = Tune();
+  outside_registry["parameters"] = {json{{"name", "eps"}, {"lower", 1e-9}}};
+  json empty = Tune();
+  empty["parameters"] = json::array();
+  for (const json& tune : {unknown_algorithm, outside_registry, empty}) {
+    EXPECT_EQ(Run(tune, "--threads 1"), 2) << Stderr();
+    // One line naming the file; no evaluation ran, no output was written.
+    EXPECT_NE(Stderr().find("tune.json"), std::string::npos) << Stderr();
+    EXPECT_EQ(Stderr().find("evaluation"), std::string::npos) << Stderr();
+    EXPECT_FALSE(std::filesystem::exists(folder_ / "out.json"));
+  }
+  EXPECT_EQ(Run(Tune(), "--threads zero"), 2) << Stderr();
+  EXPECT_EQ(Run(Tune(), "--threads 1 --out-of-range"), 2) << Stderr();
+}
+
+TEST_F(TuneCommand, WritesTheDocumentedLayout) {
+  ASSERT_EQ(Run(Tune(), "--threads 2 --pareto --quiet"), 0) << Stderr();
+  std::ifstream in(folder_ / "out.json");
+  const json out = json::parse(in);
+  EXPECT_EQ(out["schema"], "uvmsbench.tune/1");
+  EXPECT_EQ(out["tune"], Tune());
+  for (const char* key : {"settings", "study", "evaluations_used", "study_controllers",
+                          "controllers", "timing", "provenance"}) {
+    EXPECT_TRUE(out.contains(key)) << key;
+  }
+  const json& c = out["controllers"][0];
+  EXPECT_EQ(c["controller"], "smc_eal");
+  EXPECT_EQ(c["evaluations"][0]["phase"], "default");
+  EXPECT_EQ(out["study_controllers"][0]["label"], "smc_eal_tuned");
+  EXPECT_LE(c["best"]["training_cost"].get<double>(),
+            c["best"]["default_training_cost"].get<double>());
+  EXPECT_EQ(c["comparison"]["validation"]["cost"]["tuned_minus_default"]["pairs"], 2);
+  EXPECT_EQ(c["pareto"]["points"].size(), 2u);
+  EXPECT_FALSE(c["pareto"]["front"].empty());
+  EXPECT_GT(out["timing"]["wall_time_s"].get<double>(), 0.0);
+  // Wall times live in timing only, so that the rest of the file is reproducible.
+  EXPECT_EQ(c["evaluations"][0].count("wall_time_s"), 0u);
+}
+
+#endif  // UVMSBENCH_PATH
+
+}  // namespace
