@@ -2,6 +2,7 @@
 // Monte Carlo: trials per second on 1 and 2 threads (DESIGN.md section 8).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <random>
 #include <string>
 
@@ -69,11 +70,14 @@ void MonteCarloThroughput(benchmark::State& state) {
                           "controllers=[\"smc_eal\",\"smc_bl\",\"pid\"]"});
   const int threads = static_cast<int>(state.range(0));
   std::size_t trials = 0;
+  double wall_s = 0.0;
   for (auto _ : state) {
+    // Wall time, not the main thread's CPU time: the workers are other threads.
+    const auto start = std::chrono::steady_clock::now();
     trials += RunTrials(study, Registry(), threads, false).size();
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  state.counters["trials_per_s"] =
-      benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
+  state.counters["trials_per_s"] = static_cast<double>(trials) / wall_s;
 }
 BENCHMARK(MonteCarloThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
     ->Iterations(2);

@@ -101,6 +101,8 @@ def write_readme(readme, source, document, times, field):
     counters = {}
     for b in document.get("benchmarks", []):
         name = b.get("run_name", b["name"])
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
         for key in ("trials_per_s", "rhs_evaluations"):
             if key in b:
                 counters.setdefault(name, {})[key] = b[key]
