@@ -235,7 +235,8 @@ def chattering_section(trace_path, readme_dir, transient, controller, study):
     t = trace["t_s"]
     first = next((k for k, tk in enumerate(t) if tk >= transient), len(t))
     lines = [f"### Chattering of `{controller}` on {study}", "",
-             f"From the trace [`{rel(trace_path, readme_dir)}`]({rel(trace_path, readme_dir)}), "
+             f"From the trace `{rel(trace_path, readme_dir)}` (written by `scripts/run_studies.sh`, "
+             "not committed: 5 MB), "
              f"samples with t ≥ {transient:g} s (after the transient): the switching amplitude "
              "A = median over k of |τ_k+1 − τ_k|, the typical jump of the held input from one "
              "sample to the next (peak to peak when it switches every sample); the steady input "

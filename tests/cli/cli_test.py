@@ -215,15 +215,16 @@ def case_plugin(a):
 def case_published_reproduces(a):
     """The committed paper_helix table is what the code computes now (outside timing and
     provenance): a behaviour change must come with regenerated results."""
-    published = os.path.join(a.source, "results", "paper_helix.json")
-    check(os.path.exists(published), "results/paper_helix.json is published")
-    with tempfile.TemporaryDirectory() as tmp:
-        fresh = os.path.join(tmp, "paper_helix.json")
-        run(a.binary, "run", os.path.join("studies", "paper_helix.json"), "--out", fresh,
-            "--threads", "2")
-        same = read_without_timing(fresh) == read_without_timing(published)
-        check(same, "results/paper_helix.json differs from a fresh run: regenerate it with "
-              "scripts/run_studies.sh and commit it with the change")
+    for study in ("paper_helix", "paper_helix_1khz"):
+        published = os.path.join(a.source, "results", study + ".json")
+        check(os.path.exists(published), f"results/{study}.json is published")
+        with tempfile.TemporaryDirectory() as tmp:
+            fresh = os.path.join(tmp, study + ".json")
+            run(a.binary, "run", os.path.join("studies", study + ".json"), "--out", fresh,
+                "--threads", "2")
+            same = read_without_timing(fresh) == read_without_timing(published)
+            check(same, f"results/{study}.json differs from a fresh run: regenerate it with "
+                  "scripts/run_studies.sh and commit it with the change")
 
 
 def main():
