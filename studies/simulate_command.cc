@@ -4,6 +4,7 @@
 
 #include "plant/input_error.h"
 #include "studies/commands.h"
+#include "studies/monte_carlo.h"
 #include "studies/study.h"
 #include "studies/trial.h"
 
@@ -18,24 +19,6 @@ int RunListCommand(Arguments& args, const ControllerRegistry& registry) {
     std::cout << DescribeRegistryText(registry);
   }
   return 0;
-}
-
-nlohmann::json TrialSummary(const Study& study, const TrialResult& result) {
-  nlohmann::json metrics = nlohmann::json::object();
-  for (const auto& [name, value] : ScalarMetrics(result.metrics)) {
-    metrics[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-  }
-  nlohmann::json solver = result.solver;
-  const ControllerSpec& spec = study.controllers[result.controller];
-  return {
-      {"controller", spec.label},
-      {"trial", result.trial},
-      {"status", result.ok ? "ok" : "failed"},
-      {"failure_time_s", result.ok ? nlohmann::json() : nlohmann::json(result.failure_time_s)},
-      {"failure_reason", result.failure_reason},
-      {"metrics", metrics},
-      {"solver", solver},
-  };
 }
 
 int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
@@ -78,7 +61,7 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
   TrialRecording recording;
   const TrialResult result = runner.Run(index, trial, &recording);
   if (trace_path) WriteTraceCsv(*trace_path, recording);
-  std::cout << TrialSummary(study, result).dump(2) << "\n";
+  std::cout << TrialRow(study, result).dump(2) << "\n";
   return 0;
 }
 
