@@ -29,9 +29,7 @@ class RatioReporter : public benchmark::BenchmarkReporter {
  public:
   explicit RatioReporter(benchmark::BenchmarkReporter* display) : display_(display) {}
 
-  bool ReportContext(const Context& context) override {
-    return display_->ReportContext(context);
-  }
+  bool ReportContext(const Context& context) override { return display_->ReportContext(context); }
 
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {

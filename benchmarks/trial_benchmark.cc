@@ -57,17 +57,19 @@ void PaperTrial(benchmark::State& state, const std::string& integrator) {
     state.counters["rhs_evaluations"] = static_cast<double>(result.solver.rhs_evaluations);
   }
 }
-BENCHMARK_CAPTURE(PaperTrial, cvode, std::string("cvode"))->Unit(benchmark::kMillisecond)
+BENCHMARK_CAPTURE(PaperTrial, cvode, std::string("cvode"))
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
-BENCHMARK_CAPTURE(PaperTrial, rk4, std::string("rk4"))->Unit(benchmark::kMillisecond)
+BENCHMARK_CAPTURE(PaperTrial, rk4, std::string("rk4"))
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
 // Monte Carlo throughput: compare_current's realism (current, noise, mismatch, saturation) on
 // 8 trials of 10 s for three controllers, on 1 and 2 threads.
 void MonteCarloThroughput(benchmark::State& state) {
-  const Study study = LoadPublished(
-      "compare_current", {"trials=8", "duration_s=10", "metrics.transient_s=1",
-                          "controllers=[\"smc_eal\",\"smc_bl\",\"pid\"]"});
+  const Study study =
+      LoadPublished("compare_current", {"trials=8", "duration_s=10", "metrics.transient_s=1",
+                                        "controllers=[\"smc_eal\",\"smc_bl\",\"pid\"]"});
   const int threads = static_cast<int>(state.range(0));
   std::size_t trials = 0;
   double wall_s = 0.0;
@@ -79,7 +81,11 @@ void MonteCarloThroughput(benchmark::State& state) {
   }
   state.counters["trials_per_s"] = static_cast<double>(trials) / wall_s;
 }
-BENCHMARK(MonteCarloThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()
+BENCHMARK(MonteCarloThroughput)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
     ->Iterations(2);
 
 }  // namespace

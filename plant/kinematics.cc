@@ -1,8 +1,7 @@
 #include "plant/kinematics.h"
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace uvms {
 
@@ -31,7 +30,7 @@ Matrix3 InverseEulerRateMatrix(double phi, double theta) {
   const double cf = std::cos(phi), sf = std::sin(phi);
   const double ct = std::cos(theta), st = std::sin(theta);
   Matrix3 Ti;
-  Ti << 1.0, 0.0, -st,  //
+  Ti << 1.0, 0.0, -st,   //
       0.0, cf, ct * sf,  //
       0.0, -sf, ct * cf;
   return Ti;
@@ -82,8 +81,8 @@ Vector8 KinematicJacobianDotTimesZeta(const Vector8& xi, const Vector8& zeta) {
   const double q = w[1], r = w[2];
   out[3] = (cf * tt * q - sf * tt * r) * phi_dot + (sf * sec2 * q + cf * sec2 * r) * theta_dot;
   out[4] = (-sf * q - cf * r) * phi_dot;
-  out[5] = (cf / ct * q - sf / ct * r) * phi_dot +
-           (sf * st * sec2 * q + cf * st * sec2 * r) * theta_dot;
+  out[5] =
+      (cf / ct * q - sf / ct * r) * phi_dot + (sf * st * sec2 * q + cf * st * sec2 * r) * theta_dot;
   return out;
 }
 

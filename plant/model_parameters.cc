@@ -1,14 +1,13 @@
 #include "plant/model_parameters.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <nlohmann/json.hpp>
 
 #include "plant/input_error.h"
 
@@ -89,7 +88,8 @@ class ModelReader {
       Fail(path, value, "an array of " + std::to_string(N) + " numbers");
     }
     Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) v[i] = Number(value[i], path + "/" + std::to_string(i), lower, upper);
+    for (int i = 0; i < N; ++i)
+      v[i] = Number(value[i], path + "/" + std::to_string(i), lower, upper);
     return v;
   }
 
@@ -107,8 +107,9 @@ class ModelReader {
     }
     const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
     if (!(moments.minCoeff() > 0.0)) {
-      Fail(path, value, "a positive-definite matrix (smallest eigenvalue " +
-                            std::to_string(moments.minCoeff()) + " kg m^2 > 0)");
+      Fail(path, value,
+           "a positive-definite matrix (smallest eigenvalue " + std::to_string(moments.minCoeff()) +
+               " kg m^2 > 0)");
     }
     if (moments[2] > moments[0] + moments[1] + 1e-12 * scale) {
       Fail(path, value, "principal moments satisfying the triangle inequality I3 <= I1 + I2");
@@ -120,16 +121,14 @@ class ModelReader {
     BodyParameters body;
     body.mass_kg = Number(Quantity(node, path, "mass", "kg"), path + "/mass/value", 0.0, 1e6, true);
     if (has_center_of_mass) {
-      body.center_of_mass_m =
-          Vector<3>(Quantity(node, path, "center_of_mass", "m"), path + "/center_of_mass/value",
-                    -100.0, 100.0);
+      body.center_of_mass_m = Vector<3>(Quantity(node, path, "center_of_mass", "m"),
+                                        path + "/center_of_mass/value", -100.0, 100.0);
     }
     body.inertia_kgm2 = Inertia(Quantity(node, path, "inertia", "kg m^2"), path + "/inertia/value");
     body.buoyancy_fraction = Number(Quantity(node, path, "buoyancy_fraction", "-"),
                                     path + "/buoyancy_fraction/value", 0.0, 100.0);
-    body.center_of_buoyancy_m =
-        Vector<3>(Quantity(node, path, "center_of_buoyancy", "m"),
-                  path + "/center_of_buoyancy/value", -100.0, 100.0);
+    body.center_of_buoyancy_m = Vector<3>(Quantity(node, path, "center_of_buoyancy", "m"),
+                                          path + "/center_of_buoyancy/value", -100.0, 100.0);
     return body;
   }
 
@@ -146,8 +145,8 @@ const json kTranslationRotationUnits(const char* translation, const char* rotati
 ModelParameters ParseModelParameters(const json& document, const std::string& source) {
   const ModelReader in(source);
   in.RequireObject(document, "");
-  in.CheckKeys(document, "", {"schema", "name", "description", "rigid", "gravity", "vehicle",
-                              "links"});
+  in.CheckKeys(document, "",
+               {"schema", "name", "description", "rigid", "gravity", "vehicle", "links"});
   const json& schema = in.Member(document, "", "schema");
   if (schema != "uvmsbench.model/1") in.Fail("/schema", schema, "\"uvmsbench.model/1\"");
 
@@ -159,22 +158,22 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
     if (!document["rigid"].is_boolean()) in.Fail("/rigid", document["rigid"], "true or false");
     p.rigid = document["rigid"].get<bool>();
   }
-  p.gravity_mps2 = in.Number(in.Quantity(document, "", "gravity", "m/s^2"), "/gravity/value",
-                             0.0, 100.0);
+  p.gravity_mps2 =
+      in.Number(in.Quantity(document, "", "gravity", "m/s^2"), "/gravity/value", 0.0, 100.0);
 
   const json& vehicle = in.Member(document, "", "vehicle");
   in.RequireObject(vehicle, "/vehicle");
-  in.CheckKeys(vehicle, "/vehicle", {"mass", "inertia", "buoyancy_fraction",
-                                     "center_of_buoyancy", "added_mass", "quadratic_drag"});
+  in.CheckKeys(vehicle, "/vehicle",
+               {"mass", "inertia", "buoyancy_fraction", "center_of_buoyancy", "added_mass",
+                "quadratic_drag"});
   p.vehicle = in.Body(vehicle, "/vehicle", false);
   const Vector6 added = in.Vector<6>(
       in.Quantity(vehicle, "/vehicle", "added_mass", kTranslationRotationUnits("kg", "kg m^2")),
       "/vehicle/added_mass/value", 0.0, 1e6);
   p.added_mass = added.asDiagonal();
-  p.quadratic_drag = in.Vector<6>(
-      in.Quantity(vehicle, "/vehicle", "quadratic_drag",
-                  kTranslationRotationUnits("kg/m", "kg m^2")),
-      "/vehicle/quadratic_drag/value", 0.0, 1e6);
+  p.quadratic_drag = in.Vector<6>(in.Quantity(vehicle, "/vehicle", "quadratic_drag",
+                                              kTranslationRotationUnits("kg/m", "kg m^2")),
+                                  "/vehicle/quadratic_drag/value", 0.0, 1e6);
 
   const json& links = in.Member(document, "", "links");
   if (!links.is_array() || links.size() != kNumJoints) {
@@ -184,8 +183,9 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
     const std::string path = "/links/" + std::to_string(i);
     const json& link = links[i];
     in.RequireObject(link, path);
-    in.CheckKeys(link, path, {"name", "joint", "mass", "center_of_mass", "inertia",
-                              "buoyancy_fraction", "center_of_buoyancy"});
+    in.CheckKeys(link, path,
+                 {"name", "joint", "mass", "center_of_mass", "inertia", "buoyancy_fraction",
+                  "center_of_buoyancy"});
     p.links[i] = in.Body(link, path, true);
     const std::string jpath = path + "/joint";
     const json& joint = in.Member(link, path, "joint");
@@ -194,10 +194,10 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
     JointParameters& j = p.joints[i];
     j.origin_m = in.Vector<3>(in.Quantity(joint, jpath, "origin", "m"), jpath + "/origin/value",
                               -100.0, 100.0);
-    j.rpy_rad = in.Vector<3>(in.Quantity(joint, jpath, "rpy", "rad"), jpath + "/rpy/value",
-                             -10.0, 10.0);
-    const Vector3 axis = in.Vector<3>(in.Quantity(joint, jpath, "axis", "-"),
-                                      jpath + "/axis/value", -1.0, 1.0);
+    j.rpy_rad =
+        in.Vector<3>(in.Quantity(joint, jpath, "rpy", "rad"), jpath + "/rpy/value", -10.0, 10.0);
+    const Vector3 axis =
+        in.Vector<3>(in.Quantity(joint, jpath, "axis", "-"), jpath + "/axis/value", -1.0, 1.0);
     if (std::abs(axis.norm() - 1.0) > 1e-9) {
       in.Fail(jpath + "/axis/value", in.Quantity(joint, jpath, "axis", "-"), "a unit vector");
     }
@@ -213,8 +213,8 @@ ModelParameters LoadModelParameters(const std::string& path) {
   try {
     file >> document;
   } catch (const json::parse_error& e) {
-    throw InputError(FormatInputError(path, "", "not JSON", std::string("valid JSON (") +
-                                                                e.what() + ")"));
+    throw InputError(
+        FormatInputError(path, "", "not JSON", std::string("valid JSON (") + e.what() + ")"));
   }
   return ParseModelParameters(document, path);
 }
@@ -228,6 +228,8 @@ ModelParameters ApplyRigidSwitch(ModelParameters parameters) {
   return parameters;
 }
 
-std::string DefaultModelPath() { return std::string(UVMS_SOURCE_DIR) + "/plant/models/paper_uvms.json"; }
+std::string DefaultModelPath() {
+  return std::string(UVMS_SOURCE_DIR) + "/plant/models/paper_uvms.json";
+}
 
 }  // namespace uvms

@@ -3,9 +3,8 @@
 // the file carries its value, unit and provenance; see plant/models/paper_uvms.json.
 
 #include <array>
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 #include "plant/types.h"
 
@@ -13,10 +12,10 @@ namespace uvms {
 
 /// One rigid body of the tree, described in its own frame.
 struct BodyParameters {
-  double mass_kg = 0.0;                            ///< [kg]
-  Vector3 center_of_mass_m = Vector3::Zero();      ///< CoM in the body frame [m]
-  Matrix3 inertia_kgm2 = Matrix3::Identity();      ///< inertia tensor about the CoM, body axes [kg m^2]
-  double buoyancy_fraction = 0.0;                  ///< buoyancy / weight [-]
+  double mass_kg = 0.0;                        ///< [kg]
+  Vector3 center_of_mass_m = Vector3::Zero();  ///< CoM in the body frame [m]
+  Matrix3 inertia_kgm2 = Matrix3::Identity();  ///< inertia tensor about the CoM, body axes [kg m^2]
+  double buoyancy_fraction = 0.0;              ///< buoyancy / weight [-]
   Vector3 center_of_buoyancy_m = Vector3::Zero();  ///< CoB in the body frame [m]
   bool operator==(const BodyParameters&) const = default;
 };

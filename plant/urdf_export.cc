@@ -23,11 +23,16 @@ std::string Triple(const Vector3& v) { return Num(v.x()) + " " + Num(v.y()) + " 
 std::string Inertial(const BodyParameters& body) {
   const Matrix3& I = body.inertia_kgm2;
   return "    <inertial>\n"
-         "      <origin xyz=\"" + Triple(body.center_of_mass_m) + "\" rpy=\"0 0 0\"/>\n"
-         "      <mass value=\"" + Num(body.mass_kg) + "\"/>\n"
-         "      <inertia ixx=\"" + Num(I(0, 0)) + "\" ixy=\"" + Num(I(0, 1)) + "\" ixz=\"" +
-         Num(I(0, 2)) + "\" iyy=\"" + Num(I(1, 1)) + "\" iyz=\"" + Num(I(1, 2)) + "\" izz=\"" +
-         Num(I(2, 2)) + "\"/>\n"
+         "      <origin xyz=\"" +
+         Triple(body.center_of_mass_m) +
+         "\" rpy=\"0 0 0\"/>\n"
+         "      <mass value=\"" +
+         Num(body.mass_kg) +
+         "\"/>\n"
+         "      <inertia ixx=\"" +
+         Num(I(0, 0)) + "\" ixy=\"" + Num(I(0, 1)) + "\" ixz=\"" + Num(I(0, 2)) + "\" iyy=\"" +
+         Num(I(1, 1)) + "\" iyz=\"" + Num(I(1, 2)) + "\" izz=\"" + Num(I(2, 2)) +
+         "\"/>\n"
          "    </inertial>\n";
 }
 
@@ -46,11 +51,20 @@ std::string ExportUrdf(const ModelParameters& parameters) {
     const JointParameters& j = parameters.joints[i];
     urdf += "  <link name=\"" + link_names[i + 1] + "\">\n" + Inertial(parameters.links[i]) +
             "  </link>\n";
-    urdf += "  <joint name=\"joint" + std::to_string(i + 1) + "\" type=\"revolute\">\n"
-            "    <parent link=\"" + link_names[i] + "\"/>\n"
-            "    <child link=\"" + link_names[i + 1] + "\"/>\n"
-            "    <origin xyz=\"" + Triple(j.origin_m) + "\" rpy=\"" + Triple(j.rpy_rad) + "\"/>\n"
-            "    <axis xyz=\"" + Triple(j.axis) + "\"/>\n"
+    urdf += "  <joint name=\"joint" + std::to_string(i + 1) +
+            "\" type=\"revolute\">\n"
+            "    <parent link=\"" +
+            link_names[i] +
+            "\"/>\n"
+            "    <child link=\"" +
+            link_names[i + 1] +
+            "\"/>\n"
+            "    <origin xyz=\"" +
+            Triple(j.origin_m) + "\" rpy=\"" + Triple(j.rpy_rad) +
+            "\"/>\n"
+            "    <axis xyz=\"" +
+            Triple(j.axis) +
+            "\"/>\n"
             // Revolute joints need limits in URDF; these are the full turn, never reached.
             "    <limit lower=\"-3.14159265358979\" upper=\"3.14159265358979\" effort=\"1e6\" "
             "velocity=\"1e6\"/>\n"

@@ -1,13 +1,12 @@
 #include "plant/uvms_model.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 
 #include "plant/kinematics.h"
 
@@ -160,24 +159,26 @@ UvmsModel::UvmsModel(const ModelParameters& parameters)
     : parameters_(ApplyRigidSwitch(parameters)) {
   const auto check_body = [](const BodyParameters& body, const std::string& name) {
     if (!(body.mass_kg > 0.0) || !std::isfinite(body.mass_kg)) {
-      throw std::invalid_argument(name + " mass must be positive and finite: " +
-                                  std::to_string(body.mass_kg) + " kg");
+      throw std::invalid_argument(
+          name + " mass must be positive and finite: " + std::to_string(body.mass_kg) + " kg");
     }
     if (body.inertia_kgm2.llt().info() != Eigen::Success) {
       throw std::invalid_argument(name + " inertia must be positive definite");
     }
     if (!(body.buoyancy_fraction >= 0.0)) {
-      throw std::invalid_argument(name + " buoyancy fraction must be >= 0: " +
-                                  std::to_string(body.buoyancy_fraction));
+      throw std::invalid_argument(
+          name + " buoyancy fraction must be >= 0: " + std::to_string(body.buoyancy_fraction));
     }
   };
   check_body(parameters_.vehicle, "vehicle");
   if (!parameters_.vehicle.center_of_mass_m.isZero(0.0)) {
     throw std::invalid_argument("the vehicle frame must sit at its centre of gravity");
   }
-  for (int i = 0; i < kNumJoints; ++i) check_body(parameters_.links[i], "link " + std::to_string(i + 1));
+  for (int i = 0; i < kNumJoints; ++i)
+    check_body(parameters_.links[i], "link " + std::to_string(i + 1));
   if (!parameters_.added_mass.isApprox(parameters_.added_mass.transpose()) ||
-      Eigen::SelfAdjointEigenSolver<Matrix6>(parameters_.added_mass).eigenvalues().minCoeff() < -1e-12) {
+      Eigen::SelfAdjointEigenSolver<Matrix6>(parameters_.added_mass).eigenvalues().minCoeff() <
+          -1e-12) {
     throw std::invalid_argument("the added mass must be symmetric positive semi-definite");
   }
   if ((parameters_.quadratic_drag.array() < 0.0).any()) {
@@ -213,7 +214,8 @@ Matrix8 UvmsModel::CompositeRigidBody(const internal::TreeKinematics& kinematics
   // Composite-rigid-body algorithm (Featherstone 2008, sec. 6.2) on the three-body chain.
   const JointTransform* X = kinematics.X;
   const RigidInertia link2 = InertiaOf(parameters_.links[1]);
-  const RigidInertia composite1 = InertiaOf(parameters_.links[0]).Plus(link2.InParent(X[1].R, X[1].p));
+  const RigidInertia composite1 =
+      InertiaOf(parameters_.links[0]).Plus(link2.InParent(X[1].R, X[1].p));
   const RigidInertia composite0_arm = composite1.InParent(X[0].R, X[0].p);
 
   Matrix8 M = Matrix8::Zero();
@@ -267,8 +269,8 @@ Vector8 UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinemati
   const bool with_restoring = terms == nullptr || !with_inertia;
   Spatial f[kNumBodies];
   for (int b = 0; b < kNumBodies; ++b) {
-    const RigidInertia inertia = b == 0 ? InertiaOf(parameters_.vehicle)
-                                        : InertiaOf(parameters_.links[b - 1]);
+    const RigidInertia inertia =
+        b == 0 ? InertiaOf(parameters_.vehicle) : InertiaOf(parameters_.links[b - 1]);
     if (with_inertia) {
       const Spatial Ia = inertia.Apply(a[b]);
       const Spatial vIv = CrossForce(v[b], inertia.Apply(v[b]));
@@ -326,8 +328,8 @@ Vector8 UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinemati
   return tau;
 }
 
-Vector8 UvmsModel::InverseDynamics(const Vector8& xi, const Vector8& zeta,
-                                   const Vector8& zeta_dot, const CurrentSample& current) const {
+Vector8 UvmsModel::InverseDynamics(const Vector8& xi, const Vector8& zeta, const Vector8& zeta_dot,
+                                   const CurrentSample& current) const {
   return RecursiveNewtonEuler(Kinematics(xi), zeta, zeta_dot, current, true, nullptr);
 }
 

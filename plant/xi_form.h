@@ -9,9 +9,9 @@
 namespace uvms {
 
 struct XiFormDynamics {
-  Matrix8 mass;                           ///< M_xi
+  Matrix8 mass;                                 ///< M_xi
   Vector8 coriolis_and_drag = Vector8::Zero();  ///< C_xi xi_dot + D_xi xi_dot
-  Vector8 restoring = Vector8::Zero();    ///< G_xi
+  Vector8 restoring = Vector8::Zero();          ///< G_xi
 };
 
 /// Throws std::domain_error at the Euler singularity.

@@ -1,10 +1,10 @@
 #include "studies/command_line.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 #include "plant/input_error.h"
 
@@ -29,7 +29,8 @@ std::optional<std::string> Arguments::Option(const std::string& name) {
     }
     if (*it == name) {
       if (it + 1 == args_.end()) {
-        throw InputError(FormatInputError("command line", name, "missing", "a value after " + name));
+        throw InputError(
+            FormatInputError("command line", name, "missing", "a value after " + name));
       }
       std::string value = *(it + 1);
       args_.erase(it, it + 2);
@@ -58,9 +59,9 @@ std::optional<std::string> Arguments::Positional() {
 
 void Arguments::ExpectNoneLeft(const std::string& command) const {
   if (!args_.empty()) {
-    throw InputError(FormatInputError("command line", command, args_.front(),
-                                      "one of the options that `uvmsbench " + command +
-                                          " --help` lists"));
+    throw InputError(
+        FormatInputError("command line", command, args_.front(),
+                         "one of the options that `uvmsbench " + command + " --help` lists"));
   }
 }
 

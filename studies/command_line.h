@@ -1,11 +1,10 @@
 #pragma once
 // Small helpers shared by the subcommands of `uvmsbench`.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace uvms::cli {
 

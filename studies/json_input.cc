@@ -69,16 +69,16 @@ bool JsonInput::Boolean(const nlohmann::json& node, const std::string& path, con
   return value.get<bool>();
 }
 
-std::string JsonInput::String(const nlohmann::json& node, const std::string& path,
-                              const char* key, const std::string& fallback) const {
+std::string JsonInput::String(const nlohmann::json& node, const std::string& path, const char* key,
+                              const std::string& fallback) const {
   if (!node.contains(key)) return fallback;
   const nlohmann::json& value = node.at(key);
   if (!value.is_string()) Fail(JoinPath(path, key), value, "a string");
   return value.get<std::string>();
 }
 
-std::string JsonInput::Choice(const nlohmann::json& node, const std::string& path,
-                              const char* key, const std::string& fallback,
+std::string JsonInput::Choice(const nlohmann::json& node, const std::string& path, const char* key,
+                              const std::string& fallback,
                               std::initializer_list<const char*> choices) const {
   const std::string value = String(node, path, key, fallback);
   std::string list;
@@ -89,9 +89,8 @@ std::string JsonInput::Choice(const nlohmann::json& node, const std::string& pat
   Fail(JoinPath(path, key), node.at(key), "one of: " + list);
 }
 
-Vector8 JsonInput::Vector8Or(const nlohmann::json& node, const std::string& path,
-                             const char* key, const Vector8& fallback, double lower,
-                             double upper) const {
+Vector8 JsonInput::Vector8Or(const nlohmann::json& node, const std::string& path, const char* key,
+                             const Vector8& fallback, double lower, double upper) const {
   if (!node.contains(key)) return fallback;
   const nlohmann::json& value = node.at(key);
   const std::string here = JoinPath(path, key);

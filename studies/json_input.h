@@ -4,9 +4,8 @@
 
 #include <cstdint>
 #include <initializer_list>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "plant/types.h"
 
@@ -36,8 +35,7 @@ class JsonInput {
                      const std::string& fallback) const;
   /// One of `choices`.
   std::string Choice(const nlohmann::json& node, const std::string& path, const char* key,
-                     const std::string& fallback,
-                     std::initializer_list<const char*> choices) const;
+                     const std::string& fallback, std::initializer_list<const char*> choices) const;
   /// An array of 8 numbers in [lower, upper], or a scalar standing for all 8.
   Vector8 Vector8Or(const nlohmann::json& node, const std::string& path, const char* key,
                     const Vector8& fallback, double lower, double upper) const;

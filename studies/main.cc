@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
     if (command == "simulate") return uvms::cli::RunSimulateCommand(arguments, registry);
     if (command == "run") return uvms::cli::RunRunCommand(arguments, registry);
     if (command == "tune") return uvms::cli::RunTuneCommand(arguments, registry);
-    throw uvms::InputError(uvms::FormatInputError(
-        "command line", "command", command.value_or(""), "one of: model, list, simulate, run, tune"));
+    throw uvms::InputError(uvms::FormatInputError("command line", "command", command.value_or(""),
+                                                  "one of: model, list, simulate, run, tune"));
   } catch (const uvms::InputError& e) {
     if (mpi.rank() == 0) std::cerr << "uvmsbench: " << e.what() << "\n";
     return 2;

@@ -1,7 +1,6 @@
 #include <iostream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "plant/input_error.h"
 #include "plant/kinematics.h"
@@ -24,8 +23,8 @@ Vector8 ReadState8(const nlohmann::json& state, const char* key) {
   Vector8 x;
   for (int i = 0; i < kNumDof; ++i) {
     if (!value[i].is_number() || !std::isfinite(value[i].get<double>())) {
-      throw InputError(FormatInputError("--state", path + "/" + std::to_string(i),
-                                        value[i].dump(), "a finite number"));
+      throw InputError(FormatInputError("--state", path + "/" + std::to_string(i), value[i].dump(),
+                                        "a finite number"));
     }
     x[i] = value[i].get<double>();
   }

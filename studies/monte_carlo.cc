@@ -57,9 +57,9 @@ std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegist
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double rate = done / std::max(elapsed, 1e-9);
-    std::fprintf(stderr, "\r%s: %lld/%lld trials, %.1f trials/s, ETA %.0f s   ",
-                 study.name.c_str(), static_cast<long long>(std::min(done, n)),
-                 static_cast<long long>(n), rate, std::max(0.0, (n - done) / rate));
+    std::fprintf(stderr, "\r%s: %lld/%lld trials, %.1f trials/s, ETA %.0f s   ", study.name.c_str(),
+                 static_cast<long long>(std::min(done, n)), static_cast<long long>(n), rate,
+                 std::max(0.0, (n - done) / rate));
     if (done >= n) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
@@ -86,9 +86,9 @@ std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegist
 }
 
 const std::vector<std::string>& HeadlineMetrics() {
-  static const std::vector<std::string> names = {
-      "rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg",
-      "tv_tau_per_s", "effort_N2_s"};
+  static const std::vector<std::string> names = {"rms_position_error_m", "rms_attitude_error_deg",
+                                                 "rms_joint_error_deg", "tv_tau_per_s",
+                                                 "effort_N2_s"};
   return names;
 }
 
@@ -184,8 +184,8 @@ int RunRunCommand(Arguments& args, const ControllerRegistry& registry) {
       threads = 0;
     }
     if (threads < 1 || threads > 1024) {
-      throw InputError(FormatInputError("command line", "--threads", *threads_text,
-                                        "an integer in [1, 1024]"));
+      throw InputError(
+          FormatInputError("command line", "--threads", *threads_text, "an integer in [1, 1024]"));
     }
   }
   nlohmann::json document = ReadJsonFile(*study_path);
@@ -195,8 +195,10 @@ int RunRunCommand(Arguments& args, const ControllerRegistry& registry) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> wall_times;
   const bool progress = parallel::Rank() == 0 && isatty(STDERR_FILENO);
-  const std::vector<nlohmann::json> rows = RunTrials(study, registry, threads, progress, &wall_times);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::vector<nlohmann::json> rows =
+      RunTrials(study, registry, threads, progress, &wall_times);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (parallel::Rank() != 0) return 0;
 
   double trial_seconds = 0.0;

@@ -10,10 +10,9 @@
 // any number of threads or ranks, byte for byte.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "studies/study.h"
 #include "studies/trial.h"

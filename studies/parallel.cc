@@ -1,8 +1,8 @@
 #include "studies/parallel.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
-#include <algorithm>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -128,9 +128,8 @@ std::vector<std::string> DistributedMap(
   for (int r = 1; r < ranks; ++r) {
     byte_displacements[r] = byte_displacements[r - 1] + byte_counts[r - 1];
   }
-  std::string all_bytes(static_cast<std::size_t>(byte_displacements[ranks - 1] +
-                                                 byte_counts[ranks - 1]),
-                        '\0');
+  std::string all_bytes(
+      static_cast<std::size_t>(byte_displacements[ranks - 1] + byte_counts[ranks - 1]), '\0');
   MPI_Allgatherv(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, all_bytes.data(),
                  byte_counts.data(), byte_displacements.data(), MPI_CHAR, MPI_COMM_WORLD);
   std::vector<std::string> results(static_cast<std::size_t>(n));

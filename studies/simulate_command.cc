@@ -1,5 +1,4 @@
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "plant/input_error.h"
@@ -52,8 +51,8 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
       trial = std::stoll(*trial_text, &used);
       if (used != trial_text->size() || trial < 0) throw std::invalid_argument("trial");
     } catch (const std::exception&) {
-      throw InputError(FormatInputError("command line", "--trial", *trial_text,
-                                        "a trial index >= 0"));
+      throw InputError(
+          FormatInputError("command line", "--trial", *trial_text, "a trial index >= 0"));
     }
   }
   const std::size_t index = controller ? study.ControllerIndex(*controller) : 0;

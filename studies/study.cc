@@ -22,8 +22,8 @@ RealismOptions ParseRealism(const JsonInput& in, const nlohmann::json& node,
                             const std::string& path) {
   RealismOptions r;
   if (node.is_null()) return r;
-  in.Object(node, path, {"saturation", "measurement_noise", "measurement_delay_samples",
-                         "model_mismatch"});
+  in.Object(node, path,
+            {"saturation", "measurement_noise", "measurement_delay_samples", "model_mismatch"});
   if (node.contains("saturation")) {
     const std::string p = JoinPath(path, "saturation");
     const nlohmann::json& n = node["saturation"];
@@ -92,18 +92,17 @@ std::size_t Study::ControllerIndex(const std::string& label_or_name) const {
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry) {
   const JsonInput in(source);
-  in.Object(document, "", {"schema", "name", "description", "model", "duration_s",
-                           "control_rate_hz", "initial_state", "trajectory", "integrator",
-                           "current", "realism", "sanity", "metrics", "controllers", "trials",
-                           "seed"});
+  in.Object(document, "",
+            {"schema", "name", "description", "model", "duration_s", "control_rate_hz",
+             "initial_state", "trajectory", "integrator", "current", "realism", "sanity", "metrics",
+             "controllers", "trials", "seed"});
   Study study;
   study.source = source;
   const std::string schema = in.String(document, "", "schema", "uvmsbench.study/1");
   if (schema != "uvmsbench.study/1") {
     in.Fail("/schema", document["schema"], "\"uvmsbench.study/1\"");
   }
-  study.name = in.String(document, "", "name",
-                         std::filesystem::path(source).stem().string());
+  study.name = in.String(document, "", "name", std::filesystem::path(source).stem().string());
   study.description = in.String(document, "", "description", "");
   study.model_path = in.String(document, "", "model", "../plant/models/paper_uvms.json");
   study.resolved_model_path = ResolveModelPath(study.model_path, source);
@@ -117,8 +116,7 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
       in.Number(document, "", "control_rate_hz", study.control_rate_hz, 0.1, 1e5);
 
   // The paper's initial pose, xi0 = [2 2 0 10deg 20deg 0 0 0], at rest.
-  study.initial_state.xi << 2.0, 2.0, 0.0, 10.0 * M_PI / 180.0, 20.0 * M_PI / 180.0, 0.0, 0.0,
-      0.0;
+  study.initial_state.xi << 2.0, 2.0, 0.0, 10.0 * M_PI / 180.0, 20.0 * M_PI / 180.0, 0.0, 0.0, 0.0;
   if (document.contains("initial_state")) {
     const nlohmann::json& n = document["initial_state"];
     in.Object(n, "/initial_state", {"xi", "zeta"});
@@ -131,12 +129,12 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
               "a pitch angle away from +-pi/2 (ZYX Euler singularity)");
     }
   }
-  study.trajectory = Trajectory::FromJson(
-      document.value("trajectory", nlohmann::json::object()), source, "/trajectory");
-  study.integrator = ParseIntegratorOptions(
-      document.value("integrator", nlohmann::json::object()), source, "/integrator");
-  study.current = ParseOceanCurrentParameters(
-      document.value("current", nlohmann::json::object()), source, "/current");
+  study.trajectory = Trajectory::FromJson(document.value("trajectory", nlohmann::json::object()),
+                                          source, "/trajectory");
+  study.integrator = ParseIntegratorOptions(document.value("integrator", nlohmann::json::object()),
+                                            source, "/integrator");
+  study.current = ParseOceanCurrentParameters(document.value("current", nlohmann::json::object()),
+                                              source, "/current");
   study.realism = ParseRealism(in, document.value("realism", nlohmann::json()), "/realism");
   if (document.contains("sanity")) {
     const nlohmann::json& n = document["sanity"];
@@ -184,14 +182,15 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
     if (!labels.insert(spec.label).second) {
       in.Fail(path + "/label", spec.label, "a label not used by another controller");
     }
-    const nlohmann::json params = c.is_object() ? c.value("params", nlohmann::json()) : nlohmann::json();
+    const nlohmann::json params =
+        c.is_object() ? c.value("params", nlohmann::json()) : nlohmann::json();
     spec.params = registry.ResolveParameters(spec.name, params, source, path + "/params");
     study.controllers.push_back(std::move(spec));
   }
   study.trials = in.Integer(document, "", "trials", study.trials, 1, 1000000);
-  study.seed = static_cast<std::uint64_t>(
-      in.Integer(document, "", "seed", static_cast<std::int64_t>(study.seed), 0,
-                 std::numeric_limits<std::int64_t>::max()));
+  study.seed = static_cast<std::uint64_t>(in.Integer(document, "", "seed",
+                                                     static_cast<std::int64_t>(study.seed), 0,
+                                                     std::numeric_limits<std::int64_t>::max()));
   return study;
 }
 
@@ -201,8 +200,8 @@ nlohmann::json ReadJsonFile(const std::string& path) {
   try {
     return nlohmann::json::parse(file);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(FormatInputError(path, "", "not JSON", std::string("valid JSON (") +
-                                                                e.what() + ")"));
+    throw InputError(
+        FormatInputError(path, "", "not JSON", std::string("valid JSON (") + e.what() + ")"));
   }
 }
 
@@ -246,8 +245,8 @@ void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
     } else {
       if (node->is_null()) *node = nlohmann::json::object();
       if (!node->is_object()) {
-        throw InputError(FormatInputError("command line", "--set " + key, part,
-                                          "a key inside an object"));
+        throw InputError(
+            FormatInputError("command line", "--set " + key, part, "a key inside an object"));
       }
       child = &(*node)[part];
     }

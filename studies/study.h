@@ -4,10 +4,9 @@
 // and the master seed. docs/study_files.md lists every key with its default.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
@@ -27,8 +26,8 @@ struct RealismOptions {
   /// Gaussian measurement noise, independent per sample and DOF, added to xi and zeta.
   bool noise_enabled = false;
   /// Standard deviations on xi: 2 cm position, 0.2 deg attitude and joints [m | rad].
-  Vector8 xi_noise_std = (Vector8() << 0.02, 0.02, 0.02, 0.0035, 0.0035, 0.0035, 0.0035, 0.0035)
-                             .finished();
+  Vector8 xi_noise_std =
+      (Vector8() << 0.02, 0.02, 0.02, 0.0035, 0.0035, 0.0035, 0.0035, 0.0035).finished();
   /// Standard deviations on zeta [m/s | rad/s].
   Vector8 zeta_noise_std =
       (Vector8() << 0.01, 0.01, 0.01, 0.0035, 0.0035, 0.0035, 0.0035, 0.0035).finished();
@@ -51,16 +50,16 @@ struct SanityBounds {
 };
 
 struct ControllerSpec {
-  std::string name;         ///< registry name
-  std::string label;        ///< unique within the study; defaults to name
-  nlohmann::json params;    ///< resolved: complete, checked
+  std::string name;       ///< registry name
+  std::string label;      ///< unique within the study; defaults to name
+  nlohmann::json params;  ///< resolved: complete, checked
 };
 
 struct Study {
   std::string source;  ///< the file, for messages
   std::string name;
   std::string description;
-  std::string model_path;          ///< as written in the file
+  std::string model_path;  ///< as written in the file
   std::string resolved_model_path;
   ModelParameters plant;
   double duration_s = 100.0;       ///< [s]

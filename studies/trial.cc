@@ -55,15 +55,14 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
   result.trial = trial;
 
   const std::shared_ptr<const UvmsModel> nominal =
-      study_.realism.mismatch_enabled
-          ? std::make_shared<const UvmsModel>(NominalParameters(trial))
-          : unperturbed_nominal_;
+      study_.realism.mismatch_enabled ? std::make_shared<const UvmsModel>(NominalParameters(trial))
+                                      : unperturbed_nominal_;
   const std::unique_ptr<Controller> controller =
       registry_.Create(spec.name, spec.params, nominal, study_.source,
                        "/controllers/" + std::to_string(controller_index) + "/params");
-  const OceanCurrent current(study_.current, study_.duration_s,
-                             RandomStream(study_.seed, static_cast<std::uint64_t>(trial),
-                                          RandomPurpose::kOceanCurrent));
+  const OceanCurrent current(
+      study_.current, study_.duration_s,
+      RandomStream(study_.seed, static_cast<std::uint64_t>(trial), RandomPurpose::kOceanCurrent));
   const std::unique_ptr<PlantIntegrator> integrator =
       MakePlantIntegrator(study_.integrator, *plant_, &current);
   RandomStream noise(study_.seed, static_cast<std::uint64_t>(trial),
@@ -121,7 +120,8 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
 
     Vector8 tau;
     try {
-      tau = controller->Step(t, seen, Reference{point.position, point.velocity, point.acceleration});
+      tau =
+          controller->Step(t, seen, Reference{point.position, point.velocity, point.acceleration});
     } catch (const std::exception& e) {
       fail(t, std::string("controller: ") + e.what());
       break;
@@ -137,7 +137,8 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
     rec.trace.tau.push_back(tau);
     rec.trace.zeta.push_back(state.zeta);
     if (controller->has_sliding_surface()) rec.trace.s.push_back(controller->sliding_variable());
-    if (controller->boundary_layer()) rec.trace.boundary_layer.push_back(*controller->boundary_layer());
+    if (controller->boundary_layer())
+      rec.trace.boundary_layer.push_back(*controller->boundary_layer());
     if (recording != nullptr) rec.current_E.push_back(current.Sample(t).velocity_E);
 
     if (k + 1 == n) break;
@@ -160,10 +161,10 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
 }
 
 void WriteTraceCsv(const std::string& path, const TrialRecording& recording) {
-  static const char* kXi[kNumDof] = {"x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad",
-                                     "q1_rad", "q2_rad"};
-  static const char* kTau[kNumDof] = {"Fx_N", "Fy_N", "Fz_N", "Wx_Nm", "Wy_Nm", "Wz_Nm",
-                                      "tau1_Nm", "tau2_Nm"};
+  static const char* kXi[kNumDof] = {"x_m",       "y_m",     "z_m",    "phi_rad",
+                                     "theta_rad", "psi_rad", "q1_rad", "q2_rad"};
+  static const char* kTau[kNumDof] = {"Fx_N",  "Fy_N",  "Fz_N",    "Wx_Nm",
+                                      "Wy_Nm", "Wz_Nm", "tau1_Nm", "tau2_Nm"};
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write trace " + path);
   const Trace& tr = recording.trace;

@@ -3,10 +3,10 @@
 // noise, delay, saturation and model mismatch for that trial index.
 //
 //   for k = 0 .. N-1, t_k = k h (h = 1 / control rate):
-//     y_k   = [xi; zeta](t_k) + noise_k                 measurement (RandomPurpose kMeasurementNoise)
-//     tau_k = controller.Step(t_k, y_{k-d}, xi_d(t_k))  d = measurement delay, 0 or 1 sample
-//     u_k   = clamp(tau_k, -tau_max, tau_max)           actuator saturation
-//     integrate the plant on [t_k, t_k+1] with u_k held (zero-order hold)
+//     y_k   = [xi; zeta](t_k) + noise_k                 measurement (RandomPurpose
+//     kMeasurementNoise) tau_k = controller.Step(t_k, y_{k-d}, xi_d(t_k))  d = measurement delay, 0
+//     or 1 sample u_k   = clamp(tau_k, -tau_max, tau_max)           actuator saturation integrate
+//     the plant on [t_k, t_k+1] with u_k held (zero-order hold)
 //
 // The controller runs once per sample, never inside the ODE right-hand side. Every random draw
 // comes from the stream of (master seed, trial index, purpose), so trial i sees the same current,
@@ -30,9 +30,9 @@ struct TrialResult {
   std::size_t controller = 0;  ///< index into Study::controllers
   std::int64_t trial = 0;
   bool ok = true;
-  std::string failure_reason;         ///< empty when ok
+  std::string failure_reason;          ///< empty when ok
   double failure_time_s = kMetricNaN;  ///< [s]
-  TrialMetrics metrics;               ///< all NaN when failed
+  TrialMetrics metrics;                ///< all NaN when failed
   SolverStatistics solver;
   double wall_time_s = 0.0;  ///< timing only: never part of a determinism check [s]
 };

@@ -1,11 +1,12 @@
 // The sampled-data trial loop: determinism, common random numbers, failure recording.
+#include "studies/trial.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "plant/input_error.h"
 #include "studies/study.h"
-#include "studies/trial.h"
 
 namespace uvms {
 namespace {
@@ -96,7 +97,8 @@ TEST(TrialTest, AnUnstableLoopIsAFailedTrialWithAReason) {
   doc["current"] = {{"enabled", false}};
   doc["control_rate_hz"] = 2.0;  // a tiny rate ...
   doc["duration_s"] = 20.0;
-  doc["controllers"] = {{{"name", "ctc"}, {"params", {{"kp", 400.0}, {"kd", 100.0}}}}};  // ... huge gains
+  doc["controllers"] = {
+      {{"name", "ctc"}, {"params", {{"kp", 400.0}, {"kd", 100.0}}}}};  // ... huge gains
   const Study study = Parse(doc, registry);
   const TrialResult result = TrialRunner(study, registry).Run(0, 0);
   EXPECT_FALSE(result.ok);

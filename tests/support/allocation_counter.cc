@@ -1,10 +1,9 @@
 #include "tests/support/allocation_counter.h"
 
+#include <Eigen/Core>
 #include <atomic>
 #include <cstdlib>
 #include <new>
-
-#include <Eigen/Core>
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};
