@@ -16,4 +16,8 @@ if(UVMS_WITH_MPI)
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case run_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
   set_tests_properties(cli.run_mpi_two_ranks PROPERTIES TIMEOUT 300)
+  add_test(NAME cli.tune_mpi_two_ranks
+    COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
+      --source ${UVMS_SOURCE_ROOT} --case tune_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.tune_mpi_two_ranks PROPERTIES TIMEOUT 300)
 endif()

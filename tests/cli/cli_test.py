@@ -160,6 +160,31 @@ def case_run_mpi(a):
               "2 MPI ranks give the same table as one process, byte for byte")
 
 
+def case_tune_mpi(a):
+    """A small tuning gives the same file on 2 MPI ranks as in one process (outside timing and
+    provenance): every rank drives NLopt identically and gathers every trial."""
+    with tempfile.TemporaryDirectory() as tmp:
+        tune = json.load(open(os.path.join(a.source, "studies", "tune_smc_eal.json")))
+        tune["study"] = os.path.join(a.source, "studies", "compare_current.json")
+        tune["study_overrides"] = {"duration_s": 6.0, "metrics.transient_s": 1.0}
+        tune["training_trials"] = [0, 3]
+        tune["validation_trials"] = [100, 103]
+        tune["algorithm"].update({"global": "none", "local_evaluations": 6})
+        tune.pop("pareto", None)
+        path = os.path.join(tmp, "tune.json")
+        json.dump(tune, open(path, "w"))
+        serial, ranks = os.path.join(tmp, "serial.json"), os.path.join(tmp, "ranks.json")
+        run(a.binary, "tune", path, "--out", serial, "--threads", "1")
+        proc = subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2",
+                               a.binary, "tune", path, "--out", ranks, "--threads", "1"],
+                              capture_output=True, text=True)
+        check(proc.returncode == 0, f"mpirun ran the tuning: {proc.stderr[-2000:]}")
+        one, two = json.load(open(serial)), json.load(open(ranks))
+        check(two["timing"].get("ranks") == 2, f"two ranks took part: {two['timing']}")
+        check(deterministic_part(one) == deterministic_part(two),
+              "2 MPI ranks tune exactly as one process")
+
+
 def case_replay(a):
     with tempfile.TemporaryDirectory() as tmp:
         study = shortened_mc(a, tmp, trials=3)
