@@ -24,6 +24,13 @@ def run(binary, *args, expect=0, env=None):
     return proc
 
 
+def run_two_ranks(a, *args):
+    """`uvmsbench ARGS` under mpirun with 2 ranks, as root on any number of cores."""
+    proc = subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2",
+                           a.binary, *args], capture_output=True, text=True)
+    check(proc.returncode == 0, f"mpirun ran {args[0]}: {proc.stderr[-2000:]}")
+
+
 def check(condition, message):
     if not condition:
         sys.exit("FAIL: " + message)
@@ -151,10 +158,7 @@ def case_run_mpi(a):
         study = shortened_mc(a, tmp, trials=3)
         serial, ranks = os.path.join(tmp, "serial.json"), os.path.join(tmp, "ranks.json")
         run(a.binary, "run", study, "--out", serial, "--threads", "1")
-        proc = subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2",
-                               a.binary, "run", study, "--out", ranks, "--threads", "1"],
-                              capture_output=True, text=True)
-        check(proc.returncode == 0, f"mpirun ran: {proc.stderr[-2000:]}")
+        run_two_ranks(a, "run", study, "--out", ranks, "--threads", "1")
         check(json.load(open(ranks))["timing"]["ranks"] == 2, "two ranks took part")
         check(read_without_timing(serial) == read_without_timing(ranks),
               "2 MPI ranks give the same table as one process, byte for byte")
@@ -175,10 +179,7 @@ def case_tune_mpi(a):
         json.dump(tune, open(path, "w"))
         serial, ranks = os.path.join(tmp, "serial.json"), os.path.join(tmp, "ranks.json")
         run(a.binary, "tune", path, "--out", serial, "--threads", "1")
-        proc = subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2",
-                               a.binary, "tune", path, "--out", ranks, "--threads", "1"],
-                              capture_output=True, text=True)
-        check(proc.returncode == 0, f"mpirun ran the tuning: {proc.stderr[-2000:]}")
+        run_two_ranks(a, "tune", path, "--out", ranks, "--threads", "1")
         one, two = json.load(open(serial)), json.load(open(ranks))
         check(two["timing"].get("ranks") == 2, f"two ranks took part: {two['timing']}")
         check(deterministic_part(one) == deterministic_part(two),
