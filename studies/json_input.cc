@@ -16,6 +16,16 @@ std::string Interval(double lower, double upper) {
 
 }  // namespace
 
+nlohmann::json FiniteOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+nlohmann::json ToJsonArray(const Vector8& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < kNumDof; ++i) out.push_back(v[i]);
+  return out;
+}
+
 void JsonInput::Fail(const std::string& path, const nlohmann::json& value,
                      const std::string& expected) const {
   std::string shown = value.is_null() ? "missing" : value.dump();

@@ -44,6 +44,13 @@ class JsonInput {
   std::string source_;
 };
 
+/// A number, or null where it is NaN or infinite (JSON has no such numbers): how every result
+/// table writes a metric that could not be computed.
+nlohmann::json FiniteOrNull(double x);
+
+/// The 8 entries of v as a JSON array.
+nlohmann::json ToJsonArray(const Vector8& v);
+
 /// "/a/b" + "c" -> "/a/b/c".
 inline std::string JoinPath(const std::string& path, const std::string& key) {
   return path + "/" + key;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "plant/input_error.h"
+#include "studies/json_input.h"
 
 namespace uvms {
 namespace {
@@ -477,9 +478,8 @@ double MetricValue(const TrialMetrics& metrics, std::string_view name) {
 json ToJson(const TrialMetrics& metrics) {
   json out = json::object();
   // nlohmann writes NaN as null already; spelling it out keeps that true for any serializer.
-  VisitMetrics(metrics, false, [&](const std::string& name, double value) {
-    out[name] = std::isnan(value) ? json(nullptr) : json(value);
-  });
+  VisitMetrics(metrics, false,
+               [&](const std::string& name, double value) { out[name] = FiniteOrNull(value); });
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include "plant/urdf_export.h"
 #include "plant/uvms_model.h"
 #include "studies/commands.h"
+#include "studies/json_input.h"
 
 namespace uvms::cli {
 namespace {
@@ -29,12 +30,6 @@ Vector8 ReadState8(const nlohmann::json& state, const char* key) {
     x[i] = value[i].get<double>();
   }
   return x;
-}
-
-nlohmann::json ToJson(const Vector8& v) {
-  nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < kNumDof; ++i) out.push_back(v[i]);
-  return out;
 }
 
 }  // namespace
@@ -77,13 +72,13 @@ int RunModelCommand(Arguments& args) {
   const UvmsModel model(parameters);
   const Matrix8 M = model.MassMatrix(xi);
   nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < kNumDof; ++r) rows.push_back(ToJson(M.row(r).transpose()));
+  for (int r = 0; r < kNumDof; ++r) rows.push_back(ToJsonArray(M.row(r).transpose()));
   const nlohmann::json out = {
       {"model", parameters.name},
       {"rigid", parameters.rigid},
       {"M", rows},
-      {"bias", ToJson(model.Bias(xi, zeta))},
-      {"g", ToJson(model.Restoring(xi))},
+      {"bias", ToJsonArray(model.Bias(xi, zeta))},
+      {"g", ToJsonArray(model.Restoring(xi))},
   };
   std::cout << out.dump() << "\n";
   return 0;

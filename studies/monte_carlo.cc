@@ -10,16 +10,13 @@
 
 #include "plant/input_error.h"
 #include "studies/commands.h"
+#include "studies/json_input.h"
 #include "studies/parallel.h"
 #include "studies/provenance.h"
 #include "studies/statistics.h"
 
 namespace uvms {
 namespace {
-
-nlohmann::json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
-}
 
 double RowMetric(const nlohmann::json& row, const std::string& name) {
   const nlohmann::json& metrics = row.at("metrics");
@@ -33,13 +30,13 @@ double RowMetric(const nlohmann::json& row, const std::string& name) {
 nlohmann::json TrialRow(const Study& study, const TrialResult& result) {
   nlohmann::json metrics = nlohmann::json::object();
   for (const auto& [name, value] : ScalarMetrics(result.metrics)) {
-    metrics[name] = NumberOrNull(value);
+    metrics[name] = FiniteOrNull(value);
   }
   return {
       {"controller", study.controllers[result.controller].label},
       {"trial", result.trial},
       {"status", result.ok ? "ok" : "failed"},
-      {"failure_time_s", result.ok ? nlohmann::json() : NumberOrNull(result.failure_time_s)},
+      {"failure_time_s", result.ok ? nlohmann::json() : FiniteOrNull(result.failure_time_s)},
       {"failure_reason", result.failure_reason},
       {"metrics", metrics},
       {"solver", nlohmann::json(result.solver)},

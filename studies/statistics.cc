@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "studies/json_input.h"
+
 namespace uvms {
 namespace {
 
@@ -71,8 +73,6 @@ void RequireProbability(double p, const char* what, bool closed) {
                                 (closed ? " outside [0, 1]" : " outside (0, 1)"));
   }
 }
-
-json NullIfNaN(double x) { return std::isnan(x) ? json(nullptr) : json(x); }
 
 }  // namespace
 
@@ -250,31 +250,31 @@ PairedComparison ComparePaired(std::span<const double> a, std::span<const double
 json ToJson(const SampleStatistics& s) {
   return {{"count", s.count},
           {"excluded", s.excluded},
-          {"mean", NullIfNaN(s.mean)},
-          {"std", NullIfNaN(s.std_dev)},
-          {"median", NullIfNaN(s.median)},
-          {"p5", NullIfNaN(s.p5)},
-          {"p95", NullIfNaN(s.p95)},
-          {"min", NullIfNaN(s.min)},
-          {"max", NullIfNaN(s.max)},
+          {"mean", FiniteOrNull(s.mean)},
+          {"std", FiniteOrNull(s.std_dev)},
+          {"median", FiniteOrNull(s.median)},
+          {"p5", FiniteOrNull(s.p5)},
+          {"p95", FiniteOrNull(s.p95)},
+          {"min", FiniteOrNull(s.min)},
+          {"max", FiniteOrNull(s.max)},
           {"ci_level", s.confidence},
-          {"ci_low", NullIfNaN(s.ci_low)},
-          {"ci_high", NullIfNaN(s.ci_high)}};
+          {"ci_low", FiniteOrNull(s.ci_low)},
+          {"ci_high", FiniteOrNull(s.ci_high)}};
 }
 
 json ToJson(const PairedComparison& c) {
   return {{"pairs", c.pairs},
           {"excluded", c.excluded},
-          {"mean_difference", NullIfNaN(c.difference.mean)},
-          {"ci_low", NullIfNaN(c.difference.ci_low)},
-          {"ci_high", NullIfNaN(c.difference.ci_high)},
+          {"mean_difference", FiniteOrNull(c.difference.mean)},
+          {"ci_low", FiniteOrNull(c.difference.ci_low)},
+          {"ci_high", FiniteOrNull(c.difference.ci_high)},
           {"ci_level", c.difference.confidence},
           {"difference", ToJson(c.difference)},
           {"a_less", c.a_less},
           {"b_less", c.b_less},
           {"ties", c.ties},
-          {"fraction_a_less", NullIfNaN(c.fraction_a_less)},
-          {"sign_test_p", NullIfNaN(c.sign_test_p)}};
+          {"fraction_a_less", FiniteOrNull(c.fraction_a_less)},
+          {"sign_test_p", FiniteOrNull(c.sign_test_p)}};
 }
 
 }  // namespace uvms

@@ -12,12 +12,6 @@
 namespace uvms {
 namespace {
 
-nlohmann::json ToJsonArray(const Vector8& v) {
-  nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < kNumDof; ++i) out.push_back(v[i]);
-  return out;
-}
-
 RealismOptions ParseRealism(const JsonInput& in, const nlohmann::json& node,
                             const std::string& path) {
   RealismOptions r;

@@ -24,8 +24,7 @@ bool AllFinite(const PlantState& x) { return x.xi.allFinite() && x.zeta.allFinit
 TrialRunner::TrialRunner(const Study& study, const ControllerRegistry& registry)
     : study_(study),
       registry_(registry),
-      plant_(std::make_shared<const UvmsModel>(study.plant)),
-      unperturbed_nominal_(plant_) {}
+      plant_(std::make_shared<const UvmsModel>(study.plant)) {}
 
 ModelParameters TrialRunner::NominalParameters(std::int64_t trial) const {
   ModelParameters p = study_.plant;
@@ -56,7 +55,7 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
 
   const std::shared_ptr<const UvmsModel> nominal =
       study_.realism.mismatch_enabled ? std::make_shared<const UvmsModel>(NominalParameters(trial))
-                                      : unperturbed_nominal_;
+                                      : plant_;
   const std::unique_ptr<Controller> controller =
       registry_.Create(spec.name, spec.params, nominal, study_.source,
                        "/controllers/" + std::to_string(controller_index) + "/params");

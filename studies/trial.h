@@ -63,8 +63,7 @@ class TrialRunner {
  private:
   const Study& study_;
   const ControllerRegistry& registry_;
-  std::shared_ptr<const UvmsModel> plant_;
-  std::shared_ptr<const UvmsModel> unperturbed_nominal_;
+  std::shared_ptr<const UvmsModel> plant_;  ///< also the nominal model without mismatch
 };
 
 /// Writes a recording as CSV with a header naming every column with its unit.

@@ -29,8 +29,6 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-json FiniteOrNull(double x) { return std::isfinite(x) ? json(x) : json(); }
-
 // --- Algorithms -------------------------------------------------------------------------------
 
 struct AlgorithmInfo {
