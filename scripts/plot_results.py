@@ -18,7 +18,8 @@ Figures, for each study <s> (names are fixed so that README links stay valid):
   <s>_inputs_joints.png        tau1, tau2 (Fig. 7)
   <s>_tracking_errors.png      position, attitude and joint error norms over time
   <s>_sliding_surface.png      |s_i(t)| per DOF for every sliding-mode controller, log scale
-  <s>_boxplots.png             per-trial RMS errors, chattering and effort across controllers
+  <s>_boxplots.png             per-trial tracking-phase RMS errors, chattering and mean-square
+                               input across controllers
                                (studies with more than one trial)
   <s>_tracking_vs_chattering.png  mean RMS position error against mean TV/s, 95 % CI bars
   tune_pareto.png              the tuners' Pareto fronts, RMS error against TV/s
@@ -47,6 +48,7 @@ import numpy as np  # noqa: E402
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from validate_results import load_tables  # noqa: E402  (the shared table reader)
+from update_readme import with_fallback  # noqa: E402  (the effort column of older tables)
 
 DPI = 110
 XI = ["x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad", "q1_rad", "q2_rad"]
@@ -68,7 +70,9 @@ LOG_RATIO = 10.0  # an axis goes logarithmic when its positive data span more th
 HEADLINE = [("rms_position_error_m", "RMS position error [m]"),
             ("rms_attitude_error_deg", "RMS attitude error [deg]"),
             ("tv_tau_per_s", "chattering: TV(τ) per second [N/s, N m/s summed]"),
-            ("effort_N2_s", "effort ∫‖τ‖² dt [N² s, mixed]")]
+            ("mean_square_input_N2", "mean-square input (1/T)∫‖τ‖² dt [N², mixed]")]
+# A table written before mean_square_input_N2 existed shows effort_N2_s in its place.
+FALLBACK = {"mean_square_input_N2": ("effort_N2_s", "effort ∫‖τ‖² dt [N² s, mixed]")}
 
 STYLE = {
     "font.family": "DejaVu Sans",
@@ -177,6 +181,27 @@ def transient_of(doc):
         return 0.0
 
 
+def late_start_of(doc):
+    """Start of the window-robustness check's later window, transient_s + robustness_shift_s;
+    None without one."""
+    shift = doc["study"]["metrics"].get("robustness_shift_s") if doc else None
+    return transient_of(doc) + float(shift) if shift else None
+
+
+def mark_phases(ax, transient, late):
+    if transient > 0:
+        ax.axvline(transient, color="k", lw=0.8, ls=":")
+    if late is not None:
+        ax.axvline(late, color="k", lw=0.8, ls="-.", alpha=0.6)
+
+
+def phases_text(transient, late):
+    parts = [f"dotted: tracking phase from {transient:g} s"] if transient > 0 else []
+    if late is not None:
+        parts.append(f"dash-dot: robustness window from {late:g} s")
+    return f" ({'; '.join(parts)})" if parts else ""
+
+
 # --- trace figures ------------------------------------------------------------------------------
 
 def fig_trajectory(study, traces, labels, out, written):
@@ -271,7 +296,7 @@ def angle_error_deg(e_rad):
     return np.degrees((e_rad + np.pi) % (2 * np.pi) - np.pi)
 
 
-def fig_errors(study, traces, order, transient, out, written):
+def fig_errors(study, traces, order, transient, late, out, written):
     """Error norms over time for every controller with a trace (log scale)."""
     fig, axes = plt.subplots(3, 1, figsize=(8.0, 7.0), sharex=True)
     parts = [("position error ‖e_xyz‖ [m]", lambda tr: np.sqrt(sum(tr["e_" + c] ** 2 for c in XI[:3]))),
@@ -282,12 +307,10 @@ def fig_errors(study, traces, order, transient, out, written):
         for label, color in labels_colors(order):
             tr = traces[label]
             ax.semilogy(tr["t_s"], np.maximum(norm(tr), 1e-12), color=color, lw=0.8, label=label)
-        if transient > 0:
-            ax.axvline(transient, color="k", lw=0.8, ls=":")
+        mark_phases(ax, transient, late)
         ax.set_ylabel(ylabel)
     axes[0].legend(loc="upper right", ncol=4)
-    axes[-1].set_xlabel("time [s]" + (f" (dotted: end of the {transient:g} s transient window)"
-                                      if transient > 0 else ""))
+    axes[-1].set_xlabel("time [s]" + phases_text(transient, late))
     fig.suptitle(f"{study}: tracking error norms")
     fig.tight_layout()
     save(fig, out, f"{study}_tracking_errors.png", written)
@@ -306,7 +329,7 @@ def window_max(t, x, width_s):
 SLIDING_WINDOW_S = 0.25
 
 
-def fig_sliding(study, traces, order, transient, out, written):
+def fig_sliding(study, traces, order, transient, late, out, written):
     """|s_i(t)| per DOF for every sliding-mode controller with s in its trace: the maximum over
     0.25 s windows, so that chattering bands of several controllers stay readable."""
     smc = [l for l in order if "s_x_m_per_s" in traces[l]]
@@ -322,10 +345,11 @@ def fig_sliding(study, traces, order, transient, out, written):
             ax.semilogy(tw, np.maximum(s, 1e-12), color=color, lw=0.9, label=label)
         ax.set_ylabel(f"|s| {XI_LABEL[i]} [{S_UNIT[i]}]")
         ax.set_ylim(bottom=max(1e-9, ax.get_ylim()[0]))
-        if transient > 0:
-            ax.axvline(transient, color="k", lw=0.8, ls=":")
+        mark_phases(ax, transient, late)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
+    if transient > 0 or late is not None:
+        fig.text(0.5, 0.005, phases_text(transient, late).strip(" ()"), ha="center", fontsize=7)
     axes[0][0].legend(loc="upper right", ncol=3)
     fig.suptitle(f"{study}: sliding variables s = c e + ė, max |s| over {SLIDING_WINDOW_S:g} s "
                  "windows (log scale)")
@@ -343,7 +367,7 @@ def per_trial(doc, label, metric):
 def fig_boxplots(study, doc, out, written):
     labels = [c["label"] for c in doc["controllers"]]
     fig, axes = plt.subplots(2, 2, figsize=(9.5, 7.0))
-    for ax, (metric, title) in zip(axes.flat, HEADLINE):
+    for ax, (metric, title) in zip(axes.flat, with_fallback(doc, HEADLINE, FALLBACK)):
         data = [per_trial(doc, l, metric) for l in labels]
         present = [(l, d) for l, d in zip(labels, data) if d.size]
         if not present:
@@ -359,7 +383,7 @@ def fig_boxplots(study, doc, out, written):
         log_axes(ax, [], list(np.concatenate([d for _, d in present])))
         ax.set_ylabel(title, fontsize=8)
     trials = doc["study"]["trials"]
-    fig.suptitle(f"{study}: per-trial metrics over {trials} Monte Carlo trials "
+    fig.suptitle(f"{study}: per-trial tracking-phase metrics over {trials} Monte Carlo trials "
                  "(box: quartiles, whiskers: 5-95 %, dots: beyond)")
     fig.tight_layout()
     save(fig, out, f"{study}_boxplots.png", written)
@@ -412,6 +436,7 @@ AXIS_LABELS = {
     "rms_attitude_error_deg": "mean RMS attitude error [deg]",
     "rms_joint_error_deg": "mean RMS joint error [deg]",
     "effort_N2_s": "mean effort ∫‖τ‖² dt [N² s, mixed]",
+    "mean_square_input_N2": "mean mean-square input (1/T)∫‖τ‖² dt [N², mixed]",
 }
 
 
@@ -551,8 +576,9 @@ def main(argv=None):
             fig_trajectory(study, study_traces, shown, args.out, written)
             fig_inputs(study, study_traces, shown, args.zoom,
                        transient if transient > 0 else 5.0, args.out, written)
-            fig_errors(study, study_traces, with_trace, transient, args.out, written)
-            fig_sliding(study, study_traces, with_trace, transient, args.out, written)
+            late = late_start_of(doc)
+            fig_errors(study, study_traces, with_trace, transient, late, args.out, written)
+            fig_sliding(study, study_traces, with_trace, transient, late, args.out, written)
         if doc:
             if doc["study"]["trials"] > 1:
                 fig_boxplots(study, doc, args.out, written)

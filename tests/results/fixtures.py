@@ -9,7 +9,27 @@ import os
 import random
 
 HEADLINE = ["rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg",
-            "tv_tau_per_s", "effort_N2_s"]
+            "tv_tau_per_s", "effort_N2_s", "mean_square_input_N2"]
+# Typical sizes of every metric the fixture rows carry (the C++ writers' keys, docs/metrics.md):
+# the tracking phase, its copy over the window shifted by robustness_shift_s (late_*), the
+# transient phase, and for sliding-mode controllers the reaching times and sliding fractions.
+TRACKING = {"rms_position_error_m": 1e-3, "rms_attitude_error_deg": 1e-2,
+            "rms_joint_error_deg": 1e-2, "tv_tau_per_s": 1e4, "effort_N2_s": 1e6,
+            "mean_square_input_N2": 1e4, "max_position_error_m": 3e-3,
+            "max_attitude_error_deg": 3e-2, "max_joint_error_deg": 3e-2,
+            "iae_position_error_m_s": 1e-3, "hf_fraction_mean": 0.01}
+LATE = ["rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg",
+        "max_position_error_m", "max_attitude_error_deg", "max_joint_error_deg", "tv_tau_per_s",
+        "mean_square_input_N2"]
+TRANSIENT = {"transient_iae_position_error_m_s": 1.0, "transient_iae_attitude_error_deg_s": 10.0,
+             "transient_iae_joint_error_deg_s": 5.0, "overshoot_position_m": 0.1,
+             "overshoot_attitude_deg": 1.0, "overshoot_joint_deg": 0.5,
+             "settling_time_position_s": 0.3, "settling_time_attitude_s": 0.3,
+             "settling_time_joint_s": 0.2}
+DOFS = ["x", "y", "z", "phi", "theta", "psi", "q1", "q2"]
+SLIDING = dict([("reaching_time_s", 0.4), ("sliding_fraction_min", 0.95)]
+               + [(f"reaching_time_{d}_s", 0.3) for d in DOFS]
+               + [(f"sliding_fraction_{d}", 0.97) for d in DOFS])
 XI = ["x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad", "q1_rad", "q2_rad"]
 TAU = ["Fx_N", "Fy_N", "Fz_N", "Wx_Nm", "Wy_Nm", "Wz_Nm", "tau1_Nm", "tau2_Nm"]
 CONTROLLERS = [
@@ -62,8 +82,18 @@ def paired(a, b):
             "sign_test_p": 1.0}
 
 
-def study(name="fixture_study", trials=3, controllers=CONTROLLERS):
-    return {
+def entries(controllers):
+    """Study-file controller entries of (name, params) or (label, name, params) tuples."""
+    out = []
+    for c in controllers:
+        label, name, params = (c[0], c[0], c[1]) if len(c) == 2 else c
+        out.append({"name": name, "label": label, "params": params})
+    return out
+
+
+def study(name="fixture_study", trials=3, controllers=CONTROLLERS, disturbed=False,
+          first_trial=None):
+    out = {
         "schema": "uvmsbench.study/1", "name": name, "description": "a synthetic study",
         "model": "../plant/models/paper_uvms.json", "duration_s": 2.0, "control_rate_hz": 100.0,
         "initial_state": {"xi": [2.0, 2.0, 0.0, 0.17, 0.35, 0.0, 0.0, 0.0], "zeta": [0.0] * 8},
@@ -71,16 +101,19 @@ def study(name="fixture_study", trials=3, controllers=CONTROLLERS):
                        "center_m": [0.0, 0.0, 0.0], "attitude_rad": [0.0, 0.0, 0.0],
                        "joints_rad": [0.17, 0.35]},
         "integrator": {"kind": "cvode", "cvode": {"method": "adams"}, "rk4": {"max_substep_s": 0.005}},
-        "current": {"enabled": False, "mean_speed_mps": 0.3},
+        "current": {"enabled": disturbed, "mean_speed_mps": 0.3},
         "realism": {"saturation": {"enabled": False, "tau_max": [500.0] * 8},
                     "measurement_noise": {"enabled": False, "xi_std": [0.02] * 8, "zeta_std": [0.01] * 8},
                     "measurement_delay_samples": 0,
-                    "model_mismatch": {"enabled": False, "spread": 0.2}},
+                    "model_mismatch": {"enabled": disturbed, "spread": 0.2}},
         "sanity": {"max_position_error_m": 100.0, "max_speed_mps": 50.0, "max_angular_rate_radps": 50.0},
-        "metrics": {"transient_s": 0.5, "hf_cutoff_hz": 5.0},
-        "controllers": [{"name": n, "label": n, "params": p} for n, p in controllers],
+        "metrics": {"transient_s": 0.5, "robustness_shift_s": 1.0, "hf_cutoff_hz": 5.0},
+        "controllers": entries(controllers),
         "trials": trials, "seed": 1,
     }
+    if first_trial is not None:
+        out["first_trial"] = first_trial
+    return out
 
 
 PROVENANCE = {"build_type": "Release", "commit": "0" * 40, "compiler": "GNU 12.2.0",
@@ -88,26 +121,43 @@ PROVENANCE = {"build_type": "Release", "commit": "0" * 40, "compiler": "GNU 12.2
               "tree_dirty": False}
 
 
-def result_table(name="fixture_study", trials=3, fail=("pid", 1)):
-    """A complete, valid result table; `fail` = (label, trial) marks one failed trial."""
+def trial_metrics(rng, i, label, name, failed):
+    """The metrics of one fixture row: every TRACKING, late_*, TRANSIENT key, and the SLIDING
+    ones for sliding-mode controllers; all null when the trial failed."""
+    metrics = {m: (i + 1) * (1.0 + 0.1 * rng.random()) * scale for m, scale in TRACKING.items()}
+    metrics.update({f"late_{m}": metrics[m] * (1.0 + 0.002 * rng.random()) for m in LATE})
+    metrics.update({m: scale * (1.0 + 0.1 * rng.random()) for m, scale in TRANSIENT.items()})
+    metrics["window_start_s"], metrics["late_window_start_s"] = 0.5, 1.5
+    if name.startswith("smc_"):
+        metrics["s_zero_crossings_mean_per_s"] = 49.0
+        metrics.update({m: scale * (1.0 + 0.02 * rng.random()) for m, scale in SLIDING.items()})
+    return {m: None if failed else v for m, v in metrics.items()}
+
+
+def result_table(name="fixture_study", trials=3, fail=("pid", 1), controllers=CONTROLLERS,
+                 values=None, disturbed=False, first_trial=None):
+    """A complete, valid result table; `fail` = (label, t) marks the t-th trial failed. Rows are
+    numbered from `first_trial` (as studies/monte_carlo.cc numbers them), 0 without it.
+    `values`, if given, is {label: {metric: value or [one value per trial]}} and overrides (or,
+    for a metric not made otherwise, adds) those metrics of that controller's rows."""
     rng = random.Random(7)
-    s = study(name, trials)
-    labels = [c["label"] for c in s["controllers"]]
+    s = study(name, trials, controllers, disturbed, first_trial)
     rows = []
-    for i, label in enumerate(labels):
+    for i, c in enumerate(s["controllers"]):
+        label = c["label"]
         for t in range(trials):
             failed = fail is not None and (label, t) == tuple(fail)
-            metrics = {m: None if failed else (i + 1) * (1.0 + 0.1 * rng.random()) * scale
-                       for m, scale in zip(HEADLINE, (1e-3, 1e-2, 1e-2, 1e4, 1e6))}
-            metrics["window_start_s"] = None if failed else 0.5
-            if label.startswith("smc_"):
-                metrics["s_zero_crossings_mean_per_s"] = None if failed else 49.0
-            rows.append({"controller": label, "trial": t, "status": "failed" if failed else "ok",
+            metrics = trial_metrics(rng, i, label, c["name"], failed)
+            for metric, v in (values or {}).get(label, {}).items():
+                metrics[metric] = None if failed else (v[t] if isinstance(v, list) else v)
+            rows.append({"controller": label, "trial": (first_trial or 0) + t,
+                         "status": "failed" if failed else "ok",
                          "failure_time_s": 1.25 if failed else None,
                          "failure_reason": "non-finite state" if failed else "",
                          "metrics": metrics,
                          "solver": {"advances": 200, "steps": 900, "rhs_evaluations": 2000,
                                     "jacobian_evaluations": 0}})
+    labels = [c["label"] for c in s["controllers"]]
     controllers = []
     for c in s["controllers"]:
         mine = [r for r in rows if r["controller"] == c["label"]]
@@ -118,13 +168,12 @@ def result_table(name="fixture_study", trials=3, fail=("pid", 1)):
                             "trials": trials, "failed": len(failures), "failures": failures,
                             "statistics": {m: summarize([r["metrics"].get(m) for r in mine])
                                            for m in names}})
-    pairs = []
-    for a in range(len(labels)):
-        for b in range(a + 1, len(labels)):
-            for m in HEADLINE:
-                x = [r["metrics"][m] for r in rows if r["controller"] == labels[a]]
-                y = [r["metrics"][m] for r in rows if r["controller"] == labels[b]]
-                pairs.append(dict(paired(x, y), a=labels[a], b=labels[b], metric=m))
+    pairs = []  # the study's first controller against each other one, per headline metric
+    for b in labels[1:]:
+        for m in HEADLINE:
+            x = [r["metrics"][m] for r in rows if r["controller"] == labels[0]]
+            y = [r["metrics"][m] for r in rows if r["controller"] == b]
+            pairs.append(dict(paired(x, y), a=labels[0], b=b, metric=m))
     return {"schema": "uvmsbench.result/1", "study": s, "controllers": controllers,
             "paired_differences": pairs, "trials": rows,
             "timing": {"wall_time_s": 1.0, "threads": 1, "ranks": 1, "trials_run": len(rows),
@@ -138,8 +187,10 @@ def comparison(default, tuned):
             "relative_change": None if not d["mean"] else (t["mean"] - d["mean"]) / d["mean"]}
 
 
-def tune_table(controller="smc_eal", pareto=True):
-    """A complete, valid tune table for one controller."""
+def tune_table(controller="smc_eal", pareto=True, study_file="fixture_study.json", params=None,
+               training_trials=(0, 2)):
+    """A complete, valid tune table for one controller, tuned on `study_file` over
+    `training_trials` [begin, end); `params` are the best point's parameters."""
     metrics = sorted(HEADLINE)
     evaluations = []
     for i, (k, phase) in enumerate([(20.0, "default"), (10.0, "global"), (5.0, "local"),
@@ -154,7 +205,8 @@ def tune_table(controller="smc_eal", pareto=True):
                               "cost": comparison([3.5, 3.6], [3.2, 3.3]), "metrics": training,
                               "per_trial": {"trial": list(range(*span)), "default_cost": [3.5, 3.6],
                                             "tuned_cost": [3.2, 3.3]}}
-    entry = {"name": controller, "label": controller + "_tuned", "params": {"c": 1.0, "eps": 0.05, "k": 5.0}}
+    entry = {"name": controller, "label": controller + "_tuned",
+             "params": params or {"c": 1.0, "eps": 0.05, "k": 5.0}}
     tuning = {
         "controller": controller,
         "search_space": [{"name": "k", "parameter": "k", "scale": "log", "lower": 0.1,
@@ -170,7 +222,8 @@ def tune_table(controller="smc_eal", pareto=True):
         "best": {"evaluation": 2, "phase": "local", "variables": {"k": 5.0}, "params": entry["params"],
                  "improved": True, "training_cost": 3.3, "default_training_cost": 3.5},
         "tuned_controller": entry,
-        "comparison": {"training": trial_set([0, 2]), "validation": trial_set([100, 102])},
+        "comparison": {"training": trial_set(list(training_trials)),
+                       "validation": trial_set([100, 102])},
         "evaluations": evaluations,
     }
     if pareto:
@@ -191,13 +244,13 @@ def tune_table(controller="smc_eal", pareto=True):
                       for e in (3, 2, 1)],
         }
     return {"schema": "uvmsbench.tune/1",
-            "tune": {"schema": "uvmsbench.tune/1", "study": "fixture_study.json", "controller": controller},
-            "settings": {"study": "fixture_study.json", "controllers": [controller],
+            "tune": {"schema": "uvmsbench.tune/1", "study": study_file, "controller": controller},
+            "settings": {"study": study_file, "controllers": [controller],
                          "parameters": {controller: [{"name": "k"}]}, "per_dof": False,
                          "cost": {"weights": {"rms_position_error_m": 1.0, "tv_tau_per_s": 1.0},
                                   "constraints": [], "failure_penalty": 1000.0,
                                   "constraint_penalty": 100.0, "references": {}},
-                         "training_trials": [0, 2], "validation_trials": [100, 102],
+                         "training_trials": list(training_trials), "validation_trials": [100, 102],
                          "algorithm": {"global": "GN_DIRECT_L", "local": "LN_SBPLX",
                                        "global_evaluations": 2, "local_evaluations": 2,
                                        "xtol_rel": 1e-4, "ftol_rel": 1e-6,

@@ -19,7 +19,8 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fixtures  # noqa: E402
 
-ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
+ROOT = os.path.abspath(sys.argv[1] if __name__ == "__main__" and len(sys.argv) > 1
+                       else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PLOT = os.path.join(ROOT, "scripts", "plot_results.py")
 README = os.path.join(ROOT, "scripts", "update_readme.py")
 failures = []
@@ -46,6 +47,12 @@ def main():
         traces = os.path.join(results, "traces")
         os.makedirs(traces)
         fixtures.write_json(os.path.join(results, "paper_helix.json"), fixtures.result_table("paper_helix"))
+        fixtures.write_json(os.path.join(results, "compare_current.json"),
+                            fixtures.result_table("compare_current", disturbed=True))
+        tuned = [(n + "_tuned", n, p) for n, p in fixtures.CONTROLLERS]
+        fixtures.write_json(os.path.join(results, "compare_tuned.json"),
+                            fixtures.result_table("compare_tuned", controllers=tuned, fail=None,
+                                                  disturbed=True, first_trial=1000))
         fixtures.write_json(os.path.join(results, "tune_smc_eal.json"), fixtures.tune_table())
         fixtures.write_trace(os.path.join(traces, "paper_helix_smc_eal.csv"), sliding=True)
         fixtures.write_trace(os.path.join(traces, "paper_helix_pid.csv"), sliding=False)
@@ -56,9 +63,11 @@ def main():
                             "--out", os.path.join(results, out), "--overlay", "pid", "--zoom", "1", "1.2")
             check(f"plot_results exit 0 ({out})", code == 0, err)
             figures.append(sorted(os.listdir(os.path.join(results, out))))
-        expected = sorted(f"paper_helix_{s}.png" for s in (
+        expected = sorted([f"paper_helix_{s}.png" for s in (
             "trajectory_3d", "inputs_position", "inputs_attitude", "inputs_joints", "tracking_errors",
-            "sliding_surface", "boxplots", "tracking_vs_chattering")) + ["tune_pareto.png"]
+            "sliding_surface", "boxplots", "tracking_vs_chattering")]
+            + [f"{study}_{s}.png" for study in ("compare_current", "compare_tuned")
+               for s in ("boxplots", "tracking_vs_chattering")] + ["tune_pareto.png"])
         check("every figure written", figures[0] == expected, f"{figures[0]} != {expected}")
         same = [f for f in figures[0] if filecmp.cmp(os.path.join(results, "figures", f),
                                                      os.path.join(results, "figures_again", f), shallow=False)]
@@ -84,12 +93,29 @@ def main():
         check("text outside the markers kept", first.startswith(before) and first.endswith(after))
         check("old section replaced", "old text" not in first)
         for needle in ("### paper_helix", "| `smc_eal` |", "| `pid` |", "| `ctc` |", "1/3 |",
+                       "### The paper's claims, tested", "| (a) accurate tracking |",
+                       "| (e) better accuracy than the alternatives under disturbances |",
+                       "Tracking phase (transient t < 0.5 s; tracking t ≥ 0.5 s; robustness check: "
+                       "window from 1.5 s):", "Transient phase (transient t < 0.5 s;",
+                       "| mean-square input (1/T)∫‖τ‖²dt [N²]¹ | failed |", "| `pid` | — |",
+                       "moves each of the 15 tracking means by less than its 95 % CI half-width",
+                       "3 trials (1000–1002)", "| `smc_eal_tuned` (smc_eal) |",
+                       "Paired differences `smc_eal_tuned` − rival",
                        "### Chattering of `smc_eal` on paper_helix", "| F_x |",
-                       "### Tuning: default against tuned", "validation (held out), trials 100–101",
+                       "### Tuning: default against tuned", "| 0–1 / 100–101 |",
+                       "| [`smc_eal`](results/tune_smc_eal.json) |",
+                       "No tune table yet for `smc_cr`, `smc_bl`, `smc_pr`, `smc_sta`, `pid` and `ctc`.",
+                       "Not in `results/` yet: `paper_helix_1khz.json`, `compare_current_noise.json`",
                        "Paired differences `smc_eal` − rival",
                        "(results/figures/paper_helix_trajectory_3d.png)", "(results/paper_helix.json)",
                        "scripts/update_readme.py"):
             check(f"README has {needle!r}", needle in first)
+        order = [first.find(h) for h in ("### The paper's claims, tested", "### Without disturbance",
+                                         "#### paper_helix", "### Under disturbance",
+                                         "#### compare_tuned", "#### compare_current",
+                                         "### Tuning: default against tuned")]
+        check("sections in order: claims, no disturbance, compare_tuned before compare_current",
+              -1 not in order and order == sorted(order), str(order))
         code, _ = run(README, *args)
         with open(readme, encoding="utf-8") as f:
             check("README byte-identical on a second run", f.read() == first)
@@ -120,6 +146,13 @@ def main():
         print("\n".join("FAIL " + f for f in failures), file=sys.stderr)
         return 1
     return 0
+
+
+
+def test_main():
+    """The same checks under pytest (/usr/bin/python3 -m pytest tests/results)."""
+    failures.clear()
+    assert main() == 0, "\n".join(failures)
 
 
 if __name__ == "__main__":

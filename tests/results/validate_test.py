@@ -20,7 +20,8 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fixtures  # noqa: E402
 
-ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
+ROOT = os.path.abspath(sys.argv[1] if __name__ == "__main__" and len(sys.argv) > 1
+                       else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 VALIDATOR = os.path.join(ROOT, "scripts", "validate_results.py")
 SCHEMAS = os.path.join(ROOT, "results")
 failures = []
@@ -72,6 +73,12 @@ def main():
         fixtures.write_json(os.path.join(good, "fixture_study.json"), result)
         fixtures.write_json(os.path.join(good, "tune_fixture.json"), tune)
         expect("valid result and tune tables pass", good, 0, "2 of 2 file(s) valid")
+        # compare_tuned.json runs trials first_trial .. first_trial + trials - 1, and its rows
+        # carry those numbers (studies/monte_carlo.cc).
+        held_out = os.path.join(tmp, "held_out")
+        fixtures.write_json(os.path.join(held_out, "compare_tuned.json"),
+                            fixtures.result_table("compare_tuned", first_trial=1000))
+        expect("a table numbered from study.first_trial passes", held_out, 0, "1 of 1 file(s) valid")
 
         cases = [
             ("missing provenance", result, lambda d: d.pop("provenance"),
@@ -103,6 +110,17 @@ def main():
              ["/controllers/0/statistics: no statistics for s_zero_crossings_mean_per_s"]),
             ("study echo without trials", result, lambda d: d["study"].pop("trials"),
              ["/study: missing required key 'trials'"]),
+            ("negative first trial", result, lambda d: set_path(d, ["study", "first_trial"], -1),
+             ["/study/first_trial: -1 is below the minimum 0"]),
+            ("sliding fraction above 1", result,
+             lambda d: set_path(d, ["trials", 0, "metrics", "sliding_fraction_min"], 1.5),
+             ["/trials/0/metrics/sliding_fraction_min: 1.5 is above the maximum 1"]),
+            ("negative reaching time", result,
+             lambda d: set_path(d, ["trials", 1, "metrics", "reaching_time_x_s"], -0.1),
+             ["/trials/1/metrics/reaching_time_x_s: -0.1 is below the minimum 0"]),
+            ("negative late RMS error", result,
+             lambda d: set_path(d, ["trials", 2, "metrics", "late_rms_position_error_m"], -1e-3),
+             ["/trials/2/metrics/late_rms_position_error_m: -0.001 is below the minimum 0"]),
             ("tune: best outside the evaluations", tune,
              lambda d: set_path(d, ["controllers", 0, "best", "evaluation"], 99),
              ["/controllers/0/best/evaluation: index 99 outside the 5 evaluations"]),
@@ -149,6 +167,27 @@ def main():
         print("\n".join("FAIL " + f for f in failures), file=sys.stderr)
         return 1
     return 0
+
+
+
+def test_jsonschema_agrees():
+    """A standard 2020-12 validator (python3-jsonschema) gives the same verdicts on the fixture
+    tables with every new key, and on a broken copy."""
+    jsonschema = __import__("pytest").importorskip("jsonschema")
+    with open(os.path.join(SCHEMAS, "result.schema.json"), encoding="utf-8") as f:
+        schema = json.load(f)
+    validator = jsonschema.Draft202012Validator(schema)
+    doc = fixtures.result_table("held_out", first_trial=1000)
+    assert not list(validator.iter_errors(doc))
+    doc["trials"][0]["metrics"]["sliding_fraction_x"] = 1.5
+    assert [list(e.absolute_path) for e in validator.iter_errors(doc)] == \
+        [["trials", 0, "metrics", "sliding_fraction_x"]]
+
+
+def test_main():
+    """The same checks under pytest (/usr/bin/python3 -m pytest tests/results)."""
+    failures.clear()
+    assert main() == 0, "\n".join(failures)
 
 
 if __name__ == "__main__":
