@@ -21,6 +21,10 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry);
 /// controller on trials 0..N-1, statistics, the result table.
 int RunRunCommand(Arguments& args, const ControllerRegistry& registry);
 
+/// `uvmsbench bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value
+///  ...]`: the matched-disturbance bound |d| and the noise level of s along the reference.
+int RunBoundsCommand(Arguments& args, const ControllerRegistry& registry);
+
 /// `uvmsbench tune TUNE.json --out FILE.json [--threads N] [--pareto]`: NLopt gain tuning.
 int RunTuneCommand(Arguments& args, const ControllerRegistry& registry);
 

@@ -29,6 +29,9 @@ constexpr const char* kUsage =
     "  run STUDY.json --out FILE.json [--threads N] [--set key=value ...]\n"
     "        every controller on every trial (Monte Carlo); the result table. Under mpirun the\n"
     "        trials are spread over the ranks and the table is the same\n"
+    "  bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value ...]\n"
+    "        the matched disturbance d = J Mhat^-1 (tau_true - tau_nominal) along the reference\n"
+    "        (p50, p99, max of |d| per DOF) and the noise level of s: eps and phi design\n"
     "  tune TUNE.json --out FILE.json [--threads N] [--pareto]\n"
     "        NLopt gain tuning over the registry's bounds\n";
 
@@ -52,9 +55,11 @@ int main(int argc, char** argv) {
     if (command == "list") return uvms::cli::RunListCommand(arguments, registry);
     if (command == "simulate") return uvms::cli::RunSimulateCommand(arguments, registry);
     if (command == "run") return uvms::cli::RunRunCommand(arguments, registry);
+    if (command == "bounds") return uvms::cli::RunBoundsCommand(arguments, registry);
     if (command == "tune") return uvms::cli::RunTuneCommand(arguments, registry);
-    throw uvms::InputError(uvms::FormatInputError("command line", "command", command.value_or(""),
-                                                  "one of: model, list, simulate, run, tune"));
+    throw uvms::InputError(
+        uvms::FormatInputError("command line", "command", command.value_or(""),
+                               "one of: model, list, simulate, run, bounds, tune"));
   } catch (const uvms::InputError& e) {
     if (mpi.rank() == 0) std::cerr << "uvmsbench: " << e.what() << "\n";
     return 2;

@@ -1,5 +1,6 @@
-# Suites for studies/: reference trajectories, trial metrics, Monte Carlo statistics.
+# Suites for studies/: reference trajectories, trial metrics, Monte Carlo statistics, bounds.
 uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
   LIBS uvms_studies uvms_test_support)
 uvms_add_test(studies_metrics_test SOURCES metrics_test.cc LIBS uvms_studies)
 uvms_add_test(studies_statistics_test SOURCES statistics_test.cc LIBS uvms_studies)
+uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_studies)

@@ -1,0 +1,256 @@
+#include "studies/bounds.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "plant/kinematics.h"
+#include "plant/random.h"
+#include "studies/json_input.h"
+#include "studies/parallel.h"
+#include "studies/statistics.h"
+#include "studies/trial.h"
+
+namespace uvms {
+namespace {
+
+using Matrix83 = Eigen::Matrix<double, kNumDof, 3>;
+
+/// d(J(xi) zeta)/d(phi, theta, psi): how an attitude error moves xi_dot = J zeta.
+/// With R = Rz(psi) Ry(theta) Rx(phi) and dRx/dphi = Rx S(e_x), dRy/dtheta = Ry S(e_y),
+/// dRz/dpsi = S(e_z) Rz; T(phi, theta) as in plant/kinematics.cc.
+Matrix83 AttitudeDerivativeOfXiDot(const Vector8& xi, const Vector8& zeta) {
+  const double phi = xi[3], theta = xi[4], psi = xi[5];
+  const Matrix3 R = RotationZyx(phi, theta, psi);
+  const Matrix3 Rx = Eigen::AngleAxisd(phi, Vector3::UnitX()).toRotationMatrix();
+  const Vector3 v = zeta.head<3>();
+  const double q = zeta[4], r = zeta[5];
+  const double cf = std::cos(phi), sf = std::sin(phi);
+  const double ct = std::cos(theta), st = std::sin(theta), tt = st / ct, sec2 = 1.0 / (ct * ct);
+  Matrix83 D = Matrix83::Zero();
+  D.block<3, 1>(0, 0) = R * Vector3::UnitX().cross(v);
+  D.block<3, 1>(0, 1) = R * Rx.transpose() * Vector3::UnitY().cross(Rx * v);
+  D.block<3, 1>(0, 2) = Vector3::UnitZ().cross(R * v);
+  D.block<3, 1>(3, 0) << cf * tt * q - sf * tt * r, -sf * q - cf * r, (cf * q - sf * r) / ct;
+  D.block<3, 1>(3, 1) << (sf * q + cf * r) * sec2, 0.0, (sf * q + cf * r) * st * sec2;
+  return D;
+}
+
+/// The sorted sample's p50, p99 and max, entry by entry over the DOFs.
+struct PooledQuantiles {
+  Vector8 p50, p99, max;
+};
+
+PooledQuantiles Pool(std::vector<std::vector<double>>* per_dof) {
+  PooledQuantiles q;
+  for (int i = 0; i < kNumDof; ++i) {
+    std::vector<double>& x = (*per_dof)[i];
+    std::sort(x.begin(), x.end());
+    q.p50[i] = Quantile(x, 0.50);
+    q.p99[i] = Quantile(x, 0.99);
+    q.max[i] = x.empty() ? std::nan("") : x.back();
+  }
+  return q;
+}
+
+std::string FormatNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", x);
+  return text;
+}
+
+}  // namespace
+
+const std::vector<std::string>& DofNames() {
+  static const std::vector<std::string> names = {"x", "y", "z", "phi", "theta", "psi", "q1", "q2"};
+  return names;
+}
+
+const std::vector<std::string>& DisturbanceUnits() {
+  static const std::vector<std::string> units = {"m/s^2",   "m/s^2",   "m/s^2",   "rad/s^2",
+                                                 "rad/s^2", "rad/s^2", "rad/s^2", "rad/s^2"};
+  return units;
+}
+
+BodyReference BodyReferenceOf(const TrajectoryPoint& reference) {
+  BodyReference body;
+  body.zeta = ZetaFromXiDot(reference.position, reference.velocity);
+  body.zeta_dot = ZetaFromXiDot(
+      reference.position,
+      reference.acceleration - KinematicJacobianDotTimesZeta(reference.position, body.zeta));
+  return body;
+}
+
+Vector8 MatchedDisturbance(const UvmsModel& plant, const UvmsModel& nominal,
+                           const TrajectoryPoint& reference, const CurrentSample& current) {
+  const Vector8& xi = reference.position;
+  if (IsNearEulerSingularity(xi)) {
+    throw std::domain_error(
+        "the reference reaches the Euler singularity (theta = " + FormatNumber(xi[4]) + " rad)");
+  }
+  const BodyReference body = BodyReferenceOf(reference);
+  const Vector8 tau_true = plant.InverseDynamics(xi, body.zeta, body.zeta_dot, current);
+  const Vector8 tau_nominal = nominal.InverseDynamics(xi, body.zeta, body.zeta_dot);
+  const Vector8 acceleration = nominal.MassMatrix(xi).llt().solve(tau_true - tau_nominal);
+  return XiDot(xi, acceleration);
+}
+
+std::vector<Vector8> DisturbanceAlongReference(const Study& study, const UvmsModel& plant,
+                                               const UvmsModel& nominal,
+                                               const OceanCurrent* current) {
+  const std::int64_t n = study.num_samples();
+  std::vector<Vector8> d;
+  d.reserve(static_cast<std::size_t>(n));
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / study.control_rate_hz;
+    const CurrentSample sample = current != nullptr ? current->Sample(t) : CurrentSample{};
+    try {
+      d.push_back(MatchedDisturbance(plant, nominal, study.trajectory.Evaluate(t), sample));
+    } catch (const std::domain_error& e) {
+      throw std::domain_error("t = " + FormatNumber(t) + " s: " + e.what());
+    }
+  }
+  return d;
+}
+
+Vector8 SurfaceNoiseStd(const TrajectoryPoint& reference, const Vector8& c,
+                        const Vector8& xi_noise_std, const Vector8& zeta_noise_std) {
+  const Vector8& xi = reference.position;
+  // ds/dxi_m = -(diag(c) + d(J zeta_d)/dxi): on the attitude rows the slope and the rotation act
+  // on the same noise n_xi,k, so they add before squaring.
+  Matrix8 S_xi = c.asDiagonal();
+  S_xi.middleCols<3>(3) += AttitudeDerivativeOfXiDot(xi, BodyReferenceOf(reference).zeta);
+  const Vector8 variance = S_xi.cwiseAbs2() * xi_noise_std.cwiseAbs2() +
+                           KinematicJacobian(xi).cwiseAbs2() * zeta_noise_std.cwiseAbs2();
+  return variance.cwiseSqrt();
+}
+
+DisturbanceBounds ComputeDisturbanceBounds(const Study& study, const ControllerRegistry& registry,
+                                           std::int64_t trials, int threads) {
+  if (trials < 1) throw std::invalid_argument("trials must be >= 1: " + std::to_string(trials));
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1: " + std::to_string(threads));
+  const TrialRunner runner(study, registry);
+  const std::int64_t n = study.num_samples();
+  DisturbanceBounds bounds;
+  bounds.study = study.name;
+  bounds.source = study.source;
+  bounds.trials = trials;
+  bounds.samples_per_trial = n;
+
+  // Each trial's |d| travels as raw doubles, so that threads and ranks hand back exact bits.
+  const std::vector<std::string> per_trial =
+      parallel::DistributedMap(trials, threads, [&](std::int64_t trial) {
+        std::unique_ptr<const UvmsModel> perturbed;
+        if (study.realism.mismatch_enabled) {
+          perturbed = std::make_unique<const UvmsModel>(runner.NominalParameters(trial));
+        }
+        const UvmsModel& nominal = perturbed ? *perturbed : runner.plant();
+        const OceanCurrent current(study.current, study.duration_s,
+                                   RandomStream(study.seed, static_cast<std::uint64_t>(trial),
+                                                RandomPurpose::kOceanCurrent));
+        const std::vector<Vector8> d =
+            DisturbanceAlongReference(study, runner.plant(), nominal, &current);
+        std::string bytes(d.size() * sizeof(Vector8), '\0');
+        for (std::size_t k = 0; k < d.size(); ++k) {
+          const Vector8 magnitude = d[k].cwiseAbs();
+          std::memcpy(bytes.data() + k * sizeof(Vector8), magnitude.data(), sizeof(Vector8));
+        }
+        return bytes;
+      });
+
+  std::vector<std::vector<double>> pooled(kNumDof);
+  for (std::vector<double>& x : pooled) x.reserve(static_cast<std::size_t>(trials * n));
+  for (const std::string& bytes : per_trial) {
+    Vector8 trial_max = Vector8::Zero();
+    for (std::size_t k = 0; k < bytes.size() / sizeof(Vector8); ++k) {
+      Vector8 magnitude;
+      std::memcpy(magnitude.data(), bytes.data() + k * sizeof(Vector8), sizeof(Vector8));
+      trial_max = trial_max.cwiseMax(magnitude);
+      for (int i = 0; i < kNumDof; ++i) pooled[i].push_back(magnitude[i]);
+    }
+    bounds.d_abs_max_per_trial.push_back(trial_max);
+  }
+  const PooledQuantiles d = Pool(&pooled);
+  bounds.d_abs_p50 = d.p50;
+  bounds.d_abs_p99 = d.p99;
+  bounds.d_abs_max = d.max;
+
+  for (const ControllerSpec& spec : study.controllers) {
+    const auto c = spec.params.find("c");
+    if (c == spec.params.end() || !c->is_array() || c->size() != kNumDof) continue;
+    SurfaceNoise noise{.label = spec.label};
+    for (int i = 0; i < kNumDof; ++i) noise.c[i] = (*c)[i].get<double>();
+    bounds.sigma_s.push_back(noise);
+  }
+  bounds.sigma_s.push_back(SurfaceNoise{.label = "c=1"});
+  for (SurfaceNoise& noise : bounds.sigma_s) {
+    if (!study.realism.noise_enabled) continue;
+    std::vector<std::vector<double>> samples(kNumDof);
+    for (std::int64_t k = 0; k < n; ++k) {
+      const TrajectoryPoint point =
+          study.trajectory.Evaluate(static_cast<double>(k) / study.control_rate_hz);
+      const Vector8 sigma =
+          SurfaceNoiseStd(point, noise.c, study.realism.xi_noise_std, study.realism.zeta_noise_std);
+      for (int i = 0; i < kNumDof; ++i) samples[i].push_back(sigma[i]);
+    }
+    const PooledQuantiles q = Pool(&samples);
+    noise.p50 = q.p50;
+    noise.max = q.max;
+  }
+  return bounds;
+}
+
+nlohmann::json ToJson(const DisturbanceBounds& bounds) {
+  nlohmann::json per_trial = nlohmann::json::array();
+  for (const Vector8& m : bounds.d_abs_max_per_trial) per_trial.push_back(ToJsonArray(m));
+  nlohmann::json sigma_s = nlohmann::json::object();
+  for (const SurfaceNoise& noise : bounds.sigma_s) {
+    sigma_s[noise.label] = {{"c", ToJsonArray(noise.c)},
+                            {"p50", ToJsonArray(noise.p50)},
+                            {"max", ToJsonArray(noise.max)}};
+  }
+  return {
+      {"schema", "uvmsbench.bounds/1"},
+      {"study", bounds.study},
+      {"source", bounds.source},
+      {"trials", bounds.trials},
+      {"samples_per_trial", bounds.samples_per_trial},
+      {"dofs", DofNames()},
+      {"units", DisturbanceUnits()},
+      {"d_abs",
+       {{"p50", ToJsonArray(bounds.d_abs_p50)},
+        {"p99", ToJsonArray(bounds.d_abs_p99)},
+        {"max", ToJsonArray(bounds.d_abs_max)}}},
+      {"d_abs_max_per_trial", per_trial},
+      {"sigma_s", sigma_s},
+      {"formula", "d = J Mhat^-1 (tau_true - tau_nominal) along the reference"},
+  };
+}
+
+std::string FormatDisturbanceBounds(const DisturbanceBounds& bounds) {
+  // sigma_s always ends with "c=1", so the first entry is a study controller when there is one.
+  const SurfaceNoise& noise = bounds.sigma_s.front();
+  std::ostringstream out;
+  out << "bounds: study " << bounds.study << " (" << bounds.source << "), " << bounds.trials
+      << " trials x " << bounds.samples_per_trial
+      << " samples; d = J Mhat^-1 (tau_true - tau_nominal) along the reference\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%-6s %-8s %11s %11s %11s   %-7s %s\n", "dof", "unit", "p50|d|",
+                "p99|d|", "max|d|", "", ("sigma_s p50 (" + noise.label + ")").c_str());
+  out << line;
+  for (int i = 0; i < kNumDof; ++i) {
+    std::snprintf(line, sizeof line, "%-6s %-8s %11.4e %11.4e %11.4e   %-7s %11.4e\n",
+                  DofNames()[i].c_str(), DisturbanceUnits()[i].c_str(), bounds.d_abs_p50[i],
+                  bounds.d_abs_p99[i], bounds.d_abs_max[i], i < 3 ? "m/s" : "rad/s", noise.p50[i]);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace uvms

@@ -1,0 +1,318 @@
+// The matched-disturbance bound d = J Mhat^-1 (tau_true - tau_nominal) and the noise level of s
+// (studies/bounds.h): hand-worked cases, Fossen's current terms, a finite-difference check of the
+// sigma_s linearisation, the study-level wiring and determinism.
+#include "studies/bounds.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <numbers>
+
+#include "plant/input_error.h"
+#include "plant/kinematics.h"
+#include "plant/random.h"
+#include "studies/commands.h"
+#include "studies/trial.h"
+
+namespace uvms {
+namespace {
+
+const ModelParameters& Paper() {
+  static const ModelParameters p = LoadModelParameters(DefaultModelPath());
+  return p;
+}
+
+/// At rest at zero attitude with the paper's joint angles (10, 20) deg.
+TrajectoryPoint RestingReference() {
+  TrajectoryPoint point;
+  point.position << 0, 0, 0, 0, 0, 0, 10 * std::numbers::pi / 180, 20 * std::numbers::pi / 180;
+  return point;
+}
+
+/// |a - b| <= tolerance |b| in the Euclidean norm.
+::testing::AssertionResult RelativelyNear(const Vector8& a, const Vector8& b, double tolerance) {
+  const double error = (a - b).norm();
+  if (error <= tolerance * b.norm()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "|a - b| = " << error << " > " << tolerance << " |b| = " << tolerance * b.norm()
+         << "\na = " << a.transpose() << "\nb = " << b.transpose();
+}
+
+// Worked by hand: a pure surge acceleration a at zero attitude. Only the vehicle's mass differs
+// (mhat = 0.85 m), so every other term of the inverse dynamics is the same in both models and
+// cancels, drag and added mass included, and the vehicle stays neutrally buoyant in both
+// (buoyancy = weight): tau_true - tau_nominal = (m - mhat) a e_x. With J = I,
+// d = Mhat^-1 e_x (m - mhat) a, in particular d_x = (m - mhat) a [Mhat^-1]_xx.
+TEST(BoundsTest, VehicleMassMismatchOnASurgeAccelerationByHand) {
+  ModelParameters nominal_parameters = Paper();
+  nominal_parameters.vehicle.mass_kg *= 0.85;
+  const UvmsModel plant(Paper()), nominal(nominal_parameters);
+  const double dm = Paper().vehicle.mass_kg - nominal_parameters.vehicle.mass_kg;
+  const double a = 0.3;  // [m/s^2]
+  for (const double u : {0.0, 0.5}) {
+    TrajectoryPoint point = RestingReference();
+    point.velocity[0] = u;  // surge drag is then the same in both models
+    point.acceleration[0] = a;
+    const Vector8 d = MatchedDisturbance(plant, nominal, point, {});
+    const Matrix8 Mhat_inverse = nominal.MassMatrix(point.position).inverse();
+    const Vector8 expected = Mhat_inverse.col(0) * dm * a;
+    EXPECT_TRUE(RelativelyNear(d, expected, 1e-12)) << "u = " << u;
+    EXPECT_NEAR(d[0], dm * a * Mhat_inverse(0, 0), 1e-12 * std::abs(d[0])) << "u = " << u;
+    // The surge error is of the order of the mass error over the surge inertia (vehicle, added
+    // mass and arm): d_x ~ dm a / M_xx, within the arm's coupling.
+    EXPECT_GT(d[0], 0.9 * dm * a / nominal.MassMatrix(point.position)(0, 0));
+  }
+}
+
+// With the rigid switch (no added mass, drag or buoyancy) the weight differs too. Restoring
+// forces sit on the left of M zeta_dot + ... + g(xi) = tau with g_z = -(W - B) cos(theta) cos(phi)
+// (Fossen 2011, sec. 4.1): holding a heavier vehicle takes more upward (-z) thrust, so at zero
+// attitude tau_true - tau_nominal = (m - mhat) [a, 0, -g, 0, ...].
+TEST(BoundsTest, RigidVehicleMassMismatchAddsTheWeight) {
+  ModelParameters true_parameters = Paper();
+  true_parameters.rigid = true;
+  true_parameters = ApplyRigidSwitch(true_parameters);
+  ModelParameters nominal_parameters = true_parameters;
+  nominal_parameters.vehicle.mass_kg *= 1.1;
+  const UvmsModel plant(true_parameters), nominal(nominal_parameters);
+  const double dm = true_parameters.vehicle.mass_kg - nominal_parameters.vehicle.mass_kg;
+  const double a = -0.2, g = true_parameters.gravity_mps2;
+  TrajectoryPoint point = RestingReference();
+  point.velocity[0] = 0.4;
+  point.acceleration[0] = a;
+  Vector8 dtau = Vector8::Zero();
+  dtau[0] = dm * a;
+  dtau[2] = -dm * g;
+  const Vector8 expected = nominal.MassMatrix(point.position).inverse() * dtau;
+  EXPECT_TRUE(RelativelyNear(MatchedDisturbance(plant, nominal, point, {}), expected, 1e-12));
+}
+
+// At a yawed attitude the body-frame error is rotated back into E: with psi = 30 deg the
+// surge-direction force (m - mhat) R^T a_E gives d = J Mhat^-1 that.
+TEST(BoundsTest, YawMapsTheBodyFrameErrorIntoTheEarthFrame) {
+  ModelParameters nominal_parameters = Paper();
+  nominal_parameters.vehicle.mass_kg *= 1.2;
+  const UvmsModel plant(Paper()), nominal(nominal_parameters);
+  const double dm = Paper().vehicle.mass_kg - nominal_parameters.vehicle.mass_kg;
+  TrajectoryPoint point = RestingReference();
+  point.position[5] = std::numbers::pi / 6;
+  point.acceleration[0] = 0.25;
+  const Matrix3 R = RotationZyx(0, 0, point.position[5]);
+  Vector8 dtau = Vector8::Zero();
+  dtau.head<3>() = dm * R.transpose() * point.acceleration.head<3>();
+  const Vector8 expected =
+      KinematicJacobian(point.position) * nominal.MassMatrix(point.position).inverse() * dtau;
+  EXPECT_TRUE(RelativelyNear(MatchedDisturbance(plant, nominal, point, {}), expected, 1e-12));
+}
+
+// The current with no mismatch, at rest at zero attitude, in a steady current
+// v_c = V [cos beta, sin beta, 0]: nu_r = -[v_c; 0]. The terms the controller misses are
+// (Fossen 2011, Handbook of Marine Craft Hydrodynamics and Motion Control: C_A of sec. 6.3 for a
+// diagonal M_A = diag(X, Y, Z, K, M, N), quadratic drag of sec. 6.4, both in the relative
+// velocity as in sec. 10.3)
+//   D(nu_r) nu_r - D(0) 0 = [d_1 |u_r| u_r, d_2 |v_r| v_r, 0, 0, 0, 0]
+//   C_A(nu_r) nu_r        = [0, 0, 0, 0, 0, (Y - X) u_r v_r]   (the Munk moment)
+// plus, when the current accelerates by a_c, M_A nu_r_dot = -[M_A_linear a_c; 0].
+TEST(BoundsTest, SteadyCurrentAtRestIsFossensDragAndMunkMoment) {
+  const UvmsModel plant(Paper());
+  const double V = 0.4, beta = 0.5;  // [m/s, rad]
+  CurrentSample current;
+  current.velocity_E << V * std::cos(beta), V * std::sin(beta), 0.0;
+  const double ur = -current.velocity_E[0], vr = -current.velocity_E[1];
+  const Vector6& drag = Paper().quadratic_drag;
+  const Matrix6& MA = Paper().added_mass;
+  Vector8 dtau = Vector8::Zero();
+  dtau[0] = drag[0] * std::abs(ur) * ur;
+  dtau[1] = drag[1] * std::abs(vr) * vr;
+  dtau[5] = (MA(1, 1) - MA(0, 0)) * ur * vr;
+  const TrajectoryPoint point = RestingReference();
+  const Matrix8 M_inverse = plant.MassMatrix(point.position).inverse();
+  EXPECT_TRUE(
+      RelativelyNear(MatchedDisturbance(plant, plant, point, current), M_inverse * dtau, 1e-12));
+
+  current.acceleration_E << 0.02, -0.01, 0.005;
+  dtau.head<3>() -= MA.topLeftCorner<3, 3>() * current.acceleration_E;
+  EXPECT_TRUE(
+      RelativelyNear(MatchedDisturbance(plant, plant, point, current), M_inverse * dtau, 1e-12));
+}
+
+// sigma_s at zero attitude with the reference at rest: J = I, so
+// sigma_s,i = sqrt(c_i^2 sigma_xi,i^2 + sigma_zeta,i^2).
+TEST(BoundsTest, SurfaceNoiseAtRestAtZeroAttitudeByHand) {
+  const Vector8 c = (Vector8() << 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4).finished();
+  const Vector8 sx = (Vector8() << 0.01, 0.02, 0.03, 0.001, 0.002, 0.003, 0.004, 0.005).finished();
+  const Vector8 sz =
+      (Vector8() << 0.005, 0.006, 0.007, 0.0035, 0.001, 0.002, 0.003, 0.0).finished();
+  const Vector8 sigma = SurfaceNoiseStd(RestingReference(), c, sx, sz);
+  for (int i = 0; i < kNumDof; ++i) {
+    const double expected = std::sqrt(c[i] * c[i] * sx[i] * sx[i] + sz[i] * sz[i]);
+    EXPECT_NEAR(sigma[i], expected, 1e-15 * expected) << i;
+  }
+}
+
+// A moving reference at zero attitude: R = I + S(phi, theta, psi) to first order, so attitude
+// noise turns the measured velocity v by (n_phi, n_theta, n_psi) x v and adds, on x,
+// sigma_theta^2 v_z^2 + sigma_psi^2 v_y^2 (and cyclically on y and z).
+TEST(BoundsTest, SurfaceNoiseOfAMovingReferenceAddsTheRotatedVelocity) {
+  TrajectoryPoint point = RestingReference();
+  point.velocity << 0.3, -0.2, 0.5, 0, 0, 0, 0, 0;
+  const Vector8 c = Vector8::Constant(1.5);
+  const Vector8 sx =
+      (Vector8() << 0.01, 0.01, 0.01, 0.002, 0.003, 0.004, 0.0035, 0.0035).finished();
+  const Vector8 sz = Vector8::Constant(0.005);
+  const Vector8 sigma = SurfaceNoiseStd(point, c, sx, sz);
+  const Vector3 v = point.velocity.head<3>();
+  const Vector3 sa = sx.segment<3>(3);
+  const Vector3 rotated(sa[1] * sa[1] * v[2] * v[2] + sa[2] * sa[2] * v[1] * v[1],
+                        sa[2] * sa[2] * v[0] * v[0] + sa[0] * sa[0] * v[2] * v[2],
+                        sa[0] * sa[0] * v[1] * v[1] + sa[1] * sa[1] * v[0] * v[0]);
+  for (int i = 0; i < kNumDof; ++i) {
+    const double extra = i < 3 ? rotated[i] : 0.0;
+    const double expected = std::sqrt(c[i] * c[i] * sx[i] * sx[i] + sz[i] * sz[i] + extra);
+    EXPECT_NEAR(sigma[i], expected, 1e-15 * expected) << i;
+  }
+}
+
+// The linearisation at a general attitude and velocity against central differences of the s the
+// controller computes, s = c (xi_d - xi_m) + xi_d_dot - J(xi_m) zeta_m (step 1e-6 max(1, |x|);
+// truncation ~1e-12 and rounding ~1e-10 relative, hence the stated 1e-8).
+TEST(BoundsTest, SurfaceNoiseMatchesFiniteDifferencesOfS) {
+  TrajectoryPoint point;
+  point.position << 1, -2, 3, 0.2, -0.3, 1.0, 0.4, -0.5;
+  point.velocity << 0.3, -0.2, 0.5, 0.05, -0.04, 0.1, 0.2, -0.1;
+  const Vector8 zeta_d = BodyReferenceOf(point).zeta;
+  const Vector8 c = (Vector8() << 1, 2, 0.5, 1, 3, 1, 2, 1).finished();
+  const Vector8 sx = (Vector8() << 0.01, 0.02, 0.01, 0.003, 0.004, 0.005, 0.0035, 0.002).finished();
+  const Vector8 sz =
+      (Vector8() << 0.005, 0.004, 0.006, 0.002, 0.003, 0.001, 0.0035, 0.001).finished();
+  const auto s = [&](const Vector8& xi_m, const Vector8& zeta_m) -> Vector8 {
+    return c.cwiseProduct(point.position - xi_m) + point.velocity - XiDot(xi_m, zeta_m);
+  };
+  Vector8 variance = Vector8::Zero();
+  for (int k = 0; k < kNumDof; ++k) {
+    const double hx = 1e-6 * std::max(1.0, std::abs(point.position[k]));
+    Vector8 up = point.position, down = point.position;
+    up[k] += hx;
+    down[k] -= hx;
+    variance += ((s(up, zeta_d) - s(down, zeta_d)) / (2 * hx)).cwiseAbs2() * sx[k] * sx[k];
+    const double hz = 1e-6 * std::max(1.0, std::abs(zeta_d[k]));
+    Vector8 zu = zeta_d, zd = zeta_d;
+    zu[k] += hz;
+    zd[k] -= hz;
+    variance +=
+        ((s(point.position, zu) - s(point.position, zd)) / (2 * hz)).cwiseAbs2() * sz[k] * sz[k];
+  }
+  const Vector8 sigma = SurfaceNoiseStd(point, c, sx, sz);
+  for (int i = 0; i < kNumDof; ++i) {
+    EXPECT_NEAR(sigma[i], std::sqrt(variance[i]), 1e-8 * sigma[i]) << i;
+  }
+}
+
+nlohmann::json SmallStudy() {
+  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json");
+  doc["model"] = DefaultModelPath();
+  doc["duration_s"] = 3.0;
+  doc["metrics"]["transient_s"] = 1.0;
+  doc["trials"] = 4;
+  doc["controllers"] = {{{"name", "smc_eal"}, {"params", {{"c", 2.0}}}},
+                        {{"name", "smc_bl"}, {"label", "bl"}},
+                        "pid"};
+  return doc;
+}
+
+Study Parse(const nlohmann::json& doc, const ControllerRegistry& registry) {
+  return ParseStudy(doc, std::string(UVMS_SOURCE_DIR) + "/studies/test.json", registry);
+}
+
+TEST(BoundsTest, NoMismatchAndNoCurrentLeaveNoDisturbance) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  nlohmann::json doc = SmallStudy();
+  doc["current"]["enabled"] = false;
+  doc["realism"]["model_mismatch"]["enabled"] = false;
+  doc["realism"]["measurement_noise"]["enabled"] = false;
+  const Study study = Parse(doc, registry);
+  const DisturbanceBounds bounds = ComputeDisturbanceBounds(study, registry, 3);
+  EXPECT_EQ(bounds.trials, 3);
+  EXPECT_EQ(bounds.samples_per_trial, study.num_samples());
+  EXPECT_EQ(bounds.d_abs_max, Vector8::Zero());
+  ASSERT_EQ(bounds.d_abs_max_per_trial.size(), 3u);
+  for (const Vector8& m : bounds.d_abs_max_per_trial) EXPECT_EQ(m, Vector8::Zero());
+  // Noise off: sigma_s is zero for every sliding-mode controller and for c = 1; pid has no c.
+  ASSERT_EQ(bounds.sigma_s.size(), 3u);
+  EXPECT_EQ(bounds.sigma_s[0].label, "smc_eal");
+  EXPECT_EQ(bounds.sigma_s[0].c, Vector8::Constant(2.0));
+  EXPECT_EQ(bounds.sigma_s[1].label, "bl");
+  EXPECT_EQ(bounds.sigma_s[2].label, "c=1");
+  for (const SurfaceNoise& noise : bounds.sigma_s) EXPECT_EQ(noise.max, Vector8::Zero());
+}
+
+// Each trial uses the current TrialRunner::Run draws and the nominal model
+// TrialRunner::NominalParameters gives; the pooled statistics are over all of them.
+TEST(BoundsTest, TrialsUseTheRunnersCurrentAndNominalModel) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const Study study = Parse(SmallStudy(), registry);
+  ASSERT_TRUE(study.current.enabled && study.realism.mismatch_enabled &&
+              study.realism.noise_enabled);
+  const DisturbanceBounds bounds = ComputeDisturbanceBounds(study, registry, 4);
+  const TrialRunner runner(study, registry);
+  Vector8 overall = Vector8::Zero();
+  for (std::int64_t trial = 0; trial < 4; ++trial) {
+    const UvmsModel nominal(runner.NominalParameters(trial));
+    const OceanCurrent current(
+        study.current, study.duration_s,
+        RandomStream(study.seed, static_cast<std::uint64_t>(trial), RandomPurpose::kOceanCurrent));
+    Vector8 trial_max = Vector8::Zero();
+    for (const Vector8& d : DisturbanceAlongReference(study, runner.plant(), nominal, &current)) {
+      trial_max = trial_max.cwiseMax(d.cwiseAbs());
+    }
+    EXPECT_EQ(bounds.d_abs_max_per_trial[trial], trial_max) << trial;
+    overall = overall.cwiseMax(trial_max);
+  }
+  EXPECT_EQ(bounds.d_abs_max, overall);
+  for (int i = 0; i < kNumDof; ++i) {
+    EXPECT_GT(bounds.d_abs_p50[i], 0.0) << i;
+    EXPECT_LE(bounds.d_abs_p50[i], bounds.d_abs_p99[i]) << i;
+    EXPECT_LE(bounds.d_abs_p99[i], bounds.d_abs_max[i]) << i;
+  }
+  // sigma_s of the helix at c = 1: the median over the samples is the formula at any sample
+  // within the spread the moving velocity adds, and never below the resting value.
+  const SurfaceNoise& unit = bounds.sigma_s.back();
+  for (int i = 0; i < kNumDof; ++i) {
+    const double resting =
+        std::hypot(study.realism.xi_noise_std[i], study.realism.zeta_noise_std[i]);
+    EXPECT_GE(unit.p50[i], resting * (1 - 1e-15)) << i;
+    EXPECT_LE(unit.p50[i], unit.max[i]) << i;
+  }
+}
+
+TEST(BoundsTest, DeterministicOnAnyNumberOfThreads) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const Study study = Parse(SmallStudy(), registry);
+  const nlohmann::json one = ToJson(ComputeDisturbanceBounds(study, registry, 4, 1));
+  EXPECT_EQ(one, ToJson(ComputeDisturbanceBounds(study, registry, 4, 1)));
+  EXPECT_EQ(one, ToJson(ComputeDisturbanceBounds(study, registry, 4, 2)));
+  EXPECT_EQ(one.at("schema"), "uvmsbench.bounds/1");
+  EXPECT_EQ(one.at("d_abs_max_per_trial").size(), 4u);
+  EXPECT_EQ(one.at("sigma_s").at("c=1").at("c"), nlohmann::json(std::vector<double>(8, 1.0)));
+  EXPECT_EQ(one.at("dofs").size(), 8u);
+}
+
+TEST(BoundsTest, RefusesNonPositiveTrials) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const Study study = Parse(SmallStudy(), registry);
+  EXPECT_THROW(ComputeDisturbanceBounds(study, registry, 0), std::invalid_argument);
+  EXPECT_THROW(ComputeDisturbanceBounds(study, registry, 2, 0), std::invalid_argument);
+  for (const std::string bad : {"0", "-3", "2x", ""}) {
+    cli::Arguments args({"study.json", "--trials", bad});
+    try {
+      cli::RunBoundsCommand(args, registry);
+      ADD_FAILURE() << "accepted --trials " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--trials"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uvms
