@@ -56,6 +56,14 @@ class Controller {
   /// controllers that have one [m/s, rad/s]. For metrics: time spent in the boundary layer.
   const std::optional<Vector8>& boundary_layer() const { return boundary_layer_; }
 
+  /// Half-width Delta_i of the quasi-sliding band |s_i| <= Delta_i that the sampled law keeps s
+  /// in once it has reached it, for a sample period T [s]; each law states its formula and
+  /// source. nullopt for controllers without a sliding surface. For metrics: the reaching time
+  /// (first arrival in the band) and the share of the tracking phase spent inside it.
+  std::optional<Vector8> QuasiSlidingBand(double sample_period_s) const {
+    return DoQuasiSlidingBand(sample_period_s);
+  }
+
   /// The controller's own (nominal) model.
   const UvmsModel& nominal_model() const { return *nominal_; }
 
@@ -75,6 +83,10 @@ class Controller {
   /// since the previous step (0 on the first).
   virtual Vector8 DoStep(double t, double dt, const PlantState& measured,
                          const Reference& reference) = 0;
+  /// The band of QuasiSlidingBand(); the default (no sliding surface) is nullopt.
+  virtual std::optional<Vector8> DoQuasiSlidingBand(double /*sample_period_s*/) const {
+    return std::nullopt;
+  }
 
   std::shared_ptr<const UvmsModel> nominal_;
   bool has_sliding_surface_ = false;

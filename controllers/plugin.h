@@ -26,7 +26,7 @@
 namespace uvms {
 
 /// Bump when controller.h, parameters.h or registry.h change layout or virtual functions.
-inline constexpr int kControllerPluginAbiVersion = 1;
+inline constexpr int kControllerPluginAbiVersion = 2;  // 2: Controller::QuasiSlidingBand
 
 /// The symbols a plugin exports.
 inline constexpr const char* kPluginAbiVersionSymbol = "uvms_controller_plugin_abi_version";

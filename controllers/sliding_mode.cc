@@ -1,6 +1,7 @@
 #include "controllers/sliding_mode.h"
 
 #include <cmath>
+#include <limits>
 
 #include "controllers/tracking.h"
 
@@ -93,6 +94,12 @@ Vector8 ExponentialReachingSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
   return parameters_.eps.cwiseProduct(Sign(s)) + parameters_.k * s;
 }
 
+std::optional<Vector8> ExponentialReachingSmc::DoQuasiSlidingBand(double T) const {
+  const double contraction = 1.0 - parameters_.k * T;
+  if (!(contraction > 0.0)) return Vector8::Constant(std::numeric_limits<double>::infinity());
+  return Vector8(2.0 * T / contraction * parameters_.eps);
+}
+
 // --- smc_cr ----------------------------------------------------------------------------------
 
 std::span<const ParameterField<SmcCrParameters>> SmcCrParameters::Fields() {
@@ -109,6 +116,10 @@ ConstantRateSmc::ConstantRateSmc(const SmcCrParameters& parameters,
 
 Vector8 ConstantRateSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
   return parameters_.eps.cwiseProduct(Sign(s));
+}
+
+std::optional<Vector8> ConstantRateSmc::DoQuasiSlidingBand(double T) const {
+  return Vector8(2.0 * T * parameters_.eps);
 }
 
 // --- smc_bl ----------------------------------------------------------------------------------
@@ -138,6 +149,14 @@ BoundaryLayerSmc::BoundaryLayerSmc(const SmcBlParameters& parameters,
 Vector8 BoundaryLayerSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
   const Vector8 sat = s.cwiseQuotient(parameters_.phi).unaryExpr(&Saturate);
   return parameters_.eps.cwiseProduct(sat) + parameters_.k * s;
+}
+
+std::optional<Vector8> BoundaryLayerSmc::DoQuasiSlidingBand(double T) const {
+  const double contraction = 1.0 - parameters_.k * T;
+  const Vector8 sampled =
+      contraction > 0.0 ? Vector8(2.0 * T / contraction * parameters_.eps)
+                        : Vector8::Constant(std::numeric_limits<double>::infinity());
+  return Vector8(parameters_.phi.cwiseMax(sampled));
 }
 
 // --- smc_pr ----------------------------------------------------------------------------------
@@ -174,6 +193,10 @@ Vector8 PowerRateSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
          s.cwiseAbs().unaryExpr([a](double x) { return std::pow(x, a); }).cwiseProduct(Sign(s));
 }
 
+std::optional<Vector8> PowerRateSmc::DoQuasiSlidingBand(double T) const {
+  return Vector8::Constant(std::pow(parameters_.k * T, 1.0 / (1.0 - parameters_.a)));
+}
+
 // --- smc_sta ---------------------------------------------------------------------------------
 
 std::span<const ParameterField<SmcStaParameters>> SmcStaParameters::Fields() {
@@ -207,6 +230,10 @@ Vector8 SuperTwistingSmc::ReachingTerm(const Vector8& s, double dt) {
   const Vector8 sign = Sign(s);
   w_ -= dt * parameters_.k2.cwiseProduct(sign);
   return parameters_.k1.cwiseProduct(s.cwiseAbs().cwiseSqrt()).cwiseProduct(sign) - w_;
+}
+
+std::optional<Vector8> SuperTwistingSmc::DoQuasiSlidingBand(double T) const {
+  return Vector8((parameters_.k1 * T).cwiseAbs2() + parameters_.k2 * (T * T));
 }
 
 }  // namespace uvms

@@ -70,6 +70,10 @@ struct SmcEalParameters {
 /// |s_i| <= eps_i T / (1 - kT) and switches tau by about 2 eps_i M_ii per sample there.
 /// eps = 0.05 reaches the surface from the paper's initial state (|s(0)| = 2 m/s) in 0.33 s with
 /// a band of 0.6 mm/s at 100 Hz.
+/// Quasi-sliding band (QuasiSlidingBand): Delta_i = 2 eps_i T / (1 - kT) for kT < 1, twice
+/// Gao et al.'s band, which keeps it invariant under any matched disturbance |d_i| <= eps_i: from
+/// 0 < s_n <= Delta_i, s_{n+1} = (1 - kT) s_n - T (eps_i sgn(s_n) - d_n) lies in
+/// [-(eps_i + |d_n|) T, (1 - kT) Delta_i] (and symmetrically). Infinite for kT >= 1.
 class ExponentialReachingSmc final : public SlidingModeController {
  public:
   ExponentialReachingSmc(const SmcEalParameters& parameters,
@@ -78,6 +82,7 @@ class ExponentialReachingSmc final : public SlidingModeController {
 
  private:
   Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  std::optional<Vector8> DoQuasiSlidingBand(double sample_period_s) const override;
   SmcEalParameters parameters_;
 };
 
@@ -96,6 +101,7 @@ struct SmcCrParameters {
 /// |s_i| <= eps_i T) grow together; that trade-off is what the exponential law was designed to
 /// break. eps = 1 reaches from |s(0)| = 1 m/s in 1 s; matching smc_eal's 0.33 s from the paper's
 /// initial state takes eps = 6.8 (tests/controllers/closed_loop_test.cc finds it).
+/// Quasi-sliding band: Delta_i = 2 eps_i T, smc_eal's with k = 0 (invariant for |d_i| <= eps_i).
 class ConstantRateSmc final : public SlidingModeController {
  public:
   ConstantRateSmc(const SmcCrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
@@ -103,6 +109,7 @@ class ConstantRateSmc final : public SlidingModeController {
 
  private:
   Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  std::optional<Vector8> DoQuasiSlidingBand(double sample_period_s) const override;
   SmcCrParameters parameters_;
 };
 
@@ -124,6 +131,8 @@ struct SmcBlParameters {
 /// continuous as long as (k + eps_i / phi_i) T < 1: phi = 0.01 gives 25 1/s, a product of 0.25
 /// at 100 Hz, and is 16 times the exponential law's quasi-sliding band, so the layer, not the
 /// sampling, sets the residual |s|.
+/// Quasi-sliding band: Delta_i = max(phi_i, 2 eps_i T / (1 - kT)): inside the layer a matched
+/// disturbance |d_i| <= eps_i leaves |s_i| <= |d_i| / (k + eps_i / phi_i) < phi_i.
 class BoundaryLayerSmc final : public SlidingModeController {
  public:
   BoundaryLayerSmc(const SmcBlParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
@@ -131,6 +140,7 @@ class BoundaryLayerSmc final : public SlidingModeController {
 
  private:
   Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  std::optional<Vector8> DoQuasiSlidingBand(double sample_period_s) const override;
   SmcBlParameters parameters_;
 };
 
@@ -151,6 +161,9 @@ struct SmcPrParameters {
 /// surface. Sampled, it overshoots only inside |s| < (kT/2)^(1/(1-a)); k = 5, a = 1/2 put that
 /// band at 0.6 mm/s, the same as smc_eal's default quasi-sliding band, and reach |s(0)| = 2 m/s
 /// in 0.57 s.
+/// Quasi-sliding band: Delta = (kT)^(1/(1-a)): the sampled map s -> s - kT |s|^a sgn(s) keeps
+/// |s| <= Delta (its largest overshoot from inside is (akT)^(1/(1-a)) (1-a)/a <= Delta). It has no
+/// switching term to dominate a disturbance: under |d| <= D it settles at |s| ~ (D/k)^(1/a).
 class PowerRateSmc final : public SlidingModeController {
  public:
   PowerRateSmc(const SmcPrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
@@ -158,6 +171,7 @@ class PowerRateSmc final : public SlidingModeController {
 
  private:
   Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  std::optional<Vector8> DoQuasiSlidingBand(double sample_period_s) const override;
   SmcPrParameters parameters_;
 };
 
@@ -178,6 +192,9 @@ struct SmcStaParameters {
 /// (the first step after Reset() has dt = 0), cleared by Reset(). tau itself is continuous in
 /// s, so there is no switching in tau. Defaults k1 = 1.5 sqrt(L), k2 = 1.1 L with L = 4 m/s^3,
 /// the assumed bound on the rate of change of the matched disturbance.
+/// Quasi-sliding band: Delta_i = (k1_i T)^2 + k2_i T^2, the O(T^2) accuracy of a sampled 2-sliding
+/// mode (Levant, Automatica 43(4), 2007): the zigzag of s -> s - k1 T |s|^(1/2) sgn(s) has
+/// amplitude (k1 T / 2)^2, and w moves by k2 T per sample.
 class SuperTwistingSmc final : public SlidingModeController {
  public:
   SuperTwistingSmc(const SmcStaParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
@@ -187,6 +204,7 @@ class SuperTwistingSmc final : public SlidingModeController {
 
  private:
   Vector8 ReachingTerm(const Vector8& s, double dt) override;
+  std::optional<Vector8> DoQuasiSlidingBand(double sample_period_s) const override;
   void ResetReachingLaw() override { w_.setZero(); }
   SmcStaParameters parameters_;
   Vector8 w_ = Vector8::Zero();

@@ -9,7 +9,7 @@ packages=(
   libbenchmark-dev libgtest-dev libgmock-dev
   libmujoco-dev libqhull-dev  # libmujoco-dev's CMake config names libqhull_r headers
   libopenmpi-dev openmpi-bin
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-jsonschema python3-pytest
 )
 
 missing=()

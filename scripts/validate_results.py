@@ -330,7 +330,8 @@ def check_result_consistency(doc):
     for i, row in enumerate(rows):
         if i >= expected:
             break
-        want_label, want_trial = labels[i // trials], i % trials
+        want_label = labels[i // trials]
+        want_trial = study.get("first_trial", 0) + i % trials
         if row["controller"] != want_label or row["trial"] != want_trial:
             out.append((("trials", i), f"expected the row of ({want_label!r}, trial {want_trial}) "
                         f"here (controller, then trial order), got ({row['controller']!r}, "

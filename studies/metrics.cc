@@ -48,6 +48,8 @@ void ValidateTrace(const Trace& trace) {
           "column boundary_layer must be empty or as long as t");
   Require(trace.boundary_layer.empty() || !trace.s.empty(),
           "a boundary layer needs the sliding variable s");
+  Require(!trace.sliding_band || !trace.s.empty(),
+          "a quasi-sliding band needs the sliding variable s");
   for (std::size_t k = 1; k < n; ++k) {
     if (!(trace.t[k] > trace.t[k - 1])) {
       Require(false, "t must increase strictly (sample " + std::to_string(k) + ")");
@@ -58,6 +60,10 @@ void ValidateTrace(const Trace& trace) {
 void ValidateOptions(const MetricsOptions& o) {
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   Require(std::isfinite(o.transient_s) && o.transient_s >= 0.0, "transient_s must be >= 0");
+  Require(std::isfinite(o.robustness_shift_s) && o.robustness_shift_s >= 0.0,
+          "robustness_shift_s must be >= 0");
+  Require(std::isfinite(o.tracking_duration_s) && o.tracking_duration_s >= 0.0,
+          "tracking_duration_s must be >= 0");
   Require(positive(o.settling_band_position_m) && positive(o.settling_band_attitude_deg) &&
               positive(o.settling_band_joint_deg),
           "settling bands must be > 0");
@@ -68,7 +74,8 @@ void ValidateOptions(const MetricsOptions& o) {
 // The window [first, n) and its time base.
 struct Window {
   std::size_t first = 0;
-  std::size_t n = 0;  // samples in the trace
+  std::size_t end = 0;  // one past the window's last sample
+  std::size_t n = 0;    // samples in the trace
   double t0 = 0.0;    // trace start [s]
   double start = 0.0;
   double duration = 0.0;
@@ -83,7 +90,7 @@ ErrorMetrics MeasureError(const Trace& trace, const Window& w, double band, Magn
   double squared = 0.0, absolute = 0.0, weighted = 0.0;
   double a = m(w.first);
   double peak = a;
-  for (std::size_t k = w.first; k + 1 < w.n; ++k) {
+  for (std::size_t k = w.first; k + 1 < w.end; ++k) {
     const double b = m(k + 1);
     const double h = trace.t[k + 1] - trace.t[k];
     squared += 0.5 * h * (a * a + b * b);
@@ -172,7 +179,7 @@ void Fft(FftWorkspace& f) {
 // A_m = (Z_m + conj Z_{L-m}) / 2, B_m = (Z_m - conj Z_{L-m}) / 2i (Press et al. 2007, Sec. 12.3).
 Vector8 HighFrequencyFraction(const Trace& trace, const Window& w, const MetricsOptions& o) {
   Vector8 fraction = Vector8::Constant(kMetricNaN);
-  const std::size_t n = w.n - w.first;
+  const std::size_t n = w.end - w.first;
   const double h = w.duration / static_cast<double>(n - 1);  // mean sample interval [s]
   if (o.hf_cutoff_hz >= 0.5 / h) return fraction;            // nothing measurable above Nyquist
   const double wanted = std::min(static_cast<double>(n), std::floor(o.hf_segment_s / h + 1e-9));
@@ -191,14 +198,14 @@ Vector8 HighFrequencyFraction(const Trace& trace, const Window& w, const Metrics
     hann[j] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * j / static_cast<double>(L));
   }
   Vector8 mean = Vector8::Zero();
-  for (std::size_t k = w.first; k < w.n; ++k) mean += trace.tau[k];
+  for (std::size_t k = w.first; k < w.end; ++k) mean += trace.tau[k];
   mean /= static_cast<double>(n);
   // A DOF whose input is constant to rounding (a steady weight compensation, say) has no
   // spectrum to speak of: its fraction is 0, not a ratio of rounding noises. Rounding noise of
   // the FFT partner leaks at about 1e-16 of its size, so "constant" is judged against both. A
   // non-finite DOF is fed as zeros, so that it cannot spoil its partner, and reported NaN.
   Vector8 peak = Vector8::Zero(), deviation = Vector8::Zero();
-  for (std::size_t k = w.first; k < w.n; ++k) {
+  for (std::size_t k = w.first; k < w.end; ++k) {
     peak = peak.cwiseMax(trace.tau[k].cwiseAbs());
     deviation = deviation.cwiseMax((trace.tau[k] - mean).cwiseAbs());
   }
@@ -250,6 +257,58 @@ Vector8 HighFrequencyFraction(const Trace& trace, const Window& w, const Metrics
   return fraction;
 }
 
+// The transient phase, samples [0, w.first] (the window's first sample closes it): IAE of the
+// group norms (trapezoidal, as in the window) and the overshoot of each DOF past zero.
+TransientMetrics MeasureTransient(const Trace& trace, const Window& w,
+                                  const std::vector<Vector8>& e) {
+  TransientMetrics out;
+  const auto iae = [&](auto norm) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < w.first; ++k) {
+      sum += 0.5 * (trace.t[k + 1] - trace.t[k]) * (norm(e[k]) + norm(e[k + 1]));
+    }
+    return sum;
+  };
+  out.iae_position = iae([](const Vector8& x) { return x.head<3>().norm(); });
+  out.iae_attitude = iae([](const Vector8& x) { return x.segment<3>(3).norm(); });
+  out.iae_joint = iae([](const Vector8& x) { return x.tail<2>().norm(); });
+  for (int i = 0; i < kNumDof; ++i) {
+    const double initial = e[0][i];
+    double peak = 0.0;
+    for (std::size_t k = 0; k <= w.first; ++k) {
+      const double past = initial > 0.0   ? -e[k][i]
+                          : initial < 0.0 ? e[k][i]
+                                          : std::abs(e[k][i]);
+      if (std::isnan(past) || past > peak) peak = past;  // once NaN, stays NaN
+      if (std::isnan(peak)) break;
+    }
+    out.overshoot[i] = peak;
+  }
+  out.overshoot_position = out.overshoot.head<3>().maxCoeff();
+  out.overshoot_attitude = out.overshoot.segment<3>(3).maxCoeff();
+  out.overshoot_joint = out.overshoot.tail<2>().maxCoeff();
+  if (!out.overshoot.allFinite()) {
+    // maxCoeff's treatment of NaN is unspecified: make a NaN DOF spoil its group.
+    if (!out.overshoot.head<3>().allFinite()) out.overshoot_position = kMetricNaN;
+    if (!out.overshoot.segment<3>(3).allFinite()) out.overshoot_attitude = kMetricNaN;
+    if (!out.overshoot.tail<2>().allFinite()) out.overshoot_joint = kMetricNaN;
+  }
+  if (trace.sliding_band) {
+    Vector8 reached = Vector8::Constant(kMetricNaN);
+    for (int i = 0; i < kNumDof; ++i) {
+      for (std::size_t k = 0; k < w.n; ++k) {
+        if (std::abs(trace.s[k][i]) <= (*trace.sliding_band)[i]) {
+          reached[i] = trace.t[k] - w.t0;
+          break;
+        }
+      }
+    }
+    out.reaching_time_s = reached;
+    out.reaching_time_max_s = reached.allFinite() ? reached.maxCoeff() : kMetricNaN;
+  }
+  return out;
+}
+
 // Calls sink(name, value) for every metric in ScalarMetrics' order; `with_surface` forces the
 // s-based names even where the metrics lack them (for MetricNames).
 template <typename Sink>
@@ -264,6 +323,8 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
   };
   const bool surface = with_surface || m.zero_crossing_rate_per_s.has_value();
   const bool layer = with_surface || m.boundary_layer_fraction.has_value();
+  const bool band = with_surface || m.sliding_fraction.has_value();
+  const TransientMetrics& tr = m.transient;
   const Vector8 nan = Vector8::Constant(kMetricNaN);
 
   sink("window_start_s", m.window_start_s);
@@ -275,6 +336,7 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
   sink("effort_force_N2_s", m.effort_force);
   sink("effort_moment_N2_m2_s", m.effort_moment);
   sink("effort_joint_N2_m2_s", m.effort_joint);
+  sink("mean_square_input_N2", m.mean_square_input_N2);
   sink("mechanical_energy_J", m.mechanical_energy_J);
   sink("tv_tau_per_s", m.tv_total_per_s);
   sink("tv_force_N_per_s", m.tv_force_per_s);
@@ -286,6 +348,26 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
     sink("s_zero_crossings_mean_per_s", m.zero_crossing_rate_mean_per_s.value_or(kMetricNaN));
   if (layer)
     sink("boundary_layer_fraction_mean", m.boundary_layer_fraction_mean.value_or(kMetricNaN));
+  if (band) sink("sliding_fraction_min", m.sliding_fraction_min.value_or(kMetricNaN));
+
+  sink("transient_iae_position_error_m_s", tr.iae_position);
+  sink("transient_iae_attitude_error_deg_s", tr.iae_attitude);
+  sink("transient_iae_joint_error_deg_s", tr.iae_joint);
+  sink("overshoot_position_m", tr.overshoot_position);
+  sink("overshoot_attitude_deg", tr.overshoot_attitude);
+  sink("overshoot_joint_deg", tr.overshoot_joint);
+  if (band) sink("reaching_time_s", tr.reaching_time_max_s.value_or(kMetricNaN));
+
+  const LateWindowMetrics& late = m.late;
+  sink("late_window_start_s", late.window_start_s);
+  sink("late_rms_position_error_m", late.rms_position_error_m);
+  sink("late_rms_attitude_error_deg", late.rms_attitude_error_deg);
+  sink("late_rms_joint_error_deg", late.rms_joint_error_deg);
+  sink("late_max_position_error_m", late.max_position_error_m);
+  sink("late_max_attitude_error_deg", late.max_attitude_error_deg);
+  sink("late_max_joint_error_deg", late.max_joint_error_deg);
+  sink("late_tv_tau_per_s", late.tv_total_per_s);
+  sink("late_mean_square_input_N2", late.mean_square_input_N2);
 
   for (int i = 0; i < kNumDof; ++i) {
     const std::string d = str(kXiNames[i]), u = str(kXiUnits[i]);
@@ -295,6 +377,7 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
     sink("itae_error_" + d + "_" + u + "_s2", e.itae);
     sink("max_error_" + d + "_" + u, e.max_abs);
     sink("settling_time_" + d + "_s", e.settling_time_s);
+    sink("overshoot_" + d + "_" + u, tr.overshoot[i]);
   }
   for (int i = 0; i < kNumDof; ++i) {
     const std::string d = str(kTauNames[i]), u = str(kTauUnits[i]);
@@ -310,6 +393,10 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
   for (int i = 0; i < kNumDof && layer; ++i) {
     sink("boundary_layer_fraction_" + str(kXiNames[i]), m.boundary_layer_fraction.value_or(nan)[i]);
   }
+  for (int i = 0; i < kNumDof && band; ++i) {
+    sink("reaching_time_" + str(kXiNames[i]) + "_s", tr.reaching_time_s.value_or(nan)[i]);
+    sink("sliding_fraction_" + str(kXiNames[i]), m.sliding_fraction.value_or(nan)[i]);
+  }
 }
 
 // One option of the "metrics" object: its key, its member and its lower bound.
@@ -319,8 +406,10 @@ struct OptionField {
   bool zero_allowed;
   std::string_view unit;
 };
-constexpr std::array<OptionField, 6> kOptionFields{{
+constexpr std::array<OptionField, 8> kOptionFields{{
     {"transient_s", &MetricsOptions::transient_s, true, "s"},
+    {"tracking_duration_s", &MetricsOptions::tracking_duration_s, true, "s"},
+    {"robustness_shift_s", &MetricsOptions::robustness_shift_s, true, "s"},
     {"settling_band_position_m", &MetricsOptions::settling_band_position_m, false, "m"},
     {"settling_band_attitude_deg", &MetricsOptions::settling_band_attitude_deg, false, "deg"},
     {"settling_band_joint_deg", &MetricsOptions::settling_band_joint_deg, false, "deg"},
@@ -338,6 +427,7 @@ void Trace::Reserve(std::size_t samples) {
 void Trace::Clear() {
   t.clear();
   for (auto* column : {&xi, &xi_d, &tau, &zeta, &s, &boundary_layer}) column->clear();
+  sliding_band.reset();
 }
 
 TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
@@ -351,10 +441,17 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
   const double boundary = w.t0 + options.transient_s - 1e-6 * (trace.t[1] - trace.t[0]);
   w.first = static_cast<std::size_t>(std::lower_bound(trace.t.begin(), trace.t.end(), boundary) -
                                      trace.t.begin());
-  Require(w.n - w.first >= 2, "the transient window of " + std::to_string(options.transient_s) +
-                                  " s leaves fewer than 2 samples");
+  w.end = w.n;
+  if (options.tracking_duration_s > 0.0) {
+    const double last = trace.t[std::min(w.first, w.n - 1)] + options.tracking_duration_s +
+                        1e-6 * (trace.t[1] - trace.t[0]);
+    w.end = static_cast<std::size_t>(std::upper_bound(trace.t.begin(), trace.t.end(), last) -
+                                     trace.t.begin());
+  }
+  Require(w.end >= w.first + 2, "the tracking window from " + std::to_string(options.transient_s) +
+                                    " s holds fewer than 2 samples");
   w.start = trace.t[w.first];
-  w.duration = trace.t.back() - w.start;
+  w.duration = trace.t[w.end - 1] - w.start;
 
   TrialMetrics m;
   m.window_start_s = w.start;
@@ -385,7 +482,7 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
   // Input integrals over the holds [t_k, t_k+1) of the window: exact for a held tau.
   Vector8 effort = Vector8::Zero(), variation = Vector8::Zero();
   double energy = 0.0;
-  for (std::size_t k = w.first; k + 1 < w.n; ++k) {
+  for (std::size_t k = w.first; k + 1 < w.end; ++k) {
     const double h = trace.t[k + 1] - trace.t[k];
     const Vector8& tau = trace.tau[k];
     effort += h * tau.cwiseAbs2();
@@ -398,6 +495,7 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
   m.effort_force = effort.head<3>().sum();
   m.effort_moment = effort.segment<3>(3).sum();
   m.effort_joint = effort.tail<2>().sum();
+  m.mean_square_input_N2 = m.effort_total / w.duration;
   m.mechanical_energy_J = energy;
 
   m.tv_per_s = variation / w.duration;
@@ -421,7 +519,7 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
     Vector8 crossings = Vector8::Zero();
     for (int i = 0; i < kNumDof; ++i) {
       double last = 0.0;
-      for (std::size_t k = w.first; k < w.n; ++k) {
+      for (std::size_t k = w.first; k < w.end; ++k) {
         const double v = trace.s[k][i];
         if (std::isnan(v)) {
           crossings[i] = kMetricNaN;
@@ -437,7 +535,7 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
   }
   if (!trace.boundary_layer.empty()) {
     Vector8 inside = Vector8::Zero();
-    for (std::size_t k = w.first; k + 1 < w.n; ++k) {
+    for (std::size_t k = w.first; k + 1 < w.end; ++k) {
       const double h = trace.t[k + 1] - trace.t[k];
       for (int i = 0; i < kNumDof; ++i) {
         const double s_i = trace.s[k][i], phi_i = trace.boundary_layer[k][i];
@@ -447,6 +545,45 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
     }
     m.boundary_layer_fraction = inside / w.duration;
     m.boundary_layer_fraction_mean = m.boundary_layer_fraction->mean();
+  }
+  if (trace.sliding_band) {
+    const Vector8& band = *trace.sliding_band;
+    Vector8 inside = Vector8::Zero();
+    for (std::size_t k = w.first; k + 1 < w.end; ++k) {
+      const double h = trace.t[k + 1] - trace.t[k];
+      for (int i = 0; i < kNumDof; ++i) {
+        const double s_i = trace.s[k][i];
+        inside[i] += std::isnan(s_i) ? kMetricNaN : (std::abs(s_i) <= band[i] ? h : 0.0);
+      }
+    }
+    m.sliding_fraction = inside / w.duration;
+    m.sliding_fraction_min =
+        m.sliding_fraction->allFinite() ? m.sliding_fraction->minCoeff() : kMetricNaN;
+  }
+  m.transient = MeasureTransient(trace, w, e);
+
+  // The same measurement on a window robustness_shift_s later, if it holds 2 samples or more.
+  // With a fixed window length the later window must fit in the trace whole, so that both
+  // windows cover the same span of a periodic reference.
+  const double later_end = options.tracking_duration_s > 0.0
+                               ? w.start + options.robustness_shift_s + w.duration
+                               : w.start + options.robustness_shift_s;
+  if (options.robustness_shift_s > 0.0 &&
+      trace.t.back() >= later_end - 1e-6 * (trace.t[1] - trace.t[0]) &&
+      trace.t.back() - w.start > options.robustness_shift_s + (trace.t[1] - trace.t[0])) {
+    MetricsOptions later = options;
+    later.transient_s += options.robustness_shift_s;
+    later.robustness_shift_s = 0.0;
+    const TrialMetrics l = ComputeMetrics(trace, later);
+    m.late = {.window_start_s = l.window_start_s,
+              .rms_position_error_m = l.position_error.rms,
+              .rms_attitude_error_deg = l.attitude_error.rms,
+              .rms_joint_error_deg = l.joint_error.rms,
+              .max_position_error_m = l.position_error.max_abs,
+              .max_attitude_error_deg = l.attitude_error.max_abs,
+              .max_joint_error_deg = l.joint_error.max_abs,
+              .tv_total_per_s = l.tv_total_per_s,
+              .mean_square_input_N2 = l.mean_square_input_N2};
   }
   return m;
 }

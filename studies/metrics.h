@@ -48,6 +48,9 @@ struct Trace {
   std::vector<Vector8> s;
   /// Boundary-layer width phi_i at t_k, in the unit of s; empty where there is no boundary layer.
   std::vector<Vector8> boundary_layer;
+  /// The controller's quasi-sliding band Delta_i (Controller::QuasiSlidingBand), constant over the
+  /// trial, in the unit of s; nullopt where there is none. Needs s.
+  std::optional<Vector8> sliding_band;
 
   /// Reserves `samples` entries in every column.
   void Reserve(std::size_t samples);
@@ -58,8 +61,16 @@ struct Trace {
 
 /// How a trace is measured. Plain aggregate; study files set it under "metrics".
 struct MetricsOptions {
-  /// Samples before t_0 + transient_s are left out of every metric but the settling times [s].
+  /// End of the transient phase and start of the tracking phase: the transient metrics cover
+  /// [t_0, t_0 + transient_s), the tracking metrics t >= t_0 + transient_s [s].
   double transient_s = 0.0;
+  /// Length of the tracking window, t_w .. t_w + tracking_duration_s; 0 runs it to the trace's
+  /// end. A whole number of periods of a periodic reference keeps the window's metrics
+  /// independent of where in the period it starts [s].
+  double tracking_duration_s = 0.0;
+  /// Window-robustness check: the headline tracking metrics are also measured from
+  /// robustness_shift_s later (the `late_` metrics); 0 turns the check off [s].
+  double robustness_shift_s = 10.0;
   /// Settling bands: a group has settled once the norm of its error stays at or below these.
   double settling_band_position_m = 0.01;   ///< [m]
   double settling_band_attitude_deg = 0.5;  ///< [deg]
@@ -93,6 +104,40 @@ struct ErrorMetrics {
   double settling_time_s = kMetricNaN;
 };
 
+/// The transient phase [t_0, t_w): how the start-up offset is removed. Index i runs over xi.
+struct TransientMetrics {
+  /// int_{t_0}^{t_w} |e| dt of the group norms [m s | deg s].
+  double iae_position = kMetricNaN;
+  double iae_attitude = kMetricNaN;
+  double iae_joint = kMetricNaN;
+  /// Overshoot of DOF i: how far e_i goes past zero, to the side opposite its initial error,
+  /// max_k max(0, -sgn(e_i(t_0)) e_i(t_k)) over the phase; for e_i(t_0) = 0, max_k |e_i(t_k)|
+  /// [m | deg]. A group's is the largest of its DOFs'.
+  Vector8 overshoot = Vector8::Constant(kMetricNaN);
+  double overshoot_position = kMetricNaN;  ///< [m]
+  double overshoot_attitude = kMetricNaN;  ///< [deg]
+  double overshoot_joint = kMetricNaN;     ///< [deg]
+  /// Present when the trace has a quasi-sliding band: t - t_0 at the first sample with
+  /// |s_i| <= Delta_i (over the whole trace), NaN if it never arrives; and the largest over DOFs
+  /// (NaN if any never arrives) [s].
+  std::optional<Vector8> reaching_time_s;
+  std::optional<double> reaching_time_max_s;
+};
+
+/// The headline tracking metrics measured again on a window that starts
+/// MetricsOptions::robustness_shift_s later; NaN where that window is shorter than 2 samples.
+struct LateWindowMetrics {
+  double window_start_s = kMetricNaN;                 ///< [s]
+  double rms_position_error_m = kMetricNaN;           ///< [m]
+  double rms_attitude_error_deg = kMetricNaN;         ///< [deg]
+  double rms_joint_error_deg = kMetricNaN;            ///< [deg]
+  double max_position_error_m = kMetricNaN;           ///< [m]
+  double max_attitude_error_deg = kMetricNaN;         ///< [deg]
+  double max_joint_error_deg = kMetricNaN;            ///< [deg]
+  double tv_total_per_s = kMetricNaN;                 ///< [N/s, mixed]
+  double mean_square_input_N2 = kMetricNaN;           ///< [N^2, mixed]
+};
+
 /// Every metric of one trial. Index i runs over xi (x y z phi theta psi q1 q2) for error and s
 /// metrics, and over tau (Fx Fy Fz Wx Wy Wz tau1 tau2) for input metrics.
 struct TrialMetrics {
@@ -111,6 +156,8 @@ struct TrialMetrics {
   double effort_force = kMetricNaN;   ///< [N^2 s]
   double effort_moment = kMetricNaN;  ///< [N^2 m^2 s]
   double effort_joint = kMetricNaN;   ///< [N^2 m^2 s]
+  /// (1/T) int_w ||tau||^2 dt = effort_total / T, which does not grow with the window [N^2, mixed].
+  double mean_square_input_N2 = kMetricNaN;
   /// int_w |tau . zeta| dt, tau held and |tau_k . zeta| trapezoidal over each hold [J].
   double mechanical_energy_J = kMetricNaN;
 
@@ -139,6 +186,13 @@ struct TrialMetrics {
   /// sample holding for its interval, with |s_i| <= phi_i [-].
   std::optional<Vector8> boundary_layer_fraction;
   std::optional<double> boundary_layer_fraction_mean;
+  /// Present when the trace has a quasi-sliding band: the fraction of the tracking phase's time,
+  /// each sample holding for its interval, with |s_i| <= Delta_i; its smallest over DOFs [-].
+  std::optional<Vector8> sliding_fraction;
+  std::optional<double> sliding_fraction_min;
+
+  TransientMetrics transient;
+  LateWindowMetrics late;
 };
 
 /// Measures a trace. Throws std::invalid_argument when the columns differ in length, t is not

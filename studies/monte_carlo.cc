@@ -64,7 +64,8 @@ std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegist
       total, threads,
       [&](std::int64_t w) {
         const TrialResult result =
-            runner.Run(static_cast<std::size_t>(w / trials), w % trials, nullptr);
+            runner.Run(static_cast<std::size_t>(w / trials), study.first_trial + w % trials,
+                       nullptr);
         // The wall time travels with the row but is split off before the row is published.
         nlohmann::json row = TrialRow(study, result);
         row["wall_time_s"] = result.wall_time_s;

@@ -89,7 +89,7 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
   in.Object(document, "",
             {"schema", "name", "description", "model", "duration_s", "control_rate_hz",
              "initial_state", "trajectory", "integrator", "current", "realism", "sanity", "metrics",
-             "controllers", "trials", "seed"});
+             "controllers", "trials", "first_trial", "seed"});
   Study study;
   study.source = source;
   const std::string schema = in.String(document, "", "schema", "uvmsbench.study/1");
@@ -182,6 +182,8 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
     study.controllers.push_back(std::move(spec));
   }
   study.trials = in.Integer(document, "", "trials", study.trials, 1, 1000000);
+  study.first_trial =
+      in.Integer(document, "", "first_trial", study.first_trial, 0, 1000000000000LL);
   study.seed = static_cast<std::uint64_t>(in.Integer(document, "", "seed",
                                                      static_cast<std::int64_t>(study.seed), 0,
                                                      std::numeric_limits<std::int64_t>::max()));
@@ -281,6 +283,7 @@ nlohmann::json ToJson(const Study& study) {
       {"metrics", ToJson(study.metrics)},
       {"controllers", controllers},
       {"trials", study.trials},
+      {"first_trial", study.first_trial},
       {"seed", study.seed},
   };
 }

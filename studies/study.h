@@ -73,6 +73,9 @@ struct Study {
   MetricsOptions metrics;
   std::vector<ControllerSpec> controllers;
   std::int64_t trials = 1;
+  /// The trials run are first_trial .. first_trial + trials - 1: an offset keeps a comparison on
+  /// trials that a tuning never trained on (the random streams are keyed by the trial index).
+  std::int64_t first_trial = 0;
   std::uint64_t seed = 1;
 
   double sample_period_s() const { return 1.0 / control_rate_hz; }

@@ -73,6 +73,7 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
   rec.trace.Clear();
   rec.trace.Reserve(static_cast<std::size_t>(n));
   rec.current_E.clear();
+  rec.trace.sliding_band = controller->QuasiSlidingBand(study_.sample_period_s());
   if (recording != nullptr) rec.current_E.reserve(static_cast<std::size_t>(n));
 
   const RealismOptions& realism = study_.realism;
