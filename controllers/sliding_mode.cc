@@ -153,9 +153,9 @@ Vector8 BoundaryLayerSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
 
 std::optional<Vector8> BoundaryLayerSmc::DoQuasiSlidingBand(double T) const {
   const double contraction = 1.0 - parameters_.k * T;
-  const Vector8 sampled =
-      contraction > 0.0 ? Vector8(2.0 * T / contraction * parameters_.eps)
-                        : Vector8::Constant(std::numeric_limits<double>::infinity());
+  const Vector8 sampled = contraction > 0.0
+                              ? Vector8(2.0 * T / contraction * parameters_.eps)
+                              : Vector8::Constant(std::numeric_limits<double>::infinity());
   return Vector8(parameters_.phi.cwiseMax(sampled));
 }
 

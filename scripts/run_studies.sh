@@ -6,7 +6,8 @@
 #
 #   UVMS_THREADS=N   threads per process (default: every core)
 #   UVMS_RANKS=R     run the Monte Carlo studies under `mpirun -np R` (same tables)
-#   UVMS_SKIP_TUNE=1 reuse the committed tune tables instead of re-tuning
+#   UVMS_SKIP_TUNE=1 reuse the committed tune tables instead of re-tuning (compare_tuned is
+#                    still run, from those tables)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh"
@@ -21,10 +22,20 @@ if [ -n "${UVMS_RANKS:-}" ]; then
   launch=(mpirun --allow-run-as-root --oversubscribe -np "$UVMS_RANKS")
 fi
 
-for study in paper_helix paper_helix_1khz compare_current; do
-  echo "== study $study" >&2
-  "${launch[@]}" "$uvmsbench" run "studies/$study.json" --out "results/$study.json" \
-    --threads "$threads"
+# The designed gains of the disturbance studies, from the matched-disturbance bound
+# (`uvmsbench bounds`) by the rules of docs/controllers.md; rewrites their *_designed entries.
+echo "== designed gains" >&2
+/usr/bin/python3 scripts/design_gains.py --uvmsbench "$uvmsbench" \
+  --noise-free studies/compare_current.json \
+  studies/compare_current.json studies/compare_current_noise.json --docs docs/controllers.md
+
+run_study() {
+  echo "== study $1" >&2
+  "${launch[@]}" "$uvmsbench" run "studies/$1.json" --out "results/$1.json" --threads "$threads"
+}
+for study in paper_helix paper_helix_reaching paper_helix_1khz compare_current \
+  compare_current_noise; do
+  run_study "$study"
 done
 
 # Traces of trial 0 for the figures: every controller on the paper's case, and smc_eal under the
@@ -33,18 +44,26 @@ for label in $(/usr/bin/python3 -c "import json; print(' '.join(c['label'] for c
   "$uvmsbench" simulate studies/paper_helix.json --controller "$label" \
     --trace "results/traces/paper_helix_$label.csv" >/dev/null
 done
-for label in smc_eal smc_bl pid; do
+for label in smc_eal smc_eal_designed smc_sta pid; do
   "$uvmsbench" simulate studies/compare_current.json --controller "$label" \
     --trace "results/traces/compare_current_$label.csv" >/dev/null
 done
 
+# Tuned against tuned: all seven laws with the same tuner, budget, training trials and cost
+# (studies/tune_*.json), then compared on 200 held-out trials (2000..2199; training used 0..11,
+# validation 1000..1031) in results/compare_tuned.json.
 if [ -z "${UVMS_SKIP_TUNE:-}" ]; then
-  for tune in studies/tune_*.json; do
-    name=$(basename "$tune" .json)
-    echo "== tune $name" >&2
-    "${launch[@]}" "$uvmsbench" tune "$tune" --out "results/$name.json" --threads "$threads" --pareto
+  for name in smc_eal smc_cr smc_bl smc_pr smc_sta pid ctc; do
+    echo "== tune tune_$name" >&2
+    pareto=()
+    case "$name" in smc_eal | smc_bl | pid) pareto=(--pareto) ;; esac
+    "${launch[@]}" "$uvmsbench" tune "studies/tune_$name.json" --out "results/tune_$name.json" \
+      --threads "$threads" "${pareto[@]}"
   done
 fi
+/usr/bin/python3 scripts/make_tuned_study.py --first-trial 2000 --trials 200 \
+  --results results --study studies/compare_current.json --out studies/compare_tuned.json
+run_study compare_tuned
 
 echo "== benchmarks" >&2
 "$build_dir/benchmarks/uvms_benchmarks" --benchmark_repetitions=3 \

@@ -76,7 +76,7 @@ struct Window {
   std::size_t first = 0;
   std::size_t end = 0;  // one past the window's last sample
   std::size_t n = 0;    // samples in the trace
-  double t0 = 0.0;    // trace start [s]
+  double t0 = 0.0;      // trace start [s]
   double start = 0.0;
   double duration = 0.0;
 };
@@ -276,9 +276,7 @@ TransientMetrics MeasureTransient(const Trace& trace, const Window& w,
     const double initial = e[0][i];
     double peak = 0.0;
     for (std::size_t k = 0; k <= w.first; ++k) {
-      const double past = initial > 0.0   ? -e[k][i]
-                          : initial < 0.0 ? e[k][i]
-                                          : std::abs(e[k][i]);
+      const double past = initial > 0.0 ? -e[k][i] : initial < 0.0 ? e[k][i] : std::abs(e[k][i]);
       if (std::isnan(past) || past > peak) peak = past;  // once NaN, stays NaN
       if (std::isnan(peak)) break;
     }

@@ -127,15 +127,15 @@ struct TransientMetrics {
 /// The headline tracking metrics measured again on a window that starts
 /// MetricsOptions::robustness_shift_s later; NaN where that window is shorter than 2 samples.
 struct LateWindowMetrics {
-  double window_start_s = kMetricNaN;                 ///< [s]
-  double rms_position_error_m = kMetricNaN;           ///< [m]
-  double rms_attitude_error_deg = kMetricNaN;         ///< [deg]
-  double rms_joint_error_deg = kMetricNaN;            ///< [deg]
-  double max_position_error_m = kMetricNaN;           ///< [m]
-  double max_attitude_error_deg = kMetricNaN;         ///< [deg]
-  double max_joint_error_deg = kMetricNaN;            ///< [deg]
-  double tv_total_per_s = kMetricNaN;                 ///< [N/s, mixed]
-  double mean_square_input_N2 = kMetricNaN;           ///< [N^2, mixed]
+  double window_start_s = kMetricNaN;          ///< [s]
+  double rms_position_error_m = kMetricNaN;    ///< [m]
+  double rms_attitude_error_deg = kMetricNaN;  ///< [deg]
+  double rms_joint_error_deg = kMetricNaN;     ///< [deg]
+  double max_position_error_m = kMetricNaN;    ///< [m]
+  double max_attitude_error_deg = kMetricNaN;  ///< [deg]
+  double max_joint_error_deg = kMetricNaN;     ///< [deg]
+  double tv_total_per_s = kMetricNaN;          ///< [N/s, mixed]
+  double mean_square_input_N2 = kMetricNaN;    ///< [N^2, mixed]
 };
 
 /// Every metric of one trial. Index i runs over xi (x y z phi theta psi q1 q2) for error and s

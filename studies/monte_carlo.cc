@@ -63,9 +63,8 @@ std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegist
   const std::vector<std::string> texts = parallel::DistributedMap(
       total, threads,
       [&](std::int64_t w) {
-        const TrialResult result =
-            runner.Run(static_cast<std::size_t>(w / trials), study.first_trial + w % trials,
-                       nullptr);
+        const TrialResult result = runner.Run(static_cast<std::size_t>(w / trials),
+                                              study.first_trial + w % trials, nullptr);
         // The wall time travels with the row but is split off before the row is published.
         nlohmann::json row = TrialRow(study, result);
         row["wall_time_s"] = result.wall_time_s;
@@ -84,9 +83,11 @@ std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegist
 }
 
 const std::vector<std::string>& HeadlineMetrics() {
-  static const std::vector<std::string> names = {"rms_position_error_m", "rms_attitude_error_deg",
-                                                 "rms_joint_error_deg", "tv_tau_per_s",
-                                                 "effort_N2_s"};
+  // The tracking phase's headline columns, the chattering share above 5 Hz, and the transient's
+  // reaching time (NaN, hence left out of the pairs, for laws without a sliding surface).
+  static const std::vector<std::string> names = {
+      "rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg", "tv_tau_per_s",
+      "mean_square_input_N2", "hf_fraction_mean",       "reaching_time_s"};
   return names;
 }
 

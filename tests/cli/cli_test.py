@@ -102,7 +102,8 @@ def case_simulate_trace(a):
     with tempfile.TemporaryDirectory() as tmp:
         trace = os.path.join(tmp, "t.csv")
         out = json.loads(run(a.binary, "simulate", os.path.join(a.source, STUDY), "--controller",
-                             "smc_eal", "--set", "duration_s=20", "--trace", trace).stdout)
+                             "smc_eal", "--set", "duration_s=20", "--set", "metrics.transient_s=5",
+                             "--set", "metrics.tracking_duration_s=0", "--trace", trace).stdout)
         check(out["status"] == "ok", "trial ok")
         rows = list(csv.DictReader(open(trace)))
         check(len(rows) == 2001, f"2001 samples at 100 Hz over 20 s, got {len(rows)}")
@@ -207,6 +208,7 @@ def case_failed_trial(a):
         doc["controllers"] = [{"name": "ctc", "params": {"kp": 1e4, "kd": 1e3}}]
         doc["control_rate_hz"] = 2.0
         doc["duration_s"] = 20.0
+        doc["metrics"] = {"transient_s": 5.0}
         path = os.path.join(tmp, "unstable.json")
         json.dump(doc, open(path, "w"))
         out_path = os.path.join(tmp, "o.json")

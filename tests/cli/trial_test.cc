@@ -12,7 +12,7 @@ namespace uvms {
 namespace {
 
 nlohmann::json BaseStudy() {
-  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json");
+  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current_noise.json");
   doc["model"] = std::string(UVMS_SOURCE_DIR) + "/plant/models/paper_uvms.json";
   doc["duration_s"] = 4.0;
   doc["metrics"] = {{"transient_s", 1.0}};

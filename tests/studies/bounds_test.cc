@@ -210,7 +210,7 @@ TEST(BoundsTest, SurfaceNoiseMatchesFiniteDifferencesOfS) {
 }
 
 nlohmann::json SmallStudy() {
-  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json");
+  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current_noise.json");
   doc["model"] = DefaultModelPath();
   doc["duration_s"] = 3.0;
   doc["metrics"]["transient_s"] = 1.0;

@@ -261,7 +261,8 @@ TEST(MetricsTest, ZeroCrossingsSkipExactZeros) {
 }
 
 TEST(MetricsTest, NamesAreUniqueUnitBearingAndMatchJson) {
-  Trace trace = ZeroTrace(2.0, 0.01, true, true);
+  Trace trace = ZeroTrace(20.0, 0.01, true, true);
+  trace.sliding_band = Vector8::Constant(0.1);
   const TrialMetrics m = ComputeMetrics(trace, {});
   const auto scalars = ScalarMetrics(m);
   const json j = ToJson(m);
@@ -269,15 +270,36 @@ TEST(MetricsTest, NamesAreUniqueUnitBearingAndMatchJson) {
   for (const auto& [name, value] : scalars) {
     EXPECT_TRUE(names.insert(name).second) << "duplicate " << name;
     EXPECT_TRUE(j.contains(name)) << name;
-    EXPECT_EQ(MetricValue(m, name), value) << name;
+    const double found = MetricValue(m, name);
+    EXPECT_TRUE(found == value || (std::isnan(found) && std::isnan(value))) << name;
   }
   EXPECT_EQ(j.size(), scalars.size());
   EXPECT_EQ(MetricNames().size(), scalars.size());
-  for (const char* headline :
-       {"rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg", "effort_N2_s",
-        "mechanical_energy_J", "tv_tau_per_s", "hf_fraction_mean", "s_zero_crossings_mean_per_s",
-        "boundary_layer_fraction_mean", "rms_error_theta_deg", "tv_Fz_N_per_s", "tv_Wx_N_m_per_s",
-        "effort_tau1_N2_m2_s", "settling_time_position_s"}) {
+  for (const char* headline : {"rms_position_error_m",
+                               "rms_attitude_error_deg",
+                               "rms_joint_error_deg",
+                               "effort_N2_s",
+                               "mechanical_energy_J",
+                               "tv_tau_per_s",
+                               "hf_fraction_mean",
+                               "s_zero_crossings_mean_per_s",
+                               "boundary_layer_fraction_mean",
+                               "rms_error_theta_deg",
+                               "tv_Fz_N_per_s",
+                               "tv_Wx_N_m_per_s",
+                               "effort_tau1_N2_m2_s",
+                               "settling_time_position_s",
+                               "mean_square_input_N2",
+                               "transient_iae_position_error_m_s",
+                               "overshoot_position_m",
+                               "overshoot_q2_deg",
+                               "reaching_time_s",
+                               "reaching_time_psi_s",
+                               "sliding_fraction_min",
+                               "sliding_fraction_q1",
+                               "late_rms_position_error_m",
+                               "late_mean_square_input_N2",
+                               "late_window_start_s"}) {
     EXPECT_TRUE(names.count(headline)) << headline;
   }
   EXPECT_THROW(MetricValue(m, "rms_position_m"), std::out_of_range);
@@ -286,7 +308,8 @@ TEST(MetricsTest, NamesAreUniqueUnitBearingAndMatchJson) {
   EXPECT_FALSE(ToJson(ComputeMetrics(plain, {})).contains("s_zero_crossings_mean_per_s"));
   // A failed trial's row: every metric null.
   const json failed = ToJson(TrialMetrics{});
-  EXPECT_EQ(failed.size(), MetricNames().size() - 18);  // 2 + 2 x 8 s-based metrics are absent
+  // 2 + 2 x 8 s-based and 2 + 2 x 8 band-based metrics are absent
+  EXPECT_EQ(failed.size(), MetricNames().size() - 36);
   for (const auto& [name, value] : failed.items()) EXPECT_TRUE(value.is_null()) << name;
 }
 
@@ -319,7 +342,7 @@ TEST(MetricsTest, OptionsFromJson) {
   custom.transient_s = 10.0;
   custom.hf_cutoff_hz = 2.0;
   EXPECT_EQ(MetricsOptionsFromJson(ToJson(custom), "s.json"), custom);
-  EXPECT_EQ(ToJson(MetricsOptions{}).size(), 6u);
+  EXPECT_EQ(ToJson(MetricsOptions{}).size(), 8u);
   auto message = [](const json& j) {
     try {
       MetricsOptionsFromJson(j, "s.json");
@@ -330,6 +353,8 @@ TEST(MetricsTest, OptionsFromJson) {
   };
   EXPECT_EQ(message({{"transient", 1}}),
             "s.json: /metrics/transient: 1: expected no such key (known: transient_s, "
+            "tracking_duration_s, "
+            "robustness_shift_s, "
             "settling_band_position_m, settling_band_attitude_deg, settling_band_joint_deg, "
             "hf_cutoff_hz, hf_segment_s)");
   EXPECT_EQ(message({{"hf_cutoff_hz", 0}}),
@@ -355,6 +380,110 @@ TEST(MetricsTest, TenThousandSamplesAreFast) {
   EXPECT_LT(seconds, 0.5);
   EXPECT_GT(m.hf_fraction_mean, 0.9);  // 0.37 rad/sample = 5.9 Hz, above the 5 Hz cut-off
   RecordProperty("compute_metrics_ms", std::to_string(seconds * 1e3));
+}
+
+}  // namespace
+}  // namespace uvms
+
+namespace uvms {
+namespace {
+
+// The two phases: e_x(t) = 2 exp(-t) - 0.5 exp(-2 t) crosses zero and overshoots; the transient
+// ends at 5 s. Closed forms: int_0^5 |e| dt, the overshoot at the minimum of e, the reaching
+// time of |s| <= Delta for s = exp(-t).
+TEST(MetricsTest, TransientPhaseHasItsClosedForms) {
+  const double h = 1e-3, end = 5.0;
+  Trace trace = ZeroTrace(20.0, h, true);
+  // e_y = -exp(-t) + 2 exp(-2t): starts at +1, crosses zero at ln 2, undershoots to -1/8 at ln 4.
+  Fill(trace, trace.xi_d, 1, [](double t) { return -std::exp(-t) + 2.0 * std::exp(-2.0 * t); });
+  // e_x = exp(-t): no overshoot; s_x = exp(-t) reaches |s| <= 0.01 at ln 100.
+  Fill(trace, trace.xi_d, 0, [](double t) { return std::exp(-t); });
+  Fill(trace, trace.s, 0, [](double t) { return std::exp(-t); });
+  // psi starts at zero error: its overshoot is the peak |e|, 0.2 rad at t = 1.
+  Fill(trace, trace.xi_d, 5, [](double t) { return 0.2 * t * std::exp(1.0 - t); });
+  trace.sliding_band = Vector8::Constant(0.01);
+  MetricsOptions options;
+  options.transient_s = end;
+  const TrialMetrics m = ComputeMetrics(trace, options);
+  const TransientMetrics& tr = m.transient;
+
+  EXPECT_NEAR(tr.overshoot[0], 0.0, 1e-15);
+  EXPECT_NEAR(tr.overshoot[1], 0.125, 1e-6);  // min of e_y is -1/8, sampled within h^2
+  EXPECT_NEAR(tr.overshoot[5], 0.2 * kDeg, 1e-6 * kDeg);
+  EXPECT_NEAR(tr.overshoot_position, 0.125, 1e-6);
+  EXPECT_NEAR(tr.overshoot_attitude, 0.2 * kDeg, 1e-6 * kDeg);
+  // Reaching: the first sample at or after ln 100 = 4.60517 s; the other DOFs (s = 0) at t = 0.
+  ASSERT_TRUE(tr.reaching_time_s.has_value());
+  EXPECT_NEAR((*tr.reaching_time_s)[0], std::log(100.0), h);
+  EXPECT_GE((*tr.reaching_time_s)[0], std::log(100.0));
+  EXPECT_EQ((*tr.reaching_time_s)[3], 0.0);
+  EXPECT_NEAR(*tr.reaching_time_max_s, std::log(100.0), h);
+  // The transient IAE of the position norm against a fine trapezoid of the closed form; the
+  // tracking phase (t >= 5 s) holds the tail only.
+  double iae = 0.0;
+  const auto norm = [](double t) {
+    return std::hypot(std::exp(-t), -std::exp(-t) + 2.0 * std::exp(-2.0 * t));
+  };
+  const int n = 500000;
+  for (int k = 0; k < n; ++k) {
+    const double a = end * k / n, b = end * (k + 1) / n;
+    iae += 0.5 * (b - a) * (norm(a) + norm(b));
+  }
+  EXPECT_NEAR(tr.iae_position, iae, 1e-6 * iae);
+  EXPECT_NEAR(m.position_error.max_abs, norm(end), 1e-9);
+  // s_x stays below the band after ln 100, so it slides the whole tracking phase.
+  ASSERT_TRUE(m.sliding_fraction.has_value());
+  EXPECT_EQ((*m.sliding_fraction)[0], 1.0);
+  EXPECT_EQ(*m.sliding_fraction_min, 1.0);
+}
+
+TEST(MetricsTest, NeverReachingTheBandIsNaN) {
+  Trace trace = ZeroTrace(2.0, 0.01, true);
+  Fill(trace, trace.s, 2, [](double) { return 1.0; });
+  trace.sliding_band = Vector8::Constant(0.5);
+  const TrialMetrics m = ComputeMetrics(trace, {});
+  EXPECT_TRUE(std::isnan((*m.transient.reaching_time_s)[2]));
+  EXPECT_TRUE(std::isnan(*m.transient.reaching_time_max_s));
+  EXPECT_EQ((*m.sliding_fraction)[2], 0.0);
+  EXPECT_EQ(*m.sliding_fraction_min, 0.0);
+  // |s| = 1 inside a band of 1 counts (<=), half the time: s = 1 on [0, 1), 2 on [1, 2].
+  Fill(trace, trace.s, 2, [](double t) { return t < 1.0 - 1e-9 ? 1.0 : 2.0; });
+  trace.sliding_band = Vector8::Constant(1.0);
+  EXPECT_NEAR((*ComputeMetrics(trace, {}).sliding_fraction)[2], 0.5, 1e-12);
+}
+
+// A periodic input tau = A sin(2 pi t / P): on windows of whole periods its mean square is A^2/2
+// wherever the window starts, so the late window repeats it; to the trace's end it does not.
+TEST(MetricsTest, WholePeriodWindowsMakeTheLateWindowAgree) {
+  const double a = 3.0, period = 4.0, h = 1e-3;
+  Trace trace = ZeroTrace(30.0, h);
+  Fill(trace, trace.tau, 2, [&](double t) { return a * std::sin(2 * kPi * t / period); });
+  Fill(trace, trace.xi_d, 0, [&](double t) { return 0.1 * std::sin(2 * kPi * t / period); });
+  MetricsOptions options;
+  options.transient_s = 3.0;
+  options.tracking_duration_s = 2.0 * period;
+  options.robustness_shift_s = 1.0;
+  const TrialMetrics m = ComputeMetrics(trace, options);
+  EXPECT_NEAR(m.window_start_s, 3.0, 1e-12);
+  EXPECT_NEAR(m.window_duration_s, 8.0, 1e-9);
+  // The held input's rectangle rule on a sine over whole periods is exact to O(h^2).
+  EXPECT_NEAR(m.mean_square_input_N2, a * a / 2.0, 1e-10);
+  EXPECT_NEAR(m.late.window_start_s, 4.0, 1e-9);
+  EXPECT_NEAR(m.late.mean_square_input_N2, a * a / 2.0, 1e-10);
+  EXPECT_NEAR(m.late.rms_position_error_m, 0.1 / std::sqrt(2.0), 1e-7);
+  EXPECT_NEAR(m.position_error.rms, 0.1 / std::sqrt(2.0), 1e-7);
+  EXPECT_NEAR(m.late.tv_total_per_s, m.tv_total_per_s, 1e-6 * m.tv_total_per_s);
+  // The late window must fit whole: a shift that runs past the trace leaves it NaN.
+  options.robustness_shift_s = 20.0;
+  EXPECT_TRUE(std::isnan(ComputeMetrics(trace, options).late.rms_position_error_m));
+  // No shift, no late window.
+  options.robustness_shift_s = 0.0;
+  EXPECT_TRUE(std::isnan(ComputeMetrics(trace, options).late.window_start_s));
+  // To the end of the trace (27 s = 6.75 periods) the late window (26 s = 6.5 periods) differs.
+  options.tracking_duration_s = 0.0;
+  options.robustness_shift_s = 1.0;
+  const TrialMetrics open = ComputeMetrics(trace, options);
+  EXPECT_GT(std::abs(open.late.mean_square_input_N2 - open.mean_square_input_N2), 1e-4);
 }
 
 }  // namespace
