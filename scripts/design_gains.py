@@ -19,8 +19,9 @@ Every designed number is computed here from the study, by a rule stated in docs/
                     (|s0_i| / t_r,i -> eps_i as s0_i -> 0)
   ctc_designed:     kp = k c, kd = k + c (the sliding-mode laws' linear part, e_ddot + (k + c) e_dot
                     + k c e = 0)
-  pid_designed:     kp_i = m_i k c, kd_i = m_i (k + c), ki_i = m_i k c^2 / 10 (the same bandwidth in
-                    force units, the integral a decade below c)
+  pid_designed:     kp_i = m_i k c, kd_i = m_i (k + c), ki_i = m_i k c^2 / 2 (the same bandwidth in
+                    force units; the integral turns the slow pole c into a pair decaying at about
+                    c / 2 with damping ratio 0.7: s^3 + (k + c) s^2 + k c s + k c^2 / 2)
 
 Numbers are rounded up to three significant digits, so a rounded eps never falls below its rule.
 The entries replace those whose label ends in "_designed"; the rest of each file is kept.
@@ -131,7 +132,7 @@ def designed_entries(b, s0, inertia, sample_period_s):
         {"name": "pid", "label": "pid_designed",
          "params": {"kp": rounded([m * kp for m in inertia]),
                     "kd": rounded([m * kd for m in inertia]),
-                    "ki": rounded([m * kp * C / 10.0 for m in inertia])}},
+                    "ki": rounded([m * kp * C / 2.0 for m in inertia])}},
         {"name": "ctc", "label": "ctc_designed", "params": {"kp": [kp] * 8, "kd": [kd] * 8}},
     ]
 

@@ -56,7 +56,7 @@ if [ -z "${UVMS_SKIP_TUNE:-}" ]; then
   for name in smc_eal smc_cr smc_bl smc_pr smc_sta pid ctc; do
     echo "== tune tune_$name" >&2
     pareto=()
-    case "$name" in smc_eal | smc_bl | pid) pareto=(--pareto) ;; esac
+    if [ "$name" = smc_eal ]; then pareto=(--pareto); fi  # the sweep of the headline law only
     "${launch[@]}" "$uvmsbench" tune "studies/tune_$name.json" --out "results/tune_$name.json" \
       --threads "$threads" "${pareto[@]}"
   done

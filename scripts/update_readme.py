@@ -12,8 +12,8 @@ Rewrites what lies between the markers
 and nothing else; without markers it appends a "## Results" section holding them. The section
 (docs/results.md shows it): "The paper's claims, tested", one row per claim with a verdict
 computed from the tables by the rules in CLAIMS below; then each result table, the studies
-without disturbance first (paper_helix), then those under disturbance (compare_tuned,
-compare_current, compare_current_noise), each with a tracking-phase table, a transient-phase
+under disturbance first (compare_tuned, compare_current, compare_current_noise), then those
+without (paper_helix, paper_helix_reaching, paper_helix_1khz), each with a tracking-phase table, a transient-phase
 table, the window-robustness check and the paired differences against the study's first
 controller; the switching amplitude of the reference controller on paper_helix, from its trace;
 one row per tuned controller; the published files; the figures that exist. A table that is
@@ -68,12 +68,15 @@ CLAIMS = [
                ("compare_current", "smc_eal_designed", "with the designed gains")],
      "metric": "hf_fraction_mean", "reference": "ctc", "ratio": 2.0, "floor": 0.01},
     {"id": "c", "claim": "arrival (reaching) time reduced compared with the constant-rate law",
-     "kind": "lower", "study": "paper_helix", "controller": "smc_eal", "rival": "smc_cr_same_eps",
+     "kind": "lower", "study": "paper_helix_reaching", "controller": "smc_eal",
+     "rival": "smc_cr_same_eps",
      "metric": "reaching_time_s", "unit": "s"},
     {"id": "d", "claim": "robustness to uncertainty and time-varying disturbances", "kind": "bounds",
      "cases": [("compare_current", "smc_eal", "with the default gains"),
                ("compare_current", "smc_eal_designed",
-                "when eps is above the matched-disturbance bound (designed gains)")],
+                "when eps is above the matched-disturbance bound (designed gains)"),
+               ("compare_current_noise", "smc_eal_designed",
+                "with the designed gains and measurement noise")],
      # "errors small": inside the settling bands of docs/metrics.md (1 cm, 0.5 deg)
      "conditions": [("sliding_fraction_min", ">=", 0.9, ""),
                     ("rms_attitude_error_deg", "<", 0.5, "deg"),
@@ -85,10 +88,10 @@ CLAIMS = [
 
 BEGIN = "<!-- results:begin -->"
 END = "<!-- results:end -->"
-# Study order: without disturbance, then under disturbance (compare_tuned first); other tables
+# Study order within each group (under disturbance first, compare_tuned leading); other tables
 # follow in their group by name.
-STUDY_ORDER = ["paper_helix", "paper_helix_1khz", "compare_tuned", "compare_current",
-               "compare_current_noise"]
+STUDY_ORDER = ["paper_helix", "paper_helix_reaching", "paper_helix_1khz", "compare_tuned",
+               "compare_current", "compare_current_noise"]
 TUNE_ORDER = ["smc_eal", "smc_cr", "smc_bl", "smc_pr", "smc_sta", "pid", "ctc"]
 COMMAND = "/usr/bin/python3 scripts/update_readme.py"
 
@@ -616,7 +619,8 @@ def window_text(doc):
 def window_robustness(doc, metrics=ROBUST_METRICS, relative=ROBUST_RELATIVE):
     """The window-robustness check of one result table: for every controller and tracking
     metric m it publishes, |mean(late_m) - mean(m)| must be below the 95 % CI half-width of m's
-    mean, or below `relative` x |mean(m)|. Returns (pairs checked, failures), a failure being
+    mean (for a one-trial table, the batch-means half-width of its time average, batch_hw_m), or
+    below `relative` x |mean(m)|. Returns (pairs checked, failures), a failure being
     {controller, metric, mean, late, half_width, why}."""
     checked, failures = 0, []
     for entry in doc["controllers"]:
@@ -627,6 +631,11 @@ def window_robustness(doc, metrics=ROBUST_METRICS, relative=ROBUST_RELATIVE):
             checked += 1
             late = entry["statistics"].get("late_" + metric)
             mean, half = s["mean"], half_width(s)
+            if half is None and s.get("count") == 1:
+                # One trial has no spread across trials: its own time average's uncertainty,
+                # the batch-means half-width over the tracking window (docs/metrics.md).
+                batch = entry["statistics"].get("batch_hw_" + metric)
+                half = None if not batch else batch.get("mean")
             fail = {"controller": entry["label"], "metric": metric, "mean": mean,
                     "late": None if not late else late.get("mean"), "half_width": half}
             if fail["late"] is None:
@@ -905,14 +914,15 @@ def build_section(args):
         lines += ["Not in `results/` yet: " + ", ".join(f"`{n}`" for n in absent) + ".", ""]
     if results:
         lines += claims_section(tables)
+    # The headline first: every law tuned on equal terms, under the disturbance.
     groups = [
-        ("### Without disturbance", "The paper's case: no current, no mismatch, no noise.",
-         [n for n in names if not disturbed(tables[n])]),
         ("### Under disturbance: current and model mismatch",
          "First the tuned controllers against each other (compare_tuned, paired differences "
          "against `smc_eal_tuned`), then the default and designed gains (compare_current), then "
          "the same with measurement noise (compare_current_noise).",
          [n for n in names if disturbed(tables[n])]),
+        ("### Without disturbance", "The paper's case: no current, no mismatch, no noise.",
+         [n for n in names if not disturbed(tables[n])]),
     ]
     for heading, intro, members in groups:
         if not members:

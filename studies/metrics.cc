@@ -9,6 +9,7 @@
 
 #include "plant/input_error.h"
 #include "studies/json_input.h"
+#include "studies/statistics.h"
 
 namespace uvms {
 namespace {
@@ -366,6 +367,12 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
   sink("late_max_joint_error_deg", late.max_joint_error_deg);
   sink("late_tv_tau_per_s", late.tv_total_per_s);
   sink("late_mean_square_input_N2", late.mean_square_input_N2);
+  const BatchHalfWidths& batch = m.batch_half_width;
+  sink("batch_hw_rms_position_error_m", batch.rms_position_error_m);
+  sink("batch_hw_rms_attitude_error_deg", batch.rms_attitude_error_deg);
+  sink("batch_hw_rms_joint_error_deg", batch.rms_joint_error_deg);
+  sink("batch_hw_tv_tau_per_s", batch.tv_total_per_s);
+  sink("batch_hw_mean_square_input_N2", batch.mean_square_input_N2);
 
   for (int i = 0; i < kNumDof; ++i) {
     const std::string d = str(kXiNames[i]), u = str(kXiUnits[i]);
@@ -428,7 +435,36 @@ void Trace::Clear() {
   sliding_band.reset();
 }
 
+namespace {
+
+// The headline tracking metrics of one window: the values the late window and the batches repeat.
+LateWindowMetrics Headline(const TrialMetrics& m) {
+  return {.window_start_s = m.window_start_s,
+          .rms_position_error_m = m.position_error.rms,
+          .rms_attitude_error_deg = m.attitude_error.rms,
+          .rms_joint_error_deg = m.joint_error.rms,
+          .max_position_error_m = m.position_error.max_abs,
+          .max_attitude_error_deg = m.attitude_error.max_abs,
+          .max_joint_error_deg = m.joint_error.max_abs,
+          .tv_total_per_s = m.tv_total_per_s,
+          .mean_square_input_N2 = m.mean_square_input_N2};
+}
+
+TrialMetrics ComputeWindowMetrics(const Trace& trace, const MetricsOptions& options,
+                                  bool with_checks);
+
+}  // namespace
+
 TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
+  return ComputeWindowMetrics(trace, options, true);
+}
+
+namespace {
+
+// with_checks: also the late window and the batch means, each measured by a nested call
+// without them.
+TrialMetrics ComputeWindowMetrics(const Trace& trace, const MetricsOptions& options,
+                                  bool with_checks) {
   ValidateTrace(trace);
   ValidateOptions(options);
   Window w;
@@ -566,25 +602,48 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
   const double later_end = options.tracking_duration_s > 0.0
                                ? w.start + options.robustness_shift_s + w.duration
                                : w.start + options.robustness_shift_s;
+  if (!with_checks) return m;
   if (options.robustness_shift_s > 0.0 &&
       trace.t.back() >= later_end - 1e-6 * (trace.t[1] - trace.t[0]) &&
       trace.t.back() - w.start > options.robustness_shift_s + (trace.t[1] - trace.t[0])) {
     MetricsOptions later = options;
     later.transient_s += options.robustness_shift_s;
     later.robustness_shift_s = 0.0;
-    const TrialMetrics l = ComputeMetrics(trace, later);
-    m.late = {.window_start_s = l.window_start_s,
-              .rms_position_error_m = l.position_error.rms,
-              .rms_attitude_error_deg = l.attitude_error.rms,
-              .rms_joint_error_deg = l.joint_error.rms,
-              .max_position_error_m = l.position_error.max_abs,
-              .max_attitude_error_deg = l.attitude_error.max_abs,
-              .max_joint_error_deg = l.joint_error.max_abs,
-              .tv_total_per_s = l.tv_total_per_s,
-              .mean_square_input_N2 = l.mean_square_input_N2};
+    m.late = Headline(ComputeWindowMetrics(trace, later, false));
+  }
+
+  // Batch means (Law, Simulation Modeling and Analysis, 5th ed., 2015, sec. 9.5.3): the window
+  // cut into kTrackingBatches equal spans, each measured alone; the 95 % half-width of their mean
+  // is t_{0.975, K-1} sd / sqrt(K). It is the uncertainty of one trial's time average, which a
+  // one-trial table otherwise lacks.
+  const double span = w.duration / kTrackingBatches;
+  if (w.end - w.first >= 4 * kTrackingBatches) {
+    std::array<LateWindowMetrics, kTrackingBatches> batch;
+    for (int j = 0; j < kTrackingBatches; ++j) {
+      MetricsOptions part = options;
+      part.transient_s = (w.start - w.t0) + j * span;
+      part.tracking_duration_s = span;
+      part.robustness_shift_s = 0.0;
+      batch[j] = Headline(ComputeWindowMetrics(trace, part, false));
+    }
+    const double t = StudentTQuantile(0.975, kTrackingBatches - 1);
+    const auto half_width = [&](double LateWindowMetrics::*member) {
+      double mean = 0.0, squares = 0.0;
+      for (const LateWindowMetrics& b : batch) mean += b.*member / kTrackingBatches;
+      for (const LateWindowMetrics& b : batch) squares += (b.*member - mean) * (b.*member - mean);
+      return t * std::sqrt(squares / (kTrackingBatches - 1)) / std::sqrt(kTrackingBatches);
+    };
+    m.batch_half_width = {
+        .rms_position_error_m = half_width(&LateWindowMetrics::rms_position_error_m),
+        .rms_attitude_error_deg = half_width(&LateWindowMetrics::rms_attitude_error_deg),
+        .rms_joint_error_deg = half_width(&LateWindowMetrics::rms_joint_error_deg),
+        .tv_total_per_s = half_width(&LateWindowMetrics::tv_total_per_s),
+        .mean_square_input_N2 = half_width(&LateWindowMetrics::mean_square_input_N2)};
   }
   return m;
 }
+
+}  // namespace
 
 std::vector<std::pair<std::string, double>> ScalarMetrics(const TrialMetrics& metrics) {
   std::vector<std::pair<std::string, double>> out;

@@ -138,6 +138,18 @@ struct LateWindowMetrics {
   double mean_square_input_N2 = kMetricNaN;    ///< [N^2, mixed]
 };
 
+/// 95 % half-widths of the headline tracking metrics from kTrackingBatches batch means of the
+/// tracking window: the within-trial uncertainty of a time average; NaN if the window holds fewer
+/// than 4 samples a batch.
+inline constexpr int kTrackingBatches = 5;
+struct BatchHalfWidths {
+  double rms_position_error_m = kMetricNaN;    ///< [m]
+  double rms_attitude_error_deg = kMetricNaN;  ///< [deg]
+  double rms_joint_error_deg = kMetricNaN;     ///< [deg]
+  double tv_total_per_s = kMetricNaN;          ///< [N/s, mixed]
+  double mean_square_input_N2 = kMetricNaN;    ///< [N^2, mixed]
+};
+
 /// Every metric of one trial. Index i runs over xi (x y z phi theta psi q1 q2) for error and s
 /// metrics, and over tau (Fx Fy Fz Wx Wy Wz tau1 tau2) for input metrics.
 struct TrialMetrics {
@@ -193,6 +205,7 @@ struct TrialMetrics {
 
   TransientMetrics transient;
   LateWindowMetrics late;
+  BatchHalfWidths batch_half_width;
 };
 
 /// Measures a trace. Throws std::invalid_argument when the columns differ in length, t is not

@@ -23,11 +23,13 @@ set_tests_properties(results_tools_smoke PROPERTIES LABELS results TIMEOUT 300
   ENVIRONMENT "MPLBACKEND=Agg")
 
 # pytest suites (python3-pytest): the window-robustness check of the published tables (issue 9)
+# and that the designed smc_eal slides on every published trial,
 # and unit tests of its checker; the claims rules of update_readme.py and make_tuned_study.py on
 # fixtures. PYTHONDONTWRITEBYTECODE and no cache provider: nothing written into the source tree.
 add_test(NAME results_window_robustness
   COMMAND ${UVMS_PYTHON} -m pytest -q -p no:cacheprovider
-          ${UVMS_SOURCE_ROOT}/tests/results/window_test.py)
+          ${UVMS_SOURCE_ROOT}/tests/results/window_test.py
+          ${UVMS_SOURCE_ROOT}/tests/results/sliding_test.py)
 add_test(NAME results_claims_and_tuned_study
   COMMAND ${UVMS_PYTHON} -m pytest -q -p no:cacheprovider
           ${UVMS_SOURCE_ROOT}/tests/results/claims_test.py

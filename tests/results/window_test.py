@@ -27,7 +27,8 @@ import fixtures  # noqa: E402
 from update_readme import window_robustness  # noqa: E402
 
 RESULTS = os.environ.get("UVMS_RESULTS", os.path.join(ROOT, "results"))
-PUBLISHED = ["paper_helix", "compare_current", "compare_current_noise", "compare_tuned"]
+PUBLISHED = ["paper_helix", "paper_helix_reaching", "paper_helix_1khz", "compare_current",
+             "compare_current_noise", "compare_tuned"]
 
 
 def failure_lines(name, doc):

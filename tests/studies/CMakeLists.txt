@@ -4,3 +4,4 @@ uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
 uvms_add_test(studies_metrics_test SOURCES metrics_test.cc LIBS uvms_studies)
 uvms_add_test(studies_statistics_test SOURCES statistics_test.cc LIBS uvms_studies)
 uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_studies)
+uvms_add_test(studies_designed_gains_test SOURCES designed_gains_test.cc LIBS uvms_studies)

@@ -488,3 +488,38 @@ TEST(MetricsTest, WholePeriodWindowsMakeTheLateWindowAgree) {
 
 }  // namespace
 }  // namespace uvms
+
+namespace uvms {
+namespace {
+
+// Batch means: e_x = 1 + t/10 on a 10-s tracking window [5, 15] cut into 5 spans of 2 s. Span
+// j's RMS is sqrt((1/2) int (1 + t/10)^2 dt) in closed form; the half-width is
+// t_{0.975,4} sd / sqrt(5) of the five.
+TEST(MetricsTest, BatchMeansGiveTheHalfWidthOfTheirMean) {
+  Trace trace = ZeroTrace(15.0, 1e-3);
+  Fill(trace, trace.xi_d, 0, [](double t) { return 1.0 + t / 10.0; });
+  MetricsOptions options;
+  options.transient_s = 5.0;
+  options.robustness_shift_s = 0.0;
+  const TrialMetrics m = ComputeMetrics(trace, options);
+  std::array<double, 5> rms{};
+  double mean = 0.0;
+  for (int j = 0; j < 5; ++j) {
+    const double a = 5.0 + 2.0 * j, b = a + 2.0;
+    const auto cube = [](double t) { return std::pow(1.0 + t / 10.0, 3) * 10.0 / 3.0; };
+    rms[j] = std::sqrt((cube(b) - cube(a)) / 2.0);
+    mean += rms[j] / 5.0;
+  }
+  double squares = 0.0;
+  for (double r : rms) squares += (r - mean) * (r - mean);
+  const double expected = 2.7764451051977987 * std::sqrt(squares / 4.0) / std::sqrt(5.0);
+  EXPECT_NEAR(m.batch_half_width.rms_position_error_m, expected, 1e-6 * expected);
+  // Nothing moves in attitude: a zero half-width, not NaN.
+  EXPECT_EQ(m.batch_half_width.rms_attitude_error_deg, 0.0);
+  // A window too short for 5 batches of 4 samples leaves them NaN.
+  Trace tiny = ZeroTrace(0.1, 0.01);
+  EXPECT_TRUE(std::isnan(ComputeMetrics(tiny, {}).batch_half_width.rms_position_error_m));
+}
+
+}  // namespace
+}  // namespace uvms

@@ -109,7 +109,7 @@ TEST(SearchSpace, Refusals) {
 json ValidTune() {
   return {{"schema", "uvmsbench.tune/1"},
           {"study", "compare_current.json"},
-          {"study_overrides", {{"duration_s", 20}}},
+          {"study_overrides", {{"duration_s", 20}, {"metrics.transient_s", 5}}},
           {"controller", "smc_eal"},
           {"parameters", {"eps", "c", "k"}},
           {"training_trials", {0, 8}},

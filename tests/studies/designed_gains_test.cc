@@ -1,0 +1,84 @@
+// The designed gains of the published disturbance studies obey their rules (docs/controllers.md,
+// "Designed gains"): the bound is recomputed here from the study itself, over the same trials the
+// design used, and every designed sliding-mode entry must switch harder than the disturbance it
+// has to reject. scripts/design_gains.py writes the entries; this test would catch a stale file
+// (the study changed, the bound grew) or a rule broken by hand.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "controllers/registry.h"
+#include "studies/bounds.h"
+#include "studies/study.h"
+
+namespace uvms {
+namespace {
+
+Vector8 ParamVector(const ControllerSpec& spec, const char* key) {
+  const nlohmann::json& value = spec.params.at(key);
+  Vector8 v;
+  for (int i = 0; i < kNumDof; ++i) v[i] = value.at(i).get<double>();
+  return v;
+}
+
+const SurfaceNoise& NoiseOf(const DisturbanceBounds& bounds, const std::string& label) {
+  for (const SurfaceNoise& noise : bounds.sigma_s) {
+    if (noise.label == label) return noise;
+  }
+  throw std::out_of_range("no sigma_s for " + label);
+}
+
+class DesignedGains : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DesignedGains, SwitchingGainsSitAboveTheMatchedDisturbance) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const Study study =
+      LoadStudy(std::string(UVMS_SOURCE_DIR) + "/studies/" + GetParam() + ".json", registry);
+  const DisturbanceBounds bounds = ComputeDisturbanceBounds(study, registry, study.trials, 2);
+  const Vector8 rule = 1.2 * bounds.d_abs_p99;
+  // Rounding up to 3 significant digits never goes below the rule; 1e-12 absorbs the decimal
+  // print of the rule itself.
+  const auto at_least = [](const Vector8& value, const Vector8& bound, const std::string& what) {
+    for (int i = 0; i < kNumDof; ++i) {
+      EXPECT_GE(value[i], bound[i] * (1.0 - 1e-12)) << what << " on DOF " << i;
+    }
+  };
+
+  int designed = 0;
+  for (const ControllerSpec& spec : study.controllers) {
+    if (!spec.label.ends_with("_designed")) continue;
+    ++designed;
+    if (spec.name == "smc_eal" || spec.name == "smc_bl" || spec.name == "smc_cr") {
+      const Vector8 eps = ParamVector(spec, "eps");
+      at_least(eps, rule, spec.label + " eps >= 1.2 p99|d|");
+      for (int i = 0; i < kNumDof; ++i) {
+        EXPECT_GT(eps[i], bounds.d_abs_p99[i]) << spec.label << " eps above p99|d|, DOF " << i;
+      }
+    }
+    if (spec.name == "smc_bl") {
+      at_least(ParamVector(spec, "phi"), 3.0 * NoiseOf(bounds, spec.label).max,
+               spec.label + " phi >= 3 sigma_s");
+    }
+    if (spec.name == "smc_cr") {
+      // At least as fast as the exponential law it is matched to: eps_cr - 1.2 D >= eps_eal.
+      at_least(ParamVector(spec, "eps") - rule, rule * (1.0 - 1e-3),
+               spec.label + " reaching rate above smc_eal_designed's");
+    }
+    if (spec.name == "ctc") {
+      // The sliding-mode laws' linear part, c = 1 and k = 20: kp = k c, kd = k + c.
+      EXPECT_EQ(ParamVector(spec, "kp"), Vector8::Constant(20.0));
+      EXPECT_EQ(ParamVector(spec, "kd"), Vector8::Constant(21.0));
+    }
+  }
+  EXPECT_EQ(designed, 5) << "smc_eal, smc_bl, smc_cr, pid and ctc _designed entries";
+  // The default gains are the case the designed ones answer: the default eps = 0.05 lies below
+  // the pitch bound (the Munk moment of the current).
+  EXPECT_GT(bounds.d_abs_p99[4], 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(PublishedStudies, DesignedGains,
+                         ::testing::Values("compare_current", "compare_current_noise"));
+
+}  // namespace
+}  // namespace uvms
