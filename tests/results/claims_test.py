@@ -104,26 +104,26 @@ def test_chattering_bound_is_twice_the_smooth_law_above_the_floor():
                                             (1.0, None, "holds"), (None, 1.0, "does not hold")])
 def test_reaching_time_one_trial(eal, cr, verdict):
     doc = helix(smc_eal={"reaching_time_s": eal}, smc_cr_same_eps={"reaching_time_s": cr})
-    assert verdicts(paper_helix=doc)["c"] == verdict
+    assert verdicts(paper_helix_reaching=doc)["c"] == verdict
 
 
 def test_reaching_time_absent_is_not_tested():
     doc = helix()
     for c in doc["controllers"]:
         c["statistics"].pop("reaching_time_s", None)
-    assert verdicts(paper_helix=doc)["c"].startswith("not tested")
+    assert verdicts(paper_helix_reaching=doc)["c"].startswith("not tested")
 
 
 def test_reaching_time_many_trials_uses_the_paired_interval():
     controllers = [("smc_eal", SMC), ("smc_cr_same_eps", "smc_cr", SMC)]
-    doc = table("paper_helix", controllers, {"smc_eal": {"reaching_time_s": [1.0, 1.1, 0.9, 1.0]},
+    doc = table("paper_helix_reaching", controllers, {"smc_eal": {"reaching_time_s": [1.0, 1.1, 0.9, 1.0]},
                                              "smc_cr_same_eps": {"reaching_time_s": [1.2, 1.3, 1.1, 1.2]}},
                 trials=4)
-    assert verdicts(paper_helix=doc)["c"] == "holds"
-    doc = table("paper_helix", controllers, {"smc_eal": {"reaching_time_s": [1.0, 1.5, 0.9, 1.0]},
+    assert verdicts(paper_helix_reaching=doc)["c"] == "holds"
+    doc = table("paper_helix_reaching", controllers, {"smc_eal": {"reaching_time_s": [1.0, 1.5, 0.9, 1.0]},
                                              "smc_cr_same_eps": {"reaching_time_s": [1.2, 1.0, 1.1, 1.0]}},
                 trials=4)
-    assert verdicts(paper_helix=doc)["c"] == "undecided"
+    assert verdicts(paper_helix_reaching=doc)["c"] == "undecided"
 
 
 def test_student_t_quantiles():
@@ -136,12 +136,13 @@ def test_student_t_quantiles():
 
 def test_robustness_holds_only_with_designed_gains():
     v = verdicts(compare_current=current(designed=dict(GOOD, rms_attitude_error_deg=0.3)))
-    assert v["d"] == "holds only when eps is above the matched-disturbance bound (designed gains)"
+    assert v["d"] == ("holds only when eps is above the matched-disturbance bound (designed gains); "
+                      "not tested with the designed gains and measurement noise")
 
 
 def test_robustness_needs_sliding():
     v = verdicts(compare_current=current(designed=dict(GOOD, sliding_fraction_min=0.5)))
-    assert v["d"] == "does not hold"
+    assert v["d"].startswith("does not hold")
 
 
 # --- (e) better than the alternatives ------------------------------------------------------------

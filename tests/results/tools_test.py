@@ -105,16 +105,16 @@ def main():
                        "### Tuning: default against tuned", "| 0–1 / 100–101 |",
                        "| [`smc_eal`](results/tune_smc_eal.json) |",
                        "No tune table yet for `smc_cr`, `smc_bl`, `smc_pr`, `smc_sta`, `pid` and `ctc`.",
-                       "Not in `results/` yet: `paper_helix_1khz.json`, `compare_current_noise.json`",
+                       "`paper_helix_1khz.json`, `compare_current_noise.json`",
                        "Paired differences `smc_eal` − rival",
                        "(results/figures/paper_helix_trajectory_3d.png)", "(results/paper_helix.json)",
                        "scripts/update_readme.py"):
             check(f"README has {needle!r}", needle in first)
-        order = [first.find(h) for h in ("### The paper's claims, tested", "### Without disturbance",
-                                         "#### paper_helix", "### Under disturbance",
+        order = [first.find(h) for h in ("### The paper's claims, tested", "### Under disturbance",
                                          "#### compare_tuned", "#### compare_current",
+                                         "### Without disturbance", "#### paper_helix",
                                          "### Tuning: default against tuned")]
-        check("sections in order: claims, no disturbance, compare_tuned before compare_current",
+        check("sections in order: claims, under disturbance (compare_tuned first), no disturbance",
               -1 not in order and order == sorted(order), str(order))
         code, _ = run(README, *args)
         with open(readme, encoding="utf-8") as f:
