@@ -46,6 +46,14 @@ ParameterField<P> ExponentialRateField() {
 
 double Saturate(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
 
+// The quasi-sliding band of the sampled law s_{n+1} = (1 - kT) s_n - T (eps sgn(s_n) - d_n) for
+// |d| <= eps: 2 eps T / (1 - kT), infinite for kT >= 1 (smc_eal; smc_cr with k = 0; smc_bl).
+Vector8 ExponentialReachingBand(const Vector8& eps, double k, double T) {
+  const double contraction = 1.0 - k * T;
+  if (!(contraction > 0.0)) return Vector8::Constant(std::numeric_limits<double>::infinity());
+  return 2.0 * T / contraction * eps;
+}
+
 }  // namespace
 
 Vector8 Sign(const Vector8& s) {
@@ -95,9 +103,7 @@ Vector8 ExponentialReachingSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
 }
 
 std::optional<Vector8> ExponentialReachingSmc::DoQuasiSlidingBand(double T) const {
-  const double contraction = 1.0 - parameters_.k * T;
-  if (!(contraction > 0.0)) return Vector8::Constant(std::numeric_limits<double>::infinity());
-  return Vector8(2.0 * T / contraction * parameters_.eps);
+  return ExponentialReachingBand(parameters_.eps, parameters_.k, T);
 }
 
 // --- smc_cr ----------------------------------------------------------------------------------
@@ -119,7 +125,7 @@ Vector8 ConstantRateSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
 }
 
 std::optional<Vector8> ConstantRateSmc::DoQuasiSlidingBand(double T) const {
-  return Vector8(2.0 * T * parameters_.eps);
+  return ExponentialReachingBand(parameters_.eps, 0.0, T);
 }
 
 // --- smc_bl ----------------------------------------------------------------------------------
@@ -152,11 +158,8 @@ Vector8 BoundaryLayerSmc::ReachingTerm(const Vector8& s, double /*dt*/) {
 }
 
 std::optional<Vector8> BoundaryLayerSmc::DoQuasiSlidingBand(double T) const {
-  const double contraction = 1.0 - parameters_.k * T;
-  const Vector8 sampled = contraction > 0.0
-                              ? Vector8(2.0 * T / contraction * parameters_.eps)
-                              : Vector8::Constant(std::numeric_limits<double>::infinity());
-  return Vector8(parameters_.phi.cwiseMax(sampled));
+  return Vector8(
+      parameters_.phi.cwiseMax(ExponentialReachingBand(parameters_.eps, parameters_.k, T)));
 }
 
 // --- smc_pr ----------------------------------------------------------------------------------

@@ -79,30 +79,32 @@ def bounds(uvmsbench, study, trials):
             return json.load(f)
 
 
-def initial_sliding_variable(uvmsbench, study):
-    """s(0) from the trace of one noise-free smc_eal trial with c = 1."""
+UNITS = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"]
+
+
+def first_trace_row(uvmsbench, study, *overrides):
+    """The t = 0 row of a 5-sample `uvmsbench simulate` trace of the study, as {column: float}."""
     with tempfile.TemporaryDirectory() as tmp:
         trace = os.path.join(tmp, "trace.csv")
-        run([uvmsbench, "simulate", study, "--controller", "smc_eal_designed_probe",
-             "--set", "duration_s=0.05", "--set", "metrics.transient_s=0", "--set", "metrics.tracking_duration_s=0", "--set", "realism.measurement_noise.enabled=false",
-             "--set", 'controllers=[{"name": "smc_eal", "label": "smc_eal_designed_probe", '
-                      f'"params": {{"c": {C}}}}}]',
+        sets = ["duration_s=0.05", "metrics.transient_s=0", "metrics.tracking_duration_s=0",
+                *overrides]
+        run([uvmsbench, "simulate", study, *[a for v in sets for a in ("--set", v)],
              "--trace", trace])
         with open(trace) as f:
-            row = next(csv.DictReader(f))
-        return [float(row[f"s_{name}_{unit}_per_s"])
-                for name, unit in zip(DOFS, ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"])]
+            return {k: float(v) for k, v in next(csv.DictReader(f)).items()}
+
+
+def initial_sliding_variable(uvmsbench, study):
+    """s(0) from the trace of one noise-free smc_eal trial with c = 1."""
+    row = first_trace_row(uvmsbench, study, "realism.measurement_noise.enabled=false",
+                          f'controllers=[{{"name": "smc_eal", "params": {{"c": {C}}}}}]')
+    return [row[f"s_{name}_{unit}_per_s"] for name, unit in zip(DOFS, UNITS)]
 
 
 def task_space_inertia(uvmsbench, study_path, document):
     """diag M_xi at the reference's start: J = I at zero attitude, so M_xi = M there."""
-    with tempfile.TemporaryDirectory() as tmp:
-        trace = os.path.join(tmp, "trace.csv")
-        run([uvmsbench, "simulate", study_path, "--set", "duration_s=0.05", "--set", "metrics.transient_s=0", "--set", "metrics.tracking_duration_s=0", "--trace", trace])
-        with open(trace) as f:
-            row = next(csv.DictReader(f))
-    units = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"]
-    xi_d = [float(row[f"d_{n}_{u}"]) for n, u in zip(DOFS, units)]
+    row = first_trace_row(uvmsbench, study_path)
+    xi_d = [row[f"d_{n}_{u}"] for n, u in zip(DOFS, UNITS)]
     if any(abs(a) > 1e-12 for a in xi_d[3:6]):
         fail(f"{study_path}: the reference starts at attitude {xi_d[3:6]}, expected zero "
              "(M_xi = M needs J = I)")

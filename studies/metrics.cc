@@ -72,7 +72,7 @@ void ValidateOptions(const MetricsOptions& o) {
           "hf_cutoff_hz and hf_segment_s must be > 0");
 }
 
-// The window [first, n) and its time base.
+// The tracking window [first, end) of a trace of n samples, and its time base.
 struct Window {
   std::size_t first = 0;
   std::size_t end = 0;  // one past the window's last sample
@@ -308,6 +308,24 @@ TransientMetrics MeasureTransient(const Trace& trace, const Window& w,
   return out;
 }
 
+// The headline metrics by name: the late window reports them all (`late_<name>`), the batch
+// means the intensive ones a table publishes (`batch_hw_<name>`).
+struct HeadlineField {
+  std::string_view name;
+  double HeadlineMetrics::*member;
+  bool in_batches;
+};
+constexpr std::array<HeadlineField, 8> kHeadlineFields{{
+    {"rms_position_error_m", &HeadlineMetrics::rms_position_error_m, true},
+    {"rms_attitude_error_deg", &HeadlineMetrics::rms_attitude_error_deg, true},
+    {"rms_joint_error_deg", &HeadlineMetrics::rms_joint_error_deg, true},
+    {"max_position_error_m", &HeadlineMetrics::max_position_error_m, false},
+    {"max_attitude_error_deg", &HeadlineMetrics::max_attitude_error_deg, false},
+    {"max_joint_error_deg", &HeadlineMetrics::max_joint_error_deg, false},
+    {"tv_tau_per_s", &HeadlineMetrics::tv_total_per_s, true},
+    {"mean_square_input_N2", &HeadlineMetrics::mean_square_input_N2, true},
+}};
+
 // Calls sink(name, value) for every metric in ScalarMetrics' order; `with_surface` forces the
 // s-based names even where the metrics lack them (for MetricNames).
 template <typename Sink>
@@ -357,22 +375,11 @@ void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
   sink("overshoot_joint_deg", tr.overshoot_joint);
   if (band) sink("reaching_time_s", tr.reaching_time_max_s.value_or(kMetricNaN));
 
-  const LateWindowMetrics& late = m.late;
-  sink("late_window_start_s", late.window_start_s);
-  sink("late_rms_position_error_m", late.rms_position_error_m);
-  sink("late_rms_attitude_error_deg", late.rms_attitude_error_deg);
-  sink("late_rms_joint_error_deg", late.rms_joint_error_deg);
-  sink("late_max_position_error_m", late.max_position_error_m);
-  sink("late_max_attitude_error_deg", late.max_attitude_error_deg);
-  sink("late_max_joint_error_deg", late.max_joint_error_deg);
-  sink("late_tv_tau_per_s", late.tv_total_per_s);
-  sink("late_mean_square_input_N2", late.mean_square_input_N2);
-  const BatchHalfWidths& batch = m.batch_half_width;
-  sink("batch_hw_rms_position_error_m", batch.rms_position_error_m);
-  sink("batch_hw_rms_attitude_error_deg", batch.rms_attitude_error_deg);
-  sink("batch_hw_rms_joint_error_deg", batch.rms_joint_error_deg);
-  sink("batch_hw_tv_tau_per_s", batch.tv_total_per_s);
-  sink("batch_hw_mean_square_input_N2", batch.mean_square_input_N2);
+  sink("late_window_start_s", m.late.window_start_s);
+  for (const HeadlineField& f : kHeadlineFields) sink("late_" + str(f.name), m.late.*f.member);
+  for (const HeadlineField& f : kHeadlineFields) {
+    if (f.in_batches) sink("batch_hw_" + str(f.name), m.batch_half_width.*f.member);
+  }
 
   for (int i = 0; i < kNumDof; ++i) {
     const std::string d = str(kXiNames[i]), u = str(kXiUnits[i]);
@@ -437,67 +444,120 @@ void Trace::Clear() {
 
 namespace {
 
-// The headline tracking metrics of one window: the values the late window and the batches repeat.
-LateWindowMetrics Headline(const TrialMetrics& m) {
-  return {.window_start_s = m.window_start_s,
-          .rms_position_error_m = m.position_error.rms,
-          .rms_attitude_error_deg = m.attitude_error.rms,
-          .rms_joint_error_deg = m.joint_error.rms,
-          .max_position_error_m = m.position_error.max_abs,
-          .max_attitude_error_deg = m.attitude_error.max_abs,
-          .max_joint_error_deg = m.joint_error.max_abs,
-          .tv_total_per_s = m.tv_total_per_s,
-          .mean_square_input_N2 = m.mean_square_input_N2};
+// The tracking window [first, end) that starts at t_0 + start_offset_s and, for a length > 0,
+// ends there plus length (0: at the trace's end). A sample on a boundary belongs to the window
+// even if the grid's rounding puts it a hair off (t_k = k h accumulates ulps).
+Window MakeWindow(const Trace& trace, double start_offset_s, double length_s) {
+  Window w;
+  w.n = trace.size();
+  w.t0 = trace.t.front();
+  const double tolerance = 1e-6 * (trace.t[1] - trace.t[0]);
+  w.first = static_cast<std::size_t>(
+      std::lower_bound(trace.t.begin(), trace.t.end(), w.t0 + start_offset_s - tolerance) -
+      trace.t.begin());
+  w.end = w.n;
+  if (length_s > 0.0) {
+    const double last = trace.t[std::min(w.first, w.n - 1)] + length_s + tolerance;
+    w.end = static_cast<std::size_t>(std::upper_bound(trace.t.begin(), trace.t.end(), last) -
+                                     trace.t.begin());
+  }
+  Require(w.end >= w.first + 2, "the tracking window from " + std::to_string(start_offset_s) +
+                                    " s holds fewer than 2 samples");
+  w.start = trace.t[w.first];
+  w.duration = trace.t[w.end - 1] - w.start;
+  return w;
 }
 
-TrialMetrics ComputeWindowMetrics(const Trace& trace, const MetricsOptions& options,
-                                  bool with_checks);
+// Errors in the reported units: e = xi_d - xi, angles wrapped, then [m | deg].
+std::vector<Vector8> ReportedErrors(const Trace& trace) {
+  std::vector<Vector8> e(trace.size());
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    e[k] = trace.xi_d[k] - trace.xi[k];
+    for (int i = 3; i < 6; ++i) e[k][i] = WrapAngle(e[k][i]);
+    e[k].tail<5>() *= kRadToDeg;
+  }
+  return e;
+}
+
+// The group norms of the error, position [m], attitude and joints [deg], over the window.
+std::array<ErrorMetrics, 3> MeasureGroups(const Trace& trace, const Window& w,
+                                          const std::vector<Vector8>& e,
+                                          const MetricsOptions& options) {
+  return {MeasureError(trace, w, options.settling_band_position_m,
+                       [&](std::size_t k) { return e[k].head<3>().norm(); }),
+          MeasureError(trace, w, options.settling_band_attitude_deg,
+                       [&](std::size_t k) { return e[k].segment<3>(3).norm(); }),
+          MeasureError(trace, w, options.settling_band_joint_deg,
+                       [&](std::size_t k) { return e[k].tail<2>().norm(); })};
+}
+
+// Input integrals over the holds [t_k, t_k+1) of the window: exact for a held tau.
+struct InputIntegrals {
+  Vector8 effort = Vector8::Zero();     // int tau_i^2 dt
+  Vector8 variation = Vector8::Zero();  // sum |tau_i,k+1 - tau_i,k|
+  double energy = 0.0;                  // int |tau . zeta| dt
+};
+
+InputIntegrals IntegrateInputs(const Trace& trace, const Window& w) {
+  InputIntegrals in;
+  for (std::size_t k = w.first; k + 1 < w.end; ++k) {
+    const double h = trace.t[k + 1] - trace.t[k];
+    const Vector8& tau = trace.tau[k];
+    in.effort += h * tau.cwiseAbs2();
+    in.variation += (trace.tau[k + 1] - tau).cwiseAbs();
+    // Within a hold the power tau_k . zeta(t) varies only through zeta: trapezoidal in zeta.
+    in.energy +=
+        0.5 * h * (std::abs(tau.dot(trace.zeta[k])) + std::abs(tau.dot(trace.zeta[k + 1])));
+  }
+  return in;
+}
+
+// The fraction of the window's time, each sample holding for its interval, with
+// |s_i,k| <= width(k)_i; NaN where s is.
+template <typename Width>
+Vector8 FractionInside(const Trace& trace, const Window& w, Width width) {
+  Vector8 inside = Vector8::Zero();
+  for (std::size_t k = w.first; k + 1 < w.end; ++k) {
+    const double h = trace.t[k + 1] - trace.t[k];
+    const Vector8& limit = width(k);
+    for (int i = 0; i < kNumDof; ++i) {
+      const double s_i = trace.s[k][i], phi_i = limit[i];
+      inside[i] +=
+          std::isnan(s_i) || std::isnan(phi_i) ? kMetricNaN : (std::abs(s_i) <= phi_i ? h : 0.0);
+    }
+  }
+  return inside / w.duration;
+}
+
+// The headline tracking metrics of one window, by the same code as the full measurement: what
+// the late window and the batches repeat.
+HeadlineMetrics MeasureHeadline(const Trace& trace, const Window& w, const std::vector<Vector8>& e,
+                                const MetricsOptions& options) {
+  const std::array<ErrorMetrics, 3> groups = MeasureGroups(trace, w, e, options);
+  const InputIntegrals in = IntegrateInputs(trace, w);
+  return {.window_start_s = w.start,
+          .rms_position_error_m = groups[0].rms,
+          .rms_attitude_error_deg = groups[1].rms,
+          .rms_joint_error_deg = groups[2].rms,
+          .max_position_error_m = groups[0].max_abs,
+          .max_attitude_error_deg = groups[1].max_abs,
+          .max_joint_error_deg = groups[2].max_abs,
+          .tv_total_per_s = Vector8(in.variation / w.duration).sum(),
+          .mean_square_input_N2 = in.effort.sum() / w.duration};
+}
 
 }  // namespace
 
 TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
-  return ComputeWindowMetrics(trace, options, true);
-}
-
-namespace {
-
-// with_checks: also the late window and the batch means, each measured by a nested call
-// without them.
-TrialMetrics ComputeWindowMetrics(const Trace& trace, const MetricsOptions& options,
-                                  bool with_checks) {
   ValidateTrace(trace);
   ValidateOptions(options);
-  Window w;
-  w.n = trace.size();
-  w.t0 = trace.t.front();
-  // A sample on the boundary belongs to the window even if the grid's rounding puts it a hair
-  // early (t_k = k h accumulates ulps).
-  const double boundary = w.t0 + options.transient_s - 1e-6 * (trace.t[1] - trace.t[0]);
-  w.first = static_cast<std::size_t>(std::lower_bound(trace.t.begin(), trace.t.end(), boundary) -
-                                     trace.t.begin());
-  w.end = w.n;
-  if (options.tracking_duration_s > 0.0) {
-    const double last = trace.t[std::min(w.first, w.n - 1)] + options.tracking_duration_s +
-                        1e-6 * (trace.t[1] - trace.t[0]);
-    w.end = static_cast<std::size_t>(std::upper_bound(trace.t.begin(), trace.t.end(), last) -
-                                     trace.t.begin());
-  }
-  Require(w.end >= w.first + 2, "the tracking window from " + std::to_string(options.transient_s) +
-                                    " s holds fewer than 2 samples");
-  w.start = trace.t[w.first];
-  w.duration = trace.t[w.end - 1] - w.start;
+  const Window w = MakeWindow(trace, options.transient_s, options.tracking_duration_s);
 
   TrialMetrics m;
   m.window_start_s = w.start;
   m.window_duration_s = w.duration;
 
-  // Errors in the reported units: e = xi_d - xi, angles wrapped, then [m | deg].
-  std::vector<Vector8> e(w.n);
-  for (std::size_t k = 0; k < w.n; ++k) {
-    e[k] = trace.xi_d[k] - trace.xi[k];
-    for (int i = 3; i < 6; ++i) e[k][i] = WrapAngle(e[k][i]);
-    e[k].tail<5>() *= kRadToDeg;
-  }
+  const std::vector<Vector8> e = ReportedErrors(trace);
   const std::array<double, kNumDof> band{
       options.settling_band_position_m,   options.settling_band_position_m,
       options.settling_band_position_m,   options.settling_band_attitude_deg,
@@ -506,33 +566,22 @@ TrialMetrics ComputeWindowMetrics(const Trace& trace, const MetricsOptions& opti
   for (int i = 0; i < kNumDof; ++i) {
     m.error[i] = MeasureError(trace, w, band[i], [&](std::size_t k) { return std::abs(e[k][i]); });
   }
-  m.position_error = MeasureError(trace, w, options.settling_band_position_m,
-                                  [&](std::size_t k) { return e[k].head<3>().norm(); });
-  m.attitude_error = MeasureError(trace, w, options.settling_band_attitude_deg,
-                                  [&](std::size_t k) { return e[k].segment<3>(3).norm(); });
-  m.joint_error = MeasureError(trace, w, options.settling_band_joint_deg,
-                               [&](std::size_t k) { return e[k].tail<2>().norm(); });
+  const std::array<ErrorMetrics, 3> groups = MeasureGroups(trace, w, e, options);
+  m.position_error = groups[0];
+  m.attitude_error = groups[1];
+  m.joint_error = groups[2];
 
-  // Input integrals over the holds [t_k, t_k+1) of the window: exact for a held tau.
-  Vector8 effort = Vector8::Zero(), variation = Vector8::Zero();
-  double energy = 0.0;
-  for (std::size_t k = w.first; k + 1 < w.end; ++k) {
-    const double h = trace.t[k + 1] - trace.t[k];
-    const Vector8& tau = trace.tau[k];
-    effort += h * tau.cwiseAbs2();
-    variation += (trace.tau[k + 1] - tau).cwiseAbs();
-    // Within a hold the power tau_k . zeta(t) varies only through zeta: trapezoidal in zeta.
-    energy += 0.5 * h * (std::abs(tau.dot(trace.zeta[k])) + std::abs(tau.dot(trace.zeta[k + 1])));
-  }
+  const InputIntegrals in = IntegrateInputs(trace, w);
+  const Vector8& effort = in.effort;
   m.effort = effort;
   m.effort_total = effort.sum();
   m.effort_force = effort.head<3>().sum();
   m.effort_moment = effort.segment<3>(3).sum();
   m.effort_joint = effort.tail<2>().sum();
   m.mean_square_input_N2 = m.effort_total / w.duration;
-  m.mechanical_energy_J = energy;
+  m.mechanical_energy_J = in.energy;
 
-  m.tv_per_s = variation / w.duration;
+  m.tv_per_s = in.variation / w.duration;
   m.tv_total_per_s = m.tv_per_s.sum();
   m.tv_force_per_s = m.tv_per_s.head<3>().sum();
   m.tv_moment_per_s = m.tv_per_s.segment<3>(3).sum();
@@ -568,82 +617,56 @@ TrialMetrics ComputeWindowMetrics(const Trace& trace, const MetricsOptions& opti
     m.zero_crossing_rate_mean_per_s = m.zero_crossing_rate_per_s->mean();
   }
   if (!trace.boundary_layer.empty()) {
-    Vector8 inside = Vector8::Zero();
-    for (std::size_t k = w.first; k + 1 < w.end; ++k) {
-      const double h = trace.t[k + 1] - trace.t[k];
-      for (int i = 0; i < kNumDof; ++i) {
-        const double s_i = trace.s[k][i], phi_i = trace.boundary_layer[k][i];
-        inside[i] +=
-            std::isnan(s_i) || std::isnan(phi_i) ? kMetricNaN : (std::abs(s_i) <= phi_i ? h : 0.0);
-      }
-    }
-    m.boundary_layer_fraction = inside / w.duration;
+    m.boundary_layer_fraction =
+        FractionInside(trace, w, [&](std::size_t k) { return trace.boundary_layer[k]; });
     m.boundary_layer_fraction_mean = m.boundary_layer_fraction->mean();
   }
   if (trace.sliding_band) {
-    const Vector8& band = *trace.sliding_band;
-    Vector8 inside = Vector8::Zero();
-    for (std::size_t k = w.first; k + 1 < w.end; ++k) {
-      const double h = trace.t[k + 1] - trace.t[k];
-      for (int i = 0; i < kNumDof; ++i) {
-        const double s_i = trace.s[k][i];
-        inside[i] += std::isnan(s_i) ? kMetricNaN : (std::abs(s_i) <= band[i] ? h : 0.0);
-      }
-    }
-    m.sliding_fraction = inside / w.duration;
+    m.sliding_fraction = FractionInside(trace, w, [&](std::size_t) { return *trace.sliding_band; });
     m.sliding_fraction_min =
         m.sliding_fraction->allFinite() ? m.sliding_fraction->minCoeff() : kMetricNaN;
   }
   m.transient = MeasureTransient(trace, w, e);
 
-  // The same measurement on a window robustness_shift_s later, if it holds 2 samples or more.
-  // With a fixed window length the later window must fit in the trace whole, so that both
-  // windows cover the same span of a periodic reference.
-  const double later_end = options.tracking_duration_s > 0.0
-                               ? w.start + options.robustness_shift_s + w.duration
-                               : w.start + options.robustness_shift_s;
-  if (!with_checks) return m;
-  if (options.robustness_shift_s > 0.0 &&
-      trace.t.back() >= later_end - 1e-6 * (trace.t[1] - trace.t[0]) &&
-      trace.t.back() - w.start > options.robustness_shift_s + (trace.t[1] - trace.t[0])) {
-    MetricsOptions later = options;
-    later.transient_s += options.robustness_shift_s;
-    later.robustness_shift_s = 0.0;
-    m.late = Headline(ComputeWindowMetrics(trace, later, false));
+  // The same headline metrics on a window robustness_shift_s later. With a fixed window length
+  // the later window must fit in the trace whole, so that both windows cover the same span of a
+  // periodic reference; open-ended, it needs 2 samples.
+  const double shift = options.robustness_shift_s;
+  const double h0 = trace.t[1] - trace.t[0];
+  const bool later_fits = options.tracking_duration_s > 0.0
+                              ? trace.t.back() >= w.start + shift + w.duration - 1e-6 * h0
+                              : trace.t.back() > w.start + shift + h0;
+  if (shift > 0.0 && later_fits) {
+    m.late = MeasureHeadline(
+        trace, MakeWindow(trace, options.transient_s + shift, options.tracking_duration_s), e,
+        options);
   }
 
   // Batch means (Law, Simulation Modeling and Analysis, 5th ed., 2015, sec. 9.5.3): the window
   // cut into kTrackingBatches equal spans, each measured alone; the 95 % half-width of their mean
   // is t_{0.975, K-1} sd / sqrt(K). It is the uncertainty of one trial's time average, which a
   // one-trial table otherwise lacks.
-  const double span = w.duration / kTrackingBatches;
   if (w.end - w.first >= 4 * kTrackingBatches) {
-    std::array<LateWindowMetrics, kTrackingBatches> batch;
+    const double span = w.duration / kTrackingBatches;
+    std::array<HeadlineMetrics, kTrackingBatches> batch;
     for (int j = 0; j < kTrackingBatches; ++j) {
-      MetricsOptions part = options;
-      part.transient_s = (w.start - w.t0) + j * span;
-      part.tracking_duration_s = span;
-      part.robustness_shift_s = 0.0;
-      batch[j] = Headline(ComputeWindowMetrics(trace, part, false));
+      batch[j] =
+          MeasureHeadline(trace, MakeWindow(trace, (w.start - w.t0) + j * span, span), e, options);
     }
     const double t = StudentTQuantile(0.975, kTrackingBatches - 1);
-    const auto half_width = [&](double LateWindowMetrics::*member) {
+    for (const HeadlineField& field : kHeadlineFields) {
+      if (!field.in_batches) continue;
       double mean = 0.0, squares = 0.0;
-      for (const LateWindowMetrics& b : batch) mean += b.*member / kTrackingBatches;
-      for (const LateWindowMetrics& b : batch) squares += (b.*member - mean) * (b.*member - mean);
-      return t * std::sqrt(squares / (kTrackingBatches - 1)) / std::sqrt(kTrackingBatches);
-    };
-    m.batch_half_width = {
-        .rms_position_error_m = half_width(&LateWindowMetrics::rms_position_error_m),
-        .rms_attitude_error_deg = half_width(&LateWindowMetrics::rms_attitude_error_deg),
-        .rms_joint_error_deg = half_width(&LateWindowMetrics::rms_joint_error_deg),
-        .tv_total_per_s = half_width(&LateWindowMetrics::tv_total_per_s),
-        .mean_square_input_N2 = half_width(&LateWindowMetrics::mean_square_input_N2)};
+      for (const HeadlineMetrics& b : batch) mean += b.*field.member / kTrackingBatches;
+      for (const HeadlineMetrics& b : batch) {
+        squares += (b.*field.member - mean) * (b.*field.member - mean);
+      }
+      m.batch_half_width.*field.member =
+          t * std::sqrt(squares / (kTrackingBatches - 1)) / std::sqrt(kTrackingBatches);
+    }
   }
   return m;
 }
-
-}  // namespace
 
 std::vector<std::pair<std::string, double>> ScalarMetrics(const TrialMetrics& metrics) {
   std::vector<std::pair<std::string, double>> out;

@@ -124,9 +124,9 @@ struct TransientMetrics {
   std::optional<double> reaching_time_max_s;
 };
 
-/// The headline tracking metrics measured again on a window that starts
-/// MetricsOptions::robustness_shift_s later; NaN where that window is shorter than 2 samples.
-struct LateWindowMetrics {
+/// The headline tracking metrics of one window: what the window-robustness check and the batch
+/// means repeat (TrialMetrics::late, TrialMetrics::batch_half_width).
+struct HeadlineMetrics {
   double window_start_s = kMetricNaN;          ///< [s]
   double rms_position_error_m = kMetricNaN;    ///< [m]
   double rms_attitude_error_deg = kMetricNaN;  ///< [deg]
@@ -138,17 +138,8 @@ struct LateWindowMetrics {
   double mean_square_input_N2 = kMetricNaN;    ///< [N^2, mixed]
 };
 
-/// 95 % half-widths of the headline tracking metrics from kTrackingBatches batch means of the
-/// tracking window: the within-trial uncertainty of a time average; NaN if the window holds fewer
-/// than 4 samples a batch.
+/// Batches of the tracking window for the half-widths of TrialMetrics::batch_half_width.
 inline constexpr int kTrackingBatches = 5;
-struct BatchHalfWidths {
-  double rms_position_error_m = kMetricNaN;    ///< [m]
-  double rms_attitude_error_deg = kMetricNaN;  ///< [deg]
-  double rms_joint_error_deg = kMetricNaN;     ///< [deg]
-  double tv_total_per_s = kMetricNaN;          ///< [N/s, mixed]
-  double mean_square_input_N2 = kMetricNaN;    ///< [N^2, mixed]
-};
 
 /// Every metric of one trial. Index i runs over xi (x y z phi theta psi q1 q2) for error and s
 /// metrics, and over tau (Fx Fy Fz Wx Wy Wz tau1 tau2) for input metrics.
@@ -204,8 +195,14 @@ struct TrialMetrics {
   std::optional<double> sliding_fraction_min;
 
   TransientMetrics transient;
-  LateWindowMetrics late;
-  BatchHalfWidths batch_half_width;
+  /// The headline metrics on a window that starts MetricsOptions::robustness_shift_s later; NaN
+  /// where that window does not fit in the trace.
+  HeadlineMetrics late;
+  /// 95 % half-widths of the RMS errors, TV and mean-square input from kTrackingBatches batch
+  /// means of the tracking window: the within-trial uncertainty of a time average. The window
+  /// start and the maxima stay NaN, as does everything when the window holds fewer than 4
+  /// samples a batch.
+  HeadlineMetrics batch_half_width;
 };
 
 /// Measures a trace. Throws std::invalid_argument when the columns differ in length, t is not
