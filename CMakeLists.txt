@@ -28,7 +28,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(SUNDIALS 6 REQUIRED)
+find_package(SUNDIALS REQUIRED)  # 6.x or 7.x, checked in integrators/cvode_integrator.cc
 find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 if(UVMS_WITH_MPI)

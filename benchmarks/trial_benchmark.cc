@@ -7,9 +7,9 @@
 #include <string>
 
 #include "integrators/plant_ode.h"
-#include "studies/monte_carlo.h"
-#include "studies/study.h"
-#include "studies/trial.h"
+#include "studies/scaleout/monte_carlo.h"
+#include "studies/simulation/study.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms {
 namespace {

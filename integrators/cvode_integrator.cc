@@ -3,6 +3,7 @@
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
+#include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -16,6 +17,15 @@
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+
+// The supported range (find_package(SUNDIALS) in the top-level CMakeLists.txt takes no version:
+// SUNDIALS 6's config file rejects a range across major versions).
+#if SUNDIALS_VERSION_MAJOR < 6 || SUNDIALS_VERSION_MAJOR >= 8
+#error "uvmsbench supports SUNDIALS 6.x and 7.x"
+#endif
+#if SUNDIALS_VERSION_MAJOR >= 7
+#include <sundials/sundials_errors.h>
+#endif
 
 namespace uvms {
 
@@ -62,6 +72,17 @@ void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + FlagName(flag));
 }
 
+#if SUNDIALS_VERSION_MAJOR >= 7
+// The SUNContext functions of SUNDIALS 7 return a SUNErrCode, not a CVODE flag.
+void CheckSun(SUNErrCode code, const char* call) {
+  if (code != SUN_SUCCESS) {
+    const char* message = SUNGetErrMsg(code);
+    throw std::runtime_error(std::string(call) + " failed: " +
+                             (message != nullptr ? message : "error " + std::to_string(code)));
+  }
+}
+#endif
+
 template <typename Pointer>
 Pointer CheckCreated(Pointer p, const char* call) {
   if (!p) throw std::runtime_error(std::string(call) + " returned null");
@@ -99,8 +120,16 @@ struct CvodeIntegrator::Impl {
   static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data);
   static int Jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data,
                       N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
+  // CVODE's error handler: SUNDIALS 7 calls every handler on the SUNContext's stack
+  // (SUNContext_PushErrHandler), SUNDIALS 6 the one of cvode_mem (CVodeSetErrHandlerFn).
+#if SUNDIALS_VERSION_MAJOR >= 7
+  static void ErrorHandler(int line, const char* func, const char* file, const char* msg,
+                           SUNErrCode err_code, void* err_user_data, SUNContext sunctx);
+#else
   static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
                            void* user_data);
+#endif
+  void RecordCvodeMessage(int error_code, const char* function, const char* msg) noexcept;
 
   SolverStatistics CurrentCounters() const;
 };
@@ -154,12 +183,26 @@ int CvodeIntegrator::Impl::Jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNM
   }
 }
 
+#if SUNDIALS_VERSION_MAJOR >= 7
+void CvodeIntegrator::Impl::ErrorHandler(int /*line*/, const char* func, const char* /*file*/,
+                                         const char* msg, SUNErrCode err_code, void* err_user_data,
+                                         SUNContext /*sunctx*/) {
+  static_cast<Impl*>(err_user_data)->RecordCvodeMessage(err_code, func, msg);
+}
+#else
 void CvodeIntegrator::Impl::ErrorHandler(int error_code, const char* /*module*/,
                                          const char* function, char* msg, void* user_data) {
-  // Warnings (e.g. "t + h = t") are not failures; CVODE's return code decides.
+  static_cast<Impl*>(user_data)->RecordCvodeMessage(error_code, function, msg);
+}
+#endif
+
+void CvodeIntegrator::Impl::RecordCvodeMessage(int error_code, const char* function,
+                                               const char* msg) noexcept {
+  // Warnings (e.g. "t + h = t") are not failures; CVODE's return code decides. (SUNDIALS 7
+  // sends CVODE's warnings to its logger, not to the error handlers.)
   if (error_code == CV_WARNING) return;
   try {
-    static_cast<Impl*>(user_data)->cvode_message =
+    cvode_message =
         std::string(function != nullptr ? function : "CVODE") + ": " + (msg != nullptr ? msg : "");
   } catch (...) {
   }
@@ -198,15 +241,27 @@ CvodeIntegrator::CvodeIntegrator(const UvmsModel& model, const OceanCurrent* cur
   impl_ = std::make_unique<Impl>(ode());
   Impl& impl = *impl_;
   SUNContext context = nullptr;
+#if SUNDIALS_VERSION_MAJOR >= 7
+  CheckSun(SUNContext_Create(SUN_COMM_NULL, &context), "SUNContext_Create");
+  impl.context.reset(CheckCreated(context, "SUNContext_Create"));
+  // Replace the default handler (SUNLogErrHandlerFn, which writes to stderr) rather than add to
+  // it: the handlers on the stack are all called.
+  CheckSun(SUNContext_ClearErrHandlers(context), "SUNContext_ClearErrHandlers");
+  CheckSun(SUNContext_PushErrHandler(context, &Impl::ErrorHandler, &impl),
+           "SUNContext_PushErrHandler");
+#else
   Check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
   impl.context.reset(CheckCreated(context, "SUNContext_Create"));
+#endif
   impl.y.reset(CheckCreated(N_VNew_Serial(kStateSize, context), "N_VNew_Serial"));
   N_VConst(0.0, impl.y.get());
 
   const int lmm = options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF;
   impl.cvode.reset(CheckCreated(CVodeCreate(lmm, context), "CVodeCreate"));
   void* mem = impl.cvode.get();
+#if SUNDIALS_VERSION_MAJOR < 7
   Check(CVodeSetErrHandlerFn(mem, &Impl::ErrorHandler, &impl), "CVodeSetErrHandlerFn");
+#endif
   Check(CVodeInit(mem, &Impl::Rhs, 0.0, impl.y.get()), "CVodeInit");
   Check(CVodeSetUserData(mem, &impl), "CVodeSetUserData");
   Check(CVodeSStolerances(mem, options.relative_tolerance, options.absolute_tolerance),

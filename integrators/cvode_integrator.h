@@ -1,5 +1,5 @@
 #pragma once
-// SUNDIALS CVODE (Hindmarsh et al. 2005, ACM TOMS 31(3); SUNDIALS 6.4) on the plant ODE of
+// SUNDIALS CVODE (Hindmarsh et al. 2005, ACM TOMS 31(3); SUNDIALS 6.x or 7.x) on the plant ODE of
 // integrators/plant_ode.h: variable-order, variable-step Adams-Moulton (orders 1-12) or BDF
 // (orders 1-5) with the local error test
 //   || e_n ||_WRMS <= 1,   w_i = 1 / (rtol |x_i| + atol).
@@ -12,9 +12,10 @@
 //
 // Every SUNDIALS object is owned by a unique_ptr with its destroy function; every return code is
 // checked (construction throws std::runtime_error naming the call and the flag; Advance reports
-// failures in its result). The C callbacks never let an exception out: a non-finite state or
-// derivative is a recoverable failure (> 0, CVODE retries with a smaller step), an exception
-// unrecoverable (< 0).
+// failures in its result). CVODE's error messages go to an error handler of ours, not to stderr
+// (CVodeSetErrHandlerFn in SUNDIALS 6, SUNContext_PushErrHandler in SUNDIALS 7). The C callbacks
+// never let an exception out: a non-finite state or derivative is a recoverable failure (> 0,
+// CVODE retries with a smaller step), an exception unrecoverable (< 0).
 
 #include <memory>
 #include <string>

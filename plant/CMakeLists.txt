@@ -1,7 +1,7 @@
 # uvms_plant: parameters, kinematics, dynamics, hydrodynamics, restoring forces, currents.
 # Knows nothing of SUNDIALS or of any controller.
-file(GLOB UVMS_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(uvms_plant ${UVMS_PLANT_SOURCES})
+add_library(uvms_plant input_error.cc json_reader.cc kinematics.cc model_parameters.cc
+  ocean_current.cc random.cc urdf_export.cc uvms_model.cc xi_form.cc)
 target_include_directories(uvms_plant PUBLIC ${UVMS_SOURCE_ROOT})
 target_link_libraries(uvms_plant PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(uvms_plant PUBLIC

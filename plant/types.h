@@ -2,10 +2,11 @@
 // Fixed-size types for the 8-DOF UVMS: a 6-DOF vehicle and a 2-joint arm.
 //
 // Coordinates (seed paper eq. 1):
-//   xi   = [x y z phi theta psi q1 q2]   position of V in E [m], ZYX Euler angles [rad], joints
-//   [rad] zeta = [u v w p q r q1dot q2dot]     body velocity of V, in V [m/s, rad/s], joint rates
-//   [rad/s] tau  = [Fx Fy Fz Wx Wy Wz tau1 tau2] force and moment on V, in V [N, N m], joint
-//   torques [N m]
+// clang-format off
+//   xi   = [x y z phi theta psi q1 q2]   position of V in E, ZYX Euler angles, joints [m, rad, rad]
+//   zeta = [u v w p q r q1dot q2dot]     body velocity of V in V, joint rates [m/s, rad/s, rad/s]
+//   tau  = [Fx Fy Fz Wx Wy Wz tau1 tau2] force and moment on V in V, joint torques [N, N m, N m]
+// clang-format on
 // Frames: E earth-fixed NED (z down, gravity +z); V vehicle frame at its centre of gravity,
 // x forward, y starboard, z down.
 

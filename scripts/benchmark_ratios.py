@@ -8,12 +8,17 @@ Targets (issue 2): our inverse dynamics at most 1/4 of mj_inverse, our forward d
 1/2 of mj_forward, hydrodynamics included. With --check the exit status is 1 when a target is
 missed. With repetitions, the median aggregate of each benchmark is used. With
 --readme README.md the table of every benchmark and the ratios is written into README between
-<!-- benchmarks:begin --> and <!-- benchmarks:end -->.
+<!-- benchmarks:begin --> and <!-- benchmarks:end --> (appended under "## Performance" when the
+README has neither; exit status 2 and the README untouched when it has one alone or the two in
+the wrong order).
 """
 
 import argparse
 import json
 import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from uvms_tools import MarkerError, write_between_markers  # noqa: E402
 
 # (ours, MuJoCo's, target ratio, strict): ours / MuJoCo must be <= target (< if strict).
 PAIRS = [
@@ -68,7 +73,11 @@ def main():
         print(f"{ours:36s} {times[ours]:8.1f}  {theirs:18s} {times[theirs]:8.1f}  "
               f"{ratio:6.3f}  {'<' if strict else '<='} {target:g} {'met' if met else 'MISSED'}")
     if args.readme:
-        write_readme(args.readme, args.json, document, times, args.time)
+        try:
+            write_readme(args.readme, args.json, document, times, args.time)
+        except MarkerError as e:
+            print(f"benchmark_ratios: {e}", file=sys.stderr)
+            return 2
     return 1 if args.check and missed else 0
 
 
@@ -81,10 +90,10 @@ def format_ns(ns):
 
 
 def write_readme(readme, source, document, times, field):
-    """Replaces the README's benchmark section with tables made from the JSON."""
-    begin, end = "<!-- benchmarks:begin -->", "<!-- benchmarks:end -->"
+    """Replaces the README's benchmark section with tables made from the JSON (appends it under
+    "## Performance" when the README has no markers)."""
     context = document.get("context", {})
-    lines = [begin, "",
+    lines = ["",
              f"Written by `scripts/benchmark_ratios.py --readme README.md` from `{source}` "
              f"(Google Benchmark, {field} time, median; {context.get('num_cpus', '?')} CPUs at "
              f"{context.get('mhz_per_cpu', '?')} MHz, load average "
@@ -110,16 +119,9 @@ def write_readme(readme, source, document, times, field):
     for name in sorted(times):
         extra = ", ".join(f"{k} = {v:.4g}" for k, v in sorted(counters.get(name, {}).items()))
         lines.append(f"| {name} | {format_ns(times[name])} | {extra} |")
-    lines += ["", end]
-    with open(readme) as f:
-        text = f.read()
-    section = "\n".join(lines)
-    if begin in text and end in text:
-        text = text[:text.index(begin)] + section + text[text.index(end) + len(end):]
-    else:
-        text = text.rstrip("\n") + "\n\n## Performance\n\n" + section + "\n"
-    with open(readme, "w") as f:
-        f.write(text)
+    lines.append("")
+    write_between_markers(readme, "benchmarks", "\n" + "\n".join(lines) + "\n",
+                          heading="## Performance")
 
 
 if __name__ == "__main__":

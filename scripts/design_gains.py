@@ -31,7 +31,6 @@ Usage: design_gains.py [--uvmsbench build/studies/uvmsbench] [--trials N]
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -39,7 +38,11 @@ import subprocess
 import sys
 import tempfile
 
-DOFS = ["x", "y", "z", "phi", "theta", "psi", "q1", "q2"]
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from uvms_tools import (DOF_NAMES, XI_COLUMNS, MarkerError, read_trace,  # noqa: E402
+                        write_atomic, write_between_markers)
+
+DOFS = DOF_NAMES  # "x" ... "q2", the columns of the docs table
 C = 1.0  # sliding-surface slope of every designed law [1/s]
 K = 20.0  # the paper's exponential reaching rate [1/s]
 
@@ -79,9 +82,6 @@ def bounds(uvmsbench, study, trials):
             return json.load(f)
 
 
-UNITS = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"]
-
-
 def first_trace_row(uvmsbench, study, *overrides):
     """The t = 0 row of a 5-sample `uvmsbench simulate` trace of the study, as {column: float}."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -90,21 +90,26 @@ def first_trace_row(uvmsbench, study, *overrides):
                 *overrides]
         run([uvmsbench, "simulate", study, *[a for v in sets for a in ("--set", v)],
              "--trace", trace])
-        with open(trace) as f:
-            return {k: float(v) for k, v in next(csv.DictReader(f)).items()}
+        try:
+            columns = read_trace(trace)
+        except (OSError, ValueError) as e:
+            fail(f"{study}: the trace of `uvmsbench simulate`: {e}")
+        if not all(columns.values()):
+            fail(f"{study}: the trace of `uvmsbench simulate` has no samples")
+        return {k: v[0] for k, v in columns.items()}
 
 
 def initial_sliding_variable(uvmsbench, study):
     """s(0) from the trace of one noise-free smc_eal trial with c = 1."""
     row = first_trace_row(uvmsbench, study, "realism.measurement_noise.enabled=false",
                           f'controllers=[{{"name": "smc_eal", "params": {{"c": {C}}}}}]')
-    return [row[f"s_{name}_{unit}_per_s"] for name, unit in zip(DOFS, UNITS)]
+    return [row[f"s_{c}_per_s"] for c in XI_COLUMNS]
 
 
 def task_space_inertia(uvmsbench, study_path, document):
     """diag M_xi at the reference's start: J = I at zero attitude, so M_xi = M there."""
     row = first_trace_row(uvmsbench, study_path)
-    xi_d = [row[f"d_{n}_{u}"] for n, u in zip(DOFS, UNITS)]
+    xi_d = [row[f"d_{c}"] for c in XI_COLUMNS]
     if any(abs(a) > 1e-12 for a in xi_d[3:6]):
         fail(f"{study_path}: the reference starts at attitude {xi_d[3:6]}, expected zero "
              "(M_xi = M needs J = I)")
@@ -162,14 +167,15 @@ def main():
         kept = [c for c in document["controllers"]
                 if not (isinstance(c, dict) and c.get("label", "").endswith("_designed"))]
         document["controllers"] = kept + designed_entries(b, s0, inertia, period)
-        text = json.dumps(document, indent=2) + "\n"
-        with open(path, "w") as f:
-            f.write(text)
+        write_atomic(path, json.dumps(document, indent=2) + "\n")
         tables.append(markdown_table(path, b, s0, document["controllers"][len(kept):]))
         print(f"{path}: D = p99|d| = {[f'{d:.3g}' for d in b['d_abs']['p99']]} over "
               f"{b['trials']} trials; designed entries written", file=sys.stderr)
     if args.docs:
-        write_between_markers(args.docs, "designed", "\n".join(tables))
+        try:
+            write_between_markers(args.docs, "designed", "\n" + "\n".join(tables))
+        except (OSError, MarkerError) as e:
+            fail(str(e))
 
 
 def fmt(x):
@@ -188,18 +194,6 @@ def markdown_table(path, b, s0, entries):
             values = value if isinstance(value, list) else [value] * 8
             lines.append(f"| `{entry['label']}` {key} | " + " | ".join(fmt(v) for v in values) + " |")
     return "\n".join(lines) + "\n"
-
-
-def write_between_markers(path, name, text):
-    with open(path) as f:
-        content = f.read()
-    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
-    if begin not in content or end not in content:
-        fail(f"{path}: no {begin} ... {end} markers")
-    head, rest = content.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    with open(path, "w") as f:
-        f.write(head + begin + "\n" + text + end + tail)
 
 
 if __name__ == "__main__":

@@ -23,6 +23,9 @@ import json
 import os
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from uvms_tools import write_atomic  # noqa: E402
+
 CONTROLLERS = ["smc_eal", "smc_cr", "smc_bl", "smc_pr", "smc_sta", "pid", "ctc"]
 
 
@@ -140,11 +143,7 @@ def main(argv=None):
     except InputError as e:
         print(f"make_tuned_study: {e}", file=sys.stderr)
         return 2
-    text = json.dumps(study, indent=2) + "\n"
-    tmp = args.out + ".tmp"
-    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-        f.write(text)
-    os.replace(tmp, args.out)
+    write_atomic(args.out, json.dumps(study, indent=2) + "\n")
     print(f"make_tuned_study: wrote {args.out} ({len(study['controllers'])} controllers, trials "
           f"{args.first_trial}-{args.first_trial + args.trials - 1})", file=sys.stderr)
     return 0

@@ -47,17 +47,15 @@ import numpy as np  # noqa: E402
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from validate_results import load_tables  # noqa: E402  (the shared table reader)
-from update_readme import with_fallback  # noqa: E402  (the effort column of older tables)
+from uvms_tools import (DOF_SYMBOLS, DOF_UNITS, TAU_COLUMNS, TAU_TEX, TAU_UNITS,  # noqa: E402
+                        XI_COLUMNS, load_tables, read_trace, with_fallback)
 
 DPI = 110
-XI = ["x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad", "q1_rad", "q2_rad"]
-XI_LABEL = ["x", "y", "z", "φ", "θ", "ψ", "q₁", "q₂"]
-TAU = ["tau_Fx_N", "tau_Fy_N", "tau_Fz_N", "tau_Wx_Nm", "tau_Wy_Nm", "tau_Wz_Nm",
-       "tau_tau1_Nm", "tau_tau2_Nm"]
-TAU_LABEL = ["$F_x$ [N]", "$F_y$ [N]", "$F_z$ [N]", "$W_x$ [N m]", "$W_y$ [N m]",
-             "$W_z$ [N m]", r"$\tau_1$ [N m]", r"$\tau_2$ [N m]"]
-S_UNIT = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad/s", "rad/s"]
+XI = XI_COLUMNS  # "x_m" ... "q2_rad"
+XI_LABEL = DOF_SYMBOLS
+TAU = TAU_COLUMNS  # "tau_Fx_N" ... "tau_tau2_Nm"
+TAU_LABEL = [f"${tex}$ [{unit}]" for tex, unit in zip(TAU_TEX, TAU_UNITS)]  # "$F_x$ [N]" ...
+S_UNIT = [f"{unit}/s" for unit in DOF_UNITS]
 INPUT_GROUPS = [("position", [0, 1, 2], "Fig. 5: position control inputs"),
                 ("attitude", [3, 4, 5], "Fig. 6: attitude control inputs"),
                 ("joints", [6, 7], "Fig. 7: joint control inputs")]
@@ -102,16 +100,6 @@ QUIET = False
 
 # --- inputs ------------------------------------------------------------------------------------
 
-def load_trace(path):
-    """{column: array} of a trace CSV (studies/trial.cc WriteTraceCsv)."""
-    with open(path, encoding="utf-8") as f:
-        header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    if data.shape[1] != len(header):
-        raise ValueError(f"{path}: {data.shape[1]} columns, header names {len(header)}")
-    return {name: data[:, i] for i, name in enumerate(header)}
-
-
 def split_trace_name(stem, studies):
     """(study, label) of a trace file stem "<study>_<label>": the longest study name of a result
     table that prefixes it, else the prefix before a built-in controller name (optionally with
@@ -136,7 +124,7 @@ def find_traces(folder, studies):
             note(f"{path}: skipped, its name is not <study>_<label>.csv")
             continue
         try:
-            out.setdefault(parts[0], {})[parts[1]] = load_trace(path)
+            out.setdefault(parts[0], {})[parts[1]] = read_trace(path, arrays=True)
         except (OSError, ValueError) as e:
             note(f"{path}: skipped ({e})")
     return out

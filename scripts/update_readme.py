@@ -25,7 +25,6 @@ library only.
 """
 
 import argparse
-import csv
 import math
 import os
 import statistics
@@ -33,7 +32,8 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from validate_results import load_tables  # noqa: E402  (the shared table reader)
+from uvms_tools import (TAU_COLUMNS, TAU_TEXT, TAU_UNITS, MarkerError, load_tables,  # noqa: E402
+                        read_trace, splice_markers, with_fallback, write_atomic)
 
 # --- the paper's claims: the rules, as data ---------------------------------------------------
 #
@@ -86,8 +86,7 @@ CLAIMS = [
      "metrics": [("rms_position_error_m", "m"), ("rms_attitude_error_deg", "deg")]},
 ]
 
-BEGIN = "<!-- results:begin -->"
-END = "<!-- results:end -->"
+MARKERS = "results"  # the section lies between <!-- results:begin --> and <!-- results:end -->
 # Study order within each group (under disturbance first, compare_tuned leading); other tables
 # follow in their group by name.
 STUDY_ORDER = ["paper_helix", "paper_helix_reaching", "paper_helix_1khz", "compare_tuned",
@@ -130,9 +129,8 @@ ROBUST_METRICS = ["rms_position_error_m", "rms_attitude_error_deg", "rms_joint_e
                   "tv_tau_per_s", "mean_square_input_N2"]
 ROBUST_RELATIVE = 0.02
 NOT_APPLICABLE = "—"
-TAU = [("tau_Fx_N", "F_x", "N"), ("tau_Fy_N", "F_y", "N"), ("tau_Fz_N", "F_z", "N"),
-       ("tau_Wx_Nm", "W_x", "N m"), ("tau_Wy_Nm", "W_y", "N m"), ("tau_Wz_Nm", "W_z", "N m"),
-       ("tau_tau1_Nm", "τ_1", "N m"), ("tau_tau2_Nm", "τ_2", "N m")]
+# (trace column, name, unit): ("tau_Fx_N", "F_x", "N") ... ("tau_tau2_Nm", "τ_2", "N m")
+TAU = list(zip(TAU_COLUMNS, TAU_TEXT, TAU_UNITS))
 FIGURES = [  # (file suffix, caption); per study, in this order
     ("trajectory_3d", "desired and actual 3-D trajectory (the paper's Fig. 4)"),
     ("inputs_position", "position control inputs F_x, F_y, F_z (Fig. 5)"),
@@ -215,18 +213,6 @@ def disturbed(doc):
 def study_order(names):
     first = [n for n in STUDY_ORDER if n in names]
     return first + sorted(n for n in names if n not in STUDY_ORDER)
-
-
-def read_trace(path):
-    """{column: [float]} of a trace CSV."""
-    with open(path, encoding="utf-8", newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        columns = [[] for _ in header]
-        for row in reader:
-            for i, value in enumerate(row):
-                columns[i].append(float(value))
-    return dict(zip(header, columns))
 
 
 def rel(path, start):
@@ -592,18 +578,6 @@ def is_sliding(entry):
         for k in entry["statistics"])
 
 
-def with_fallback(doc, columns, fallback):
-    """columns [(metric, heading)], each metric that no controller of the table has replaced by
-    fallback[metric] if there is one (an older table's effort_N2_s for mean_square_input_N2).
-    plot_results.py uses it too."""
-    out = []
-    for metric, head in columns:
-        if metric in fallback and not any(metric in c["statistics"] for c in doc["controllers"]):
-            metric, head = fallback[metric]
-        out.append((metric, head))
-    return out
-
-
 def tracking_columns(doc):
     return with_fallback(doc, TRACKING, TRACKING_FALLBACK)
 
@@ -894,6 +868,7 @@ def note(message):
 
 
 def build_section(args):
+    """The text between the markers: the section's lines, after and before a line break."""
     readme_dir = os.path.dirname(os.path.abspath(args.readme))
     results, tunes = load_tables(args.results, note)
     names = study_order(list(results))
@@ -903,7 +878,7 @@ def build_section(args):
          if not any(t.get("controller") == c for _, d in tunes for t in d.get("controllers", []))]
     for name in absent:
         note(f"{os.path.join(args.results, name)} absent: its part of the section is skipped")
-    lines = [BEGIN, "",
+    lines = ["",
              f"_Written by `{COMMAND}` from `{rel(args.results, readme_dir)}/*.json`"
              + (f" and the traces in `{rel(args.traces, readme_dir)}/`" if os.path.isdir(args.traces) else "")
              + "; `scripts/run_studies.sh` regenerates everything. Do not edit by hand: the next "
@@ -948,17 +923,7 @@ def build_section(args):
         lines += ["", "`/usr/bin/python3 scripts/validate_results.py results` checks them against "
                   "`results/result.schema.json` and `results/tune.schema.json` (docs/results.md).", ""]
     lines += figures_section(args.figures, names, readme_dir)
-    lines.append(END)
-    return "\n".join(lines)
-
-
-def replace_section(text, section):
-    begin, end = text.find(BEGIN), text.find(END)
-    if begin >= 0 and end > begin:
-        return text[:begin] + section + text[end + len(END):]
-    if begin >= 0 or end >= 0:
-        raise ValueError(f"README has only one of the markers {BEGIN} and {END}, or in the wrong order")
-    return text.rstrip("\n") + "\n\n## Results\n\n" + section + "\n"
+    return "\n" + "\n".join(lines) + "\n"  # between the markers, each on its own line
 
 
 def main(argv=None):
@@ -978,7 +943,10 @@ def main(argv=None):
     except FileNotFoundError:
         text = ""
     try:
-        updated = replace_section(text, build_section(args))
+        updated = splice_markers(text, MARKERS, build_section(args), heading="## Results")
+    except MarkerError as e:
+        print(f"update_readme: {args.readme}: README has {e}", file=sys.stderr)
+        return 2
     except ValueError as e:
         print(f"update_readme: {args.readme}: {e}", file=sys.stderr)
         return 2
@@ -988,10 +956,7 @@ def main(argv=None):
             return 1
         return 0
     if updated != text:
-        tmp = args.readme + ".tmp"
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(updated)
-        os.replace(tmp, args.readme)
+        write_atomic(args.readme, updated)
         print(f"update_readme: wrote {args.readme}", file=sys.stderr)
     return 0
 

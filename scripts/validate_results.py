@@ -28,6 +28,9 @@ import os
 import re
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from uvms_tools import collect, load_json  # noqa: E402
+
 MAX_ERRORS_PER_FILE = 25
 
 SUPPORTED_KEYWORDS = {
@@ -425,15 +428,6 @@ CONSISTENCY = {
 
 # --- files -------------------------------------------------------------------------------------
 
-def reject_constant(name):
-    raise ValueError(f"{name} is not JSON (a non-finite number must be written as null)")
-
-
-def load_json(path):
-    with open(path, encoding="utf-8") as f:
-        return json.load(f, parse_constant=reject_constant)
-
-
 def load_schemas(folder):
     """{schema id: Validator} from the *.schema.json files of `folder`."""
     if not os.path.isdir(folder):
@@ -480,42 +474,6 @@ def validate_file(path, validators):
     if len(errors) > MAX_ERRORS_PER_FILE:
         lines.append(f"{path}: ... and {len(errors) - MAX_ERRORS_PER_FILE} more errors")
     return lines
-
-
-def load_tables(folder, warn=None):
-    """The tables of folder/*.json (not *.schema.json), in sorted order, for the plotting and
-    README scripts: ({study name: (path, result table)}, [(path, tune table)]). Files that are
-    not JSON or name another schema are skipped, each reported through warn(message)."""
-    results, tunes = {}, []
-    for path in collect([folder]) if os.path.isdir(folder) else []:
-        try:
-            doc = load_json(path)
-        except (OSError, ValueError) as e:
-            if warn:
-                warn(f"{path}: skipped, not readable JSON ({e})")
-            continue
-        table = doc.get("schema") if isinstance(doc, dict) else None
-        if table == "uvmsbench.result/1":
-            results[doc["study"]["name"]] = (path, doc)
-        elif table == "uvmsbench.tune/1":
-            tunes.append((path, doc))
-        elif warn:
-            warn(f"{path}: skipped, schema {table!r}")
-    return results, tunes
-
-
-def collect(paths):
-    files = []
-    for p in paths:
-        if os.path.isdir(p):
-            files += [os.path.join(p, n) for n in sorted(os.listdir(p))
-                      if n.endswith(".json") and not n.endswith(".schema.json")
-                      and os.path.isfile(os.path.join(p, n))]
-        elif os.path.isfile(p):
-            files.append(p)
-        else:
-            raise FileNotFoundError(p)
-    return files
 
 
 def main(argv=None):

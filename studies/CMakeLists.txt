@@ -1,25 +1,17 @@
-# uvms_studies: trajectories, the sampled-data trial loop, metrics, Monte Carlo, tuning, result
-# tables. Composes the plant, the controllers and the integrators. The program `uvmsbench` is
-# studies/main.cc on top of it.
-file(GLOB UVMS_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER UVMS_STUDY_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
-add_library(uvms_studies ${UVMS_STUDY_SOURCES})
-target_link_libraries(uvms_studies PUBLIC uvms_plant NLopt::nlopt Threads::Threads)
-foreach(layer uvms_controllers uvms_integrators)
-  if(TARGET ${layer})
-    target_link_libraries(uvms_studies PUBLIC ${layer})
-  endif()
-endforeach()
-if(UVMS_WITH_MPI)
-  target_link_libraries(uvms_studies PUBLIC MPI::MPI_C)
-  target_compile_definitions(uvms_studies PUBLIC UVMS_WITH_MPI=1)
-endif()
-target_compile_definitions(uvms_studies PRIVATE
-  UVMS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  UVMS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  UVMS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
-  add_executable(uvmsbench main.cc)
-  target_link_libraries(uvmsbench PRIVATE uvms_studies)
-endif()
+# studies/: the top layer, one library per sub-folder, data flowing one way:
+#
+#   reference   (plant)                       trajectories: the desired xi_d(t) and its rates
+#   analysis    (plant)                       metrics, spectrum, statistics of a trace
+#   simulation  (reference, analysis,         study files, the sampled-data trial loop,
+#                controllers, integrators)    trace CSV
+#   scaleout    (simulation; MPI)             parallel map, Monte Carlo, result tables, bounds
+#   tuning      (scaleout; NLopt)             search space, optimizer, tune files, tuner
+#   cli         (tuning, scaleout)            the `uvmsbench` commands; main.cc on top
+#
+# Every list is explicit: a renamed file fails the configure instead of dropping out silently.
+add_subdirectory(reference)
+add_subdirectory(analysis)
+add_subdirectory(simulation)
+add_subdirectory(scaleout)
+add_subdirectory(tuning)
+add_subdirectory(cli)

@@ -17,7 +17,5 @@ target_include_directories(uvms_test_support PUBLIC ${UVMS_SOURCE_ROOT})
 target_link_libraries(uvms_test_support PUBLIC Eigen3::Eigen GTest::gtest)
 
 foreach(sub plant controllers integrators studies tuning results cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})
 endforeach()

@@ -1,5 +1,5 @@
 # The trial loop, the Monte Carlo runner and the command line, tested end to end.
-uvms_add_test(trial_test SOURCES trial_test.cc LIBS uvms_studies uvms_test_support)
+uvms_add_test(trial_test SOURCES trial_test.cc LIBS uvms_cli uvms_test_support)
 
 set(UVMS_PYTHON /usr/bin/python3)
 set(UVMS_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py)

@@ -1,12 +1,12 @@
 // The sampled-data trial loop: determinism, common random numbers, failure recording.
-#include "studies/trial.h"
+#include "studies/simulation/trial.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "plant/input_error.h"
-#include "studies/study.h"
+#include "studies/simulation/study.h"
 
 namespace uvms {
 namespace {

@@ -2,9 +2,9 @@
 # and fails on its own. Shared helpers live in plant_testing.h.
 include(${UVMS_SOURCE_ROOT}/benchmarks/mujoco_peer.cmake)
 
-file(GLOB UVMS_PLANT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-foreach(source ${UVMS_PLANT_TEST_SOURCES})
-  get_filename_component(stem ${source} NAME_WE)
+foreach(stem dynamics_test hydrodynamics_test json_reader_test kinematics_test
+    model_parameters_test mujoco_test no_allocation_test stability_test xi_form_test)
+  set(source ${stem}.cc)
   set(libs uvms_plant uvms_test_support)
   if(stem STREQUAL "mujoco_test")
     # The rigid part against MuJoCo, loaded from our URDF export.

@@ -25,7 +25,9 @@ set_tests_properties(results_tools_smoke PROPERTIES LABELS results TIMEOUT 300
 # pytest suites (python3-pytest): the window-robustness check of the published tables (issue 9)
 # and that the designed smc_eal slides on every published trial,
 # and unit tests of its checker; the claims rules of update_readme.py and make_tuned_study.py on
-# fixtures. PYTHONDONTWRITEBYTECODE and no cache provider: nothing written into the source tree.
+# fixtures; the helpers the scripts share (scripts/uvms_tools.py: marker splicing, atomic
+# writes, the trace reader, the DOF and input labels). PYTHONDONTWRITEBYTECODE and no cache
+# provider: nothing written into the source tree.
 add_test(NAME results_window_robustness
   COMMAND ${UVMS_PYTHON} -m pytest -q -p no:cacheprovider
           ${UVMS_SOURCE_ROOT}/tests/results/window_test.py
@@ -34,5 +36,9 @@ add_test(NAME results_claims_and_tuned_study
   COMMAND ${UVMS_PYTHON} -m pytest -q -p no:cacheprovider
           ${UVMS_SOURCE_ROOT}/tests/results/claims_test.py
           ${UVMS_SOURCE_ROOT}/tests/results/make_tuned_study_test.py)
-set_tests_properties(results_window_robustness results_claims_and_tuned_study PROPERTIES
+add_test(NAME results_shared_helpers
+  COMMAND ${UVMS_PYTHON} -m pytest -q -p no:cacheprovider
+          ${UVMS_SOURCE_ROOT}/tests/results/uvms_tools_test.py)
+set_tests_properties(results_window_robustness results_claims_and_tuned_study
+                     results_shared_helpers PROPERTIES
   LABELS results TIMEOUT 120 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")

@@ -1,7 +1,7 @@
 // The matched-disturbance bound d = J Mhat^-1 (tau_true - tau_nominal) and the noise level of s
 // (studies/bounds.h): hand-worked cases, Fossen's current terms, a finite-difference check of the
 // sigma_s linearisation, the study-level wiring and determinism.
-#include "studies/bounds.h"
+#include "studies/scaleout/bounds.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include "plant/input_error.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
-#include "studies/commands.h"
-#include "studies/trial.h"
+#include "studies/cli/commands.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "controllers/registry.h"
-#include "studies/bounds.h"
-#include "studies/study.h"
+#include "studies/scaleout/bounds.h"
+#include "studies/simulation/study.h"
 
 namespace uvms {
 namespace {

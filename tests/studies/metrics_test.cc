@@ -1,7 +1,7 @@
 // Every metric on signals whose value is known in closed form: a sine, a step, a square wave and
 // a decaying exponential (docs/metrics.md gives the formulas).
 
-#include "studies/metrics.h"
+#include "studies/analysis/metrics.h"
 
 #include <gtest/gtest.h>
 

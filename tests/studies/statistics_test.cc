@@ -1,4 +1,4 @@
-#include "studies/statistics.h"
+#include "studies/analysis/statistics.h"
 
 #include <gtest/gtest.h>
 

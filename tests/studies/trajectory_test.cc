@@ -1,4 +1,4 @@
-#include "studies/trajectory.h"
+#include "studies/reference/trajectory.h"
 
 #include <gtest/gtest.h>
 

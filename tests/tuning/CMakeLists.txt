@@ -3,9 +3,7 @@
 # injected trial runner and through the plant, and the command line's exit codes.
 uvms_add_test(tuning_test
   SOURCES optimizer_test.cc search_space_test.cc tune_controller_test.cc tune_command_test.cc
-  LIBS uvms_studies)
-if(TARGET uvmsbench)
-  # The command-line cases run the real program, so that exit code 2 is what a user sees.
-  add_dependencies(tuning_test uvmsbench)
-  target_compile_definitions(tuning_test PRIVATE UVMSBENCH_PATH="$<TARGET_FILE:uvmsbench>")
-endif()
+  LIBS uvms_cli)
+# The command-line cases run the real program, so that exit code 2 is what a user sees.
+add_dependencies(tuning_test uvmsbench)
+target_compile_definitions(tuning_test PRIVATE UVMSBENCH_PATH="$<TARGET_FILE:uvmsbench>")

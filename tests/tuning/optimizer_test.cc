@@ -12,7 +12,7 @@
 #include <tuple>
 #include <vector>
 
-#include "studies/tuning.h"
+#include "studies/tuning/tuning.h"
 
 namespace uvms::tuning {
 namespace {

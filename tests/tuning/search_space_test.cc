@@ -10,7 +10,7 @@
 
 #include "controllers/registry.h"
 #include "plant/input_error.h"
-#include "studies/tuning.h"
+#include "studies/tuning/tuning.h"
 
 namespace uvms::tuning {
 namespace {

@@ -12,9 +12,9 @@
 
 #include "controllers/registry.h"
 #include "plant/input_error.h"
-#include "studies/parallel.h"
-#include "studies/study.h"
-#include "studies/tuning.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/simulation/study.h"
+#include "studies/tuning/tuning.h"
 
 namespace uvms::tuning {
 namespace {

@@ -1,4 +1,4 @@
-#include "studies/statistics.h"
+#include "studies/analysis/statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/json_input.h"
+#include "studies/analysis/json_input.h"
 
 namespace uvms {
 namespace {

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "plant/input_error.h"
-#include "studies/commands.h"
-#include "studies/parallel.h"
-#include "studies/provenance.h"
-#include "studies/study.h"
-#include "studies/tuning.h"
+#include "studies/cli/commands.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/cli/provenance.h"
+#include "studies/simulation/study.h"
+#include "studies/tuning/tuning.h"
 
 namespace uvms::cli {
 namespace {

@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "plant/input_error.h"
-#include "studies/bounds.h"
-#include "studies/commands.h"
-#include "studies/parallel.h"
-#include "studies/study.h"
+#include "studies/scaleout/bounds.h"
+#include "studies/cli/commands.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/simulation/study.h"
 
 namespace uvms::cli {
 namespace {

@@ -3,7 +3,7 @@
 // bad input (exit code 2, one line on stderr).
 
 #include "controllers/registry.h"
-#include "studies/command_line.h"
+#include "studies/cli/command_line.h"
 
 namespace uvms::cli {
 

@@ -1,4 +1,4 @@
-#include "studies/tuning.h"
+#include "studies/tuning/tuning.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,11 +13,11 @@
 #include <utility>
 
 #include "plant/input_error.h"
-#include "studies/json_input.h"
-#include "studies/metrics.h"
-#include "studies/parallel.h"
-#include "studies/statistics.h"
-#include "studies/trial.h"
+#include "studies/analysis/json_input.h"
+#include "studies/analysis/metrics.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/analysis/statistics.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms::tuning {
 namespace {

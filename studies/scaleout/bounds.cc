@@ -1,4 +1,4 @@
-#include "studies/bounds.h"
+#include "studies/scaleout/bounds.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -12,10 +12,10 @@
 
 #include "plant/kinematics.h"
 #include "plant/random.h"
-#include "studies/json_input.h"
-#include "studies/parallel.h"
-#include "studies/statistics.h"
-#include "studies/trial.h"
+#include "studies/analysis/json_input.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/analysis/statistics.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms {
 namespace {

@@ -1,4 +1,4 @@
-#include "studies/metrics.h"
+#include "studies/analysis/metrics.h"
 
 #include <algorithm>
 #include <bit>
@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "plant/input_error.h"
-#include "studies/json_input.h"
-#include "studies/statistics.h"
+#include "studies/analysis/json_input.h"
+#include "studies/analysis/statistics.h"
 
 namespace uvms {
 namespace {

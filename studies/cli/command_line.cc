@@ -1,4 +1,4 @@
-#include "studies/command_line.h"
+#include "studies/cli/command_line.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "studies/parallel.h"
+#include "studies/scaleout/parallel.h"
 
 #include <algorithm>
 #include <atomic>

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "studies/study.h"
-#include "studies/trial.h"
+#include "studies/simulation/study.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms {
 

@@ -1,4 +1,4 @@
-#include "studies/study.h"
+#include "studies/simulation/study.h"
 
 #include <cmath>
 #include <filesystem>
@@ -7,7 +7,7 @@
 
 #include "plant/input_error.h"
 #include "plant/kinematics.h"
-#include "studies/json_input.h"
+#include "studies/analysis/json_input.h"
 
 namespace uvms {
 namespace {

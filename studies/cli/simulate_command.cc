@@ -2,23 +2,12 @@
 #include <nlohmann/json.hpp>
 
 #include "plant/input_error.h"
-#include "studies/commands.h"
-#include "studies/monte_carlo.h"
-#include "studies/study.h"
-#include "studies/trial.h"
+#include "studies/cli/commands.h"
+#include "studies/scaleout/monte_carlo.h"
+#include "studies/simulation/study.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms::cli {
-
-int RunListCommand(Arguments& args, const ControllerRegistry& registry) {
-  const bool json = args.Flag("--json");
-  args.ExpectNoneLeft("list");
-  if (json) {
-    std::cout << DescribeRegistry(registry).dump(2) << "\n";
-  } else {
-    std::cout << DescribeRegistryText(registry);
-  }
-  return 0;
-}
 
 int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
   const std::optional<std::string> controller = args.Option("--controller");

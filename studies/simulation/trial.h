@@ -21,8 +21,8 @@
 
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
-#include "studies/metrics.h"
-#include "studies/study.h"
+#include "studies/analysis/metrics.h"
+#include "studies/simulation/study.h"
 
 namespace uvms {
 

@@ -10,8 +10,8 @@
 #include "controllers/plugin.h"
 #include "controllers/registry.h"
 #include "plant/input_error.h"
-#include "studies/commands.h"
-#include "studies/parallel.h"
+#include "studies/cli/commands.h"
+#include "studies/scaleout/parallel.h"
 
 namespace {
 

@@ -39,8 +39,8 @@
 #include "controllers/registry.h"
 #include "plant/ocean_current.h"
 #include "plant/uvms_model.h"
-#include "studies/study.h"
-#include "studies/trajectory.h"
+#include "studies/simulation/study.h"
+#include "studies/reference/trajectory.h"
 
 namespace uvms {
 

@@ -1,4 +1,4 @@
-#include "studies/trial.h"
+#include "studies/simulation/trial.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "studies/json_input.h"
+#include "studies/analysis/json_input.h"
 
 #include <cmath>
 #include <sstream>

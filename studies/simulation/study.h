@@ -12,8 +12,8 @@
 #include "integrators/plant_integrator.h"
 #include "plant/model_parameters.h"
 #include "plant/ocean_current.h"
-#include "studies/metrics.h"
-#include "studies/trajectory.h"
+#include "studies/analysis/metrics.h"
+#include "studies/reference/trajectory.h"
 
 namespace uvms {
 

@@ -1,4 +1,4 @@
-#include "studies/provenance.h"
+#include "studies/cli/provenance.h"
 
 #include <unistd.h>
 

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "controllers/registry.h"
-#include "studies/study.h"
+#include "studies/simulation/study.h"
 
 namespace uvms::tuning {
 

@@ -6,8 +6,8 @@
 #include "plant/kinematics.h"
 #include "plant/urdf_export.h"
 #include "plant/uvms_model.h"
-#include "studies/commands.h"
-#include "studies/json_input.h"
+#include "studies/cli/commands.h"
+#include "studies/analysis/json_input.h"
 
 namespace uvms::cli {
 namespace {

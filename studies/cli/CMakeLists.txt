@@ -1,0 +1,14 @@
+# uvms_cli: the commands of `uvmsbench`, one file each, with the argument parser and the
+# provenance every written table carries. The program is main.cc on top of it.
+add_library(uvms_cli command_line.cc provenance.cc list_command.cc model_command.cc
+  simulate_command.cc run_command.cc bounds_command.cc tune_command.cc)
+target_link_libraries(uvms_cli PUBLIC uvms_tuning uvms_scaleout)
+target_compile_definitions(uvms_cli PRIVATE
+  UVMS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  UVMS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  UVMS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")
+
+add_executable(uvmsbench main.cc)
+target_link_libraries(uvmsbench PRIVATE uvms_cli)
+# Where the README, the scripts and the tests have always found it: build/studies/uvmsbench.
+set_target_properties(uvmsbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/studies)

@@ -1,0 +1,74 @@
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "plant/input_error.h"
+#include "studies/cli/commands.h"
+#include "studies/scaleout/monte_carlo.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/cli/provenance.h"
+#include "studies/simulation/study.h"
+
+namespace uvms::cli {
+
+
+int RunRunCommand(Arguments& args, const ControllerRegistry& registry) {
+  const std::optional<std::string> out = args.Option("--out");
+  const std::optional<std::string> threads_text = args.Option("--threads");
+  const std::vector<std::string> overrides = args.Repeated("--set");
+  const std::optional<std::string> study_path = args.Positional();
+  args.ExpectNoneLeft("run");
+  if (!study_path || !out) {
+    throw InputError(FormatInputError("command line", "run", "missing arguments",
+                                      "uvmsbench run STUDY.json --out FILE.json"));
+  }
+  int threads = parallel::DefaultThreads();
+  if (threads_text) {
+    try {
+      threads = std::stoi(*threads_text);
+    } catch (const std::exception&) {
+      threads = 0;
+    }
+    if (threads < 1 || threads > 1024) {
+      throw InputError(
+          FormatInputError("command line", "--threads", *threads_text, "an integer in [1, 1024]"));
+    }
+  }
+  nlohmann::json document = ReadJsonFile(*study_path);
+  for (const std::string& o : overrides) ApplyOverride(&document, o);
+  const Study study = ParseStudy(document, *study_path, registry);
+
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<double> wall_times;
+  const bool progress = parallel::Rank() == 0 && isatty(STDERR_FILENO);
+  const std::vector<nlohmann::json> rows =
+      RunTrials(study, registry, threads, progress, &wall_times);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (parallel::Rank() != 0) return 0;
+
+  double trial_seconds = 0.0;
+  for (double w : wall_times) trial_seconds += w;
+  const nlohmann::json head = {
+      {"schema", "uvmsbench.result/1"},
+      {"study", ToJson(study)},
+      {"controllers", SummarizeControllers(study, rows)},
+      {"paired_differences", PairedDifferences(study, rows)},
+  };
+  const nlohmann::json timing = {
+      {"wall_time_s", wall},
+      {"threads", threads},
+      {"ranks", parallel::Ranks()},
+      {"trials_run", rows.size()},
+      {"trials_per_s", rows.size() / std::max(wall, 1e-9)},
+      {"mean_trial_wall_time_s", trial_seconds / std::max<std::size_t>(rows.size(), 1)},
+  };
+  cli::WriteFileAtomically(*out, FormatResultTable(head, rows, timing, BuildProvenance()));
+  std::cerr << "wrote " << *out << " (" << rows.size() << " trials, " << wall << " s)\n";
+  return 0;
+}
+
+}  // namespace uvms::cli
