@@ -151,6 +151,18 @@ class MuJoCo : public benchmark::Fixture {
     std::memcpy(d.qvel, qvel_[next_].data(), sizeof(double) * kNumDof);
     if (with_acceleration) std::memcpy(d.qacc, qacc_[next_].data(), sizeof(double) * kNumDof);
   }
+  // Times `call` (mj_inverse or mj_forward) on the pool; `output` is what it writes.
+  void Time(benchmark::State& state, bool inverse, void (*call)(const mjModel*, mjData*),
+            const mjtNum* output) {
+    const mjModel& m = peer_->model();
+    mjData& d = peer_->data();
+    for (auto _ : state) {
+      Load(inverse);
+      call(&m, &d);
+      benchmark::DoNotOptimize(output);
+      benchmark::ClobberMemory();
+    }
+  }
   std::unique_ptr<peer::MujocoPeer> peer_;
 
  private:
@@ -161,25 +173,10 @@ class MuJoCo : public benchmark::Fixture {
 };
 
 BENCHMARK_F(MuJoCo, mj_inverse)(benchmark::State& state) {
-  const mjModel& m = peer_->model();
-  mjData& d = peer_->data();
-  for (auto _ : state) {
-    Load(true);
-    mj_inverse(&m, &d);
-    benchmark::DoNotOptimize(d.qfrc_inverse);
-    benchmark::ClobberMemory();
-  }
+  Time(state, /*inverse=*/true, mj_inverse, peer_->data().qfrc_inverse);
 }
-
 BENCHMARK_F(MuJoCo, mj_forward)(benchmark::State& state) {
-  const mjModel& m = peer_->model();
-  mjData& d = peer_->data();
-  for (auto _ : state) {
-    Load(false);
-    mj_forward(&m, &d);
-    benchmark::DoNotOptimize(d.qacc);
-    benchmark::ClobberMemory();
-  }
+  Time(state, /*inverse=*/false, mj_forward, peer_->data().qacc);
 }
 #endif  // UVMS_WITH_MUJOCO
 

@@ -21,7 +21,7 @@ const ControllerRegistry& Registry() {
 
 Study LoadPublished(const std::string& name, const std::vector<std::string>& overrides) {
   const std::string path = std::string(UVMS_SOURCE_DIR) + "/studies/" + name + ".json";
-  nlohmann::json doc = ReadJsonFile(path);
+  nlohmann::json doc = ReadStudyDocument(path);
   for (const std::string& o : overrides) ApplyOverride(&doc, o);
   return ParseStudy(doc, path, Registry());
 }

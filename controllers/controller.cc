@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 
 namespace uvms {
@@ -14,7 +15,7 @@ void RequireFinite(const Vector8& v, const char* name) {
   for (int i = 0; i < kNumDof; ++i) {
     if (!std::isfinite(v[i])) {
       throw std::invalid_argument(std::string("Controller::Step: ") + name + "[" +
-                                  std::to_string(i) + "] = " + std::to_string(v[i]) +
+                                  std::to_string(i) + "] = " + FormatNumber(v[i]) +
                                   " is not finite");
     }
   }
@@ -40,7 +41,7 @@ void Controller::Reset() {
 
 Vector8 Controller::Step(double t, const PlantState& measured, const Reference& reference) {
   if (!std::isfinite(t)) {
-    throw std::invalid_argument("Controller::Step: t = " + std::to_string(t) + " is not finite");
+    throw std::invalid_argument("Controller::Step: t = " + FormatNumber(t) + " is not finite");
   }
   RequireFinite(measured.xi, "measured.xi");
   RequireFinite(measured.zeta, "measured.zeta");
@@ -48,22 +49,22 @@ Vector8 Controller::Step(double t, const PlantState& measured, const Reference& 
   RequireFinite(reference.xi_d_dot, "reference.xi_d_dot");
   RequireFinite(reference.xi_d_ddot, "reference.xi_d_ddot");
   if (has_previous_step_ && t < previous_t_) {
-    throw std::invalid_argument("Controller::Step: t = " + std::to_string(t) +
+    throw std::invalid_argument("Controller::Step: t = " + FormatNumber(t) +
                                 " s is before the previous step's t = " +
-                                std::to_string(previous_t_) + " s; call Reset() to restart");
+                                FormatNumber(previous_t_) + " s; call Reset() to restart");
   }
   // Every law here works in xi coordinates, whose Euler-rate map is singular at theta = +-90 deg:
   // refuse there rather than return a huge but finite tau.
   if (IsNearEulerSingularity(measured.xi)) {
     throw std::domain_error(
-        "Controller::Step: Euler singularity, theta = " + std::to_string(measured.xi[4]) +
-        " rad (|cos theta| <= " + std::to_string(kEulerSingularityCosine) + ")");
+        "Controller::Step: Euler singularity, theta = " + FormatNumber(measured.xi[4]) +
+        " rad (|cos theta| <= " + FormatNumber(kEulerSingularityCosine) + ")");
   }
   const double dt = has_previous_step_ ? t - previous_t_ : 0.0;
   const Vector8 tau = DoStep(t, dt, measured, reference);
   if (!tau.allFinite()) {
     throw std::domain_error("Controller::Step: the control law produced a non-finite tau at t = " +
-                            std::to_string(t) + " s");
+                            FormatNumber(t) + " s");
   }
   has_previous_step_ = true;
   previous_t_ = t;

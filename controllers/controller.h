@@ -8,17 +8,11 @@
 #include <memory>
 #include <optional>
 
+#include "plant/reference.h"
 #include "plant/types.h"
 #include "plant/uvms_model.h"
 
 namespace uvms {
-
-/// The desired trajectory at one control instant, ordered like xi.
-struct Reference {
-  Vector8 xi_d = Vector8::Zero();       ///< [m, rad]
-  Vector8 xi_d_dot = Vector8::Zero();   ///< [m/s, rad/s]
-  Vector8 xi_d_ddot = Vector8::Zero();  ///< [m/s^2, rad/s^2]
-};
 
 /// Base of every controller (public checks, private computation, as Drake's
 /// System::CalcTimeDerivatives -> DoCalcTimeDerivatives).

@@ -2,38 +2,27 @@
 
 #include <cmath>
 #include <set>
+#include <string_view>
+#include <vector>
+
+#include "plant/dof_vocabulary.h"
+#include "plant/json_reader.h"
 
 namespace uvms {
 namespace {
 
-// Shortest text that reads back as the same double; NaN and infinities spelled out (JSON has
-// no literal for them).
-std::string FormatNumber(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  return nlohmann::json(value).dump();
-}
+// d's bound, in d's unit ("m/s^2 | rad/s^2": translations | rotations and joints).
+Range RangeOf(const ParameterDescription& d) { return Range::Closed(d.lower, d.upper, d.unit); }
 
-std::string BoundText(const ParameterDescription& d) {
-  return "a finite number in [" + FormatNumber(d.lower) + ", " + FormatNumber(d.upper) + "]" +
-         (d.unit.empty() ? "" : " [" + d.unit + "]");
-}
-
-std::string KnownKeys(std::span<const ParameterDescription> descriptions) {
-  std::string out;
-  for (const ParameterDescription& d : descriptions) out += (out.empty() ? "" : ", ") + d.name;
-  return out.empty() ? "no parameters" : "one of " + out;
-}
-
-double ReadNumber(const ParameterDescription& d, const nlohmann::json& value,
-                  const std::string& source, const std::string& path) {
-  // A JSON boolean is not a number here, although nlohmann would convert it.
-  if (!value.is_number()) {
-    throw InputError(FormatInputError(source, path, value.dump(), BoundText(d)));
+// "xi (x y z phi theta psi q1 q2)": how a per-DOF parameter's entries are ordered.
+std::string DofOrder() {
+  std::string out = "xi (";
+  for (std::size_t i = 0; i < kDofNames.size(); ++i) {
+    if (i > 0) out += ' ';
+    out += kDofNames[i];
   }
-  const double x = value.get<double>();
-  CheckParameterValue(d, x, source, path);
-  return x;
+  out += ')';
+  return out;
 }
 
 }  // namespace
@@ -45,55 +34,26 @@ double ResolvedValue(const nlohmann::json& resolved, const std::string& name, in
 
 void CheckParameterValue(const ParameterDescription& d, double value, const std::string& source,
                          const std::string& json_path) {
-  if (!(std::isfinite(value) && value >= d.lower && value <= d.upper)) {
-    throw InputError(FormatInputError(source, json_path, FormatNumber(value), BoundText(d)));
-  }
+  CheckNumber(value, RangeOf(d), source, json_path);
 }
 
 nlohmann::json ResolveParameters(std::span<const ParameterDescription> descriptions,
                                  const nlohmann::json& params, const std::string& source,
                                  const std::string& json_path) {
-  if (!params.is_null() && !params.is_object()) {
-    throw InputError(
-        FormatInputError(source, json_path, params.dump(), "an object of controller parameters"));
-  }
-  if (params.is_object()) {
-    for (const auto& [key, value] : params.items()) {
-      bool known = false;
-      for (const ParameterDescription& d : descriptions) known = known || d.name == key;
-      if (!known) {
-        throw InputError(FormatInputError(source, json_path + "/" + key,
-                                          "unknown parameter '" + key + "'",
-                                          KnownKeys(descriptions)));
-      }
-    }
-  }
+  // null stands for no parameters given: every one takes its default.
+  const nlohmann::json none = nlohmann::json::object();
+  std::vector<std::string_view> names;
+  for (const ParameterDescription& d : descriptions) names.push_back(d.name);
+  const JsonReader in(params.is_null() ? none : params, source, json_path, names);
+  static const std::string order = DofOrder();
   nlohmann::json resolved = nlohmann::json::object();
   for (const ParameterDescription& d : descriptions) {
-    const std::string path = json_path + "/" + d.name;
-    const bool given = params.is_object() && params.contains(d.name);
-    if (!d.per_dof) {
-      resolved[d.name] =
-          given ? ReadNumber(d, params.at(d.name), source, path) : d.default_value[0];
-      continue;
+    if (d.per_dof) {
+      const Vector8 values = in.OneOrN<kNumDof>(d.name, d.default_value, RangeOf(d), order);
+      resolved[d.name] = std::vector<double>(values.data(), values.data() + kNumDof);
+    } else {
+      resolved[d.name] = in.Number(d.name, d.default_value[0], RangeOf(d));
     }
-    std::vector<double> values(d.default_value.data(), d.default_value.data() + kNumDof);
-    if (given) {
-      const nlohmann::json& value = params.at(d.name);
-      if (value.is_array()) {
-        if (value.size() != static_cast<std::size_t>(kNumDof)) {
-          throw InputError(FormatInputError(
-              source, path, value.dump() + " (" + std::to_string(value.size()) + " values)",
-              "one number or an array of 8 numbers ordered like xi (x y z phi theta psi q1 q2)"));
-        }
-        for (int i = 0; i < kNumDof; ++i) {
-          values[i] = ReadNumber(d, value[i], source, path + "/" + std::to_string(i));
-        }
-      } else {
-        values.assign(kNumDof, ReadNumber(d, value, source, path));
-      }
-    }
-    resolved[d.name] = values;
   }
   return resolved;
 }

@@ -98,7 +98,8 @@ const ControllerEntry& ControllerRegistry::Find(std::string_view name) const {
   for (const ControllerEntry& entry : entries_) {
     if (entry.name == name) return entry;
   }
-  throw InputError("unknown controller '" + std::string(name) + "'; known: " + Joined(Names()));
+  throw InputError(FormatInputError("controller registry", "", "\"" + std::string(name) + "\"",
+                                    "one of: " + Joined(Names())));
 }
 
 std::vector<std::string> ControllerRegistry::Names() const {

@@ -1,26 +1,23 @@
 #include "integrators/plant_integrator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <variant>
 
 #include "integrators/cvode_integrator.h"
 #include "integrators/rk4_integrator.h"
-#include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 
 namespace uvms {
 
 namespace {
-
-std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
 
 std::string FormatTime(double t) {
   std::ostringstream out;
@@ -32,82 +29,177 @@ std::string FormatTime(double t) {
 // Why the plant cannot go on from state x at time t, or empty.
 std::string StateProblem(const Vector16& x, double t) {
   if (!x.allFinite()) return "non-finite state at t = " + FormatTime(t) + " s";
-  if (IsNearEulerSingularity(x.head<kNumDof>())) {
-    return "Euler singularity: pitch theta = " + FormatNumber(x[4]) +
+  const Vector8 xi = PlantState::FromStacked(x).xi;
+  if (IsNearEulerSingularity(xi)) {
+    return "Euler singularity: pitch theta = " + FormatNumber(xi[4]) +
            " rad at t = " + FormatTime(t) + " s";
   }
   return {};
 }
 
-// Enumerations as they are spelled in a study file.
-template <typename Enum>
-struct EnumName {
-  Enum value;
-  const char* name;
+// ---------------------------------------------------------------------------------------------
+// The options' field tables. Each key of a study file's "integrator" object is one row, which
+// reads it (ReadFields), writes it back (WriteFields, echoed into result tables) and checks a
+// value built in code (CheckFields), so that a key, its bound and its unit are written once.
+
+// An enumeration as a study file spells it: names[i] spells values[i].
+template <typename E, std::size_t N>
+struct EnumSpelling {
+  std::array<E, N> values;
+  std::array<std::string_view, N> names;
 };
-constexpr EnumName<IntegratorKind> kKindNames[] = {{IntegratorKind::kCvode, "cvode"},
-                                                   {IntegratorKind::kRk4, "rk4"}};
-constexpr EnumName<CvodeMethod> kMethodNames[] = {{CvodeMethod::kAdams, "adams"},
-                                                  {CvodeMethod::kBdf, "bdf"}};
-constexpr EnumName<CvodeIteration> kIterationNames[] = {
-    {CvodeIteration::kDefault, "default"},
-    {CvodeIteration::kFixedPoint, "fixed_point"},
-    {CvodeIteration::kNewton, "newton"}};
-constexpr EnumName<ZohStrategy> kZohNames[] = {
-    {ZohStrategy::kReinitEachSample, "reinit_each_sample"}, {ZohStrategy::kStopTime, "stop_time"}};
-constexpr EnumName<CvodeJacobian> kJacobianNames[] = {
-    {CvodeJacobian::kStructured, "structured"},
-    {CvodeJacobian::kInternalDifferenceQuotient, "internal_difference_quotient"}};
 
-template <typename Enum, std::size_t N>
-const char* NameOf(const EnumName<Enum> (&names)[N], Enum value) {
-  for (const auto& entry : names) {
-    if (entry.value == value) return entry.name;
+constexpr EnumSpelling<IntegratorKind, 2> kKinds{{IntegratorKind::kCvode, IntegratorKind::kRk4},
+                                                 {"cvode", "rk4"}};
+constexpr EnumSpelling<CvodeMethod, 2> kMethods{{CvodeMethod::kAdams, CvodeMethod::kBdf},
+                                                {"adams", "bdf"}};
+constexpr EnumSpelling<CvodeIteration, 3> kIterations{
+    {CvodeIteration::kDefault, CvodeIteration::kFixedPoint, CvodeIteration::kNewton},
+    {"default", "fixed_point", "newton"}};
+constexpr EnumSpelling<ZohStrategy, 2> kZohStrategies{
+    {ZohStrategy::kReinitEachSample, ZohStrategy::kStopTime}, {"reinit_each_sample", "stop_time"}};
+constexpr EnumSpelling<CvodeJacobian, 2> kJacobians{
+    {CvodeJacobian::kStructured, CvodeJacobian::kInternalDifferenceQuotient},
+    {"structured", "internal_difference_quotient"}};
+
+// A member of the options struct S and how its value is bounded.
+template <typename S>
+struct NumberMember {
+  double S::*member;
+  Range range;
+};
+template <typename S>
+struct CountMember {
+  long S::*member;
+  IntegerRange range;
+};
+template <typename S, typename E>
+struct EnumMember {
+  E S::*member;
+  std::span<const E> values;
+  Keys names;  ///< names[i] spells values[i]
+};
+
+template <typename S, typename E, std::size_t N>
+constexpr EnumMember<S, E> Spelled(E S::*member, const EnumSpelling<E, N>& spelling) {
+  return {member, spelling.values, spelling.names};
+}
+
+template <typename E>
+std::string_view NameOf(std::span<const E> values, Keys names, E value) {
+  const auto it = std::find(values.begin(), values.end(), value);
+  return it == values.end() ? std::string_view("unknown") : names[it - values.begin()];
+}
+template <typename E, std::size_t N>
+std::string_view NameOf(const EnumSpelling<E, N>& spelling, E value) {
+  return NameOf<E>(spelling.values, spelling.names, value);
+}
+
+// The enumerator `key` names, `fallback` when the key is missing.
+template <typename E>
+E ReadEnum(const JsonReader& in, std::string_view key, E fallback, std::span<const E> values,
+           Keys names) {
+  const std::string name = in.Enum(key, std::string(NameOf(values, names, fallback)), names);
+  return values[std::find(names.begin(), names.end(), name) - names.begin()];
+}
+
+// One key of S: its name in a study file and the member it sets. Enums lists the enumeration
+// types among S's members.
+template <typename S, typename... Enums>
+struct Field {
+  std::string_view key;
+  std::variant<NumberMember<S>, CountMember<S>, EnumMember<S, Enums>...> member;
+};
+
+using CvodeField = Field<CvodeOptions, CvodeMethod, CvodeIteration, ZohStrategy, CvodeJacobian>;
+using Rk4Field = Field<Rk4Options>;
+
+// Rows in the order of the header's documentation.
+constexpr std::array<CvodeField, 8> kCvodeFields{{
+    {"method", Spelled(&CvodeOptions::method, kMethods)},
+    {"iteration", Spelled(&CvodeOptions::iteration, kIterations)},
+    {"relative_tolerance",
+     NumberMember<CvodeOptions>{&CvodeOptions::relative_tolerance, Range::Closed(1e-15, 0.1, "-")}},
+    {"absolute_tolerance", NumberMember<CvodeOptions>{&CvodeOptions::absolute_tolerance,
+                                                      Range::Positive("m | rad | m/s | rad/s")}},
+    {"max_steps", CountMember<CvodeOptions>{&CvodeOptions::max_steps, IntegerRange{.lower = 1}}},
+    // 0 means no limit.
+    {"max_step_s", NumberMember<CvodeOptions>{&CvodeOptions::max_step_s, Range::NonNegative("s")}},
+    {"zoh_strategy", Spelled(&CvodeOptions::zoh_strategy, kZohStrategies)},
+    {"jacobian", Spelled(&CvodeOptions::jacobian, kJacobians)},
+}};
+constexpr std::array<Rk4Field, 1> kRk4Fields{{
+    {"max_substep_s", NumberMember<Rk4Options>{&Rk4Options::max_substep_s, Range::Positive("s")}},
+}};
+
+template <typename F, std::size_t N>
+constexpr std::array<std::string_view, N> KeysOf(const std::array<F, N>& fields) {
+  std::array<std::string_view, N> keys;
+  for (std::size_t i = 0; i < N; ++i) keys[i] = fields[i].key;
+  return keys;
+}
+constexpr auto kCvodeKeys = KeysOf(kCvodeFields);
+constexpr auto kRk4Keys = KeysOf(kRk4Fields);
+constexpr std::array<std::string_view, 3> kIntegratorKeys{"kind", "cvode", "rk4"};
+
+template <typename... Visitors>
+struct Overloaded : Visitors... {
+  using Visitors::operator()...;
+};
+
+// The keys present in `in`; a missing key keeps *options' value.
+template <typename S, typename... Enums, std::size_t N>
+void ReadFields(const JsonReader& in, const std::array<Field<S, Enums...>, N>& fields, S* options) {
+  S& o = *options;
+  for (const auto& field : fields) {
+    const std::string_view key = field.key;
+    std::visit(Overloaded{[&](const NumberMember<S>& m) {
+                            o.*m.member = in.Number(key, o.*m.member, m.range);
+                          },
+                          [&](const CountMember<S>& m) {
+                            o.*m.member = static_cast<long>(in.Integer(key, o.*m.member, m.range));
+                          },
+                          [&]<typename E>(const EnumMember<S, E>& m) {
+                            o.*m.member = ReadEnum(in, key, o.*m.member, m.values, m.names);
+                          }},
+               field.member);
   }
-  return "unknown";
 }
 
-template <typename Enum, std::size_t N>
-Enum ParseEnum(const EnumName<Enum> (&names)[N], const nlohmann::json& value,
-               const std::string& source, const std::string& path) {
-  std::string expected;
-  for (const auto& entry : names) {
-    expected += (expected.empty() ? "one of \"" : ", \"") + std::string(entry.name) + "\"";
+template <typename S, typename... Enums, std::size_t N>
+nlohmann::json WriteFields(const std::array<Field<S, Enums...>, N>& fields, const S& o) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& field : fields) {
+    std::visit(Overloaded{[&](const NumberMember<S>& m) { j[field.key] = o.*m.member; },
+                          [&](const CountMember<S>& m) { j[field.key] = o.*m.member; },
+                          [&]<typename E>(const EnumMember<S, E>& m) {
+                            j[field.key] = NameOf(m.values, m.names, o.*m.member);
+                          }},
+               field.member);
   }
-  if (value.is_string()) {
-    for (const auto& entry : names) {
-      if (value.get<std::string>() == entry.name) return entry.value;
-    }
+  return j;
+}
+
+// The bounds of a value built in code, with the message a study file would get. Enumerations
+// are not checked: a value of an enum type is one of its enumerators unless cast from an int.
+template <typename S, typename... Enums, std::size_t N>
+void CheckFields(const std::array<Field<S, Enums...>, N>& fields, const S& o,
+                 const std::string& source, const std::string& json_path) {
+  for (const auto& field : fields) {
+    const std::string path = json_path + "/" + std::string(field.key);
+    std::visit(Overloaded{[&](const NumberMember<S>& m) {
+                            CheckNumber(o.*m.member, m.range, source, path);
+                          },
+                          [&](const CountMember<S>& m) {
+                            // CheckNumber takes doubles; a count is read back from JSON instead,
+                            // so that it is refused as "an integer >= 1" like a file's.
+                            const nlohmann::json holder = {{field.key, o.*m.member}};
+                            const std::array<std::string_view, 1> keys{field.key};
+                            JsonReader(holder, source, json_path, keys).Integer(field.key, m.range);
+                          },
+                          [](const auto&) {}},
+               field.member);
   }
-  throw InputError(FormatInputError(source, path, value.dump(), expected));
-}
-
-double ParseNumber(const nlohmann::json& value, const std::string& source,
-                   const std::string& path) {
-  if (!value.is_number())
-    throw InputError(FormatInputError(source, path, value.dump(), "a number"));
-  return value.get<double>();
-}
-
-long ParseCount(const nlohmann::json& value, const std::string& source, const std::string& path) {
-  if (!value.is_number_integer()) {
-    throw InputError(FormatInputError(source, path, value.dump(), "an integer"));
-  }
-  return value.get<long>();
-}
-
-void RequireObject(const nlohmann::json& j, const std::string& source, const std::string& path) {
-  if (!j.is_object()) throw InputError(FormatInputError(source, path, j.dump(), "an object"));
-}
-
-[[noreturn]] void UnknownKey(const std::string& source, const std::string& path,
-                             const std::string& known) {
-  throw InputError(FormatInputError(source, path, "unknown key", "one of " + known));
-}
-
-void RequireBound(bool ok, double value, const char* expected, const std::string& source,
-                  const std::string& path) {
-  if (!ok) throw InputError(FormatInputError(source, path, FormatNumber(value), expected));
 }
 
 }  // namespace
@@ -151,7 +243,7 @@ void PlantIntegrator::Reset(double t0, const PlantState& x0) {
   statistics_ = SolverStatistics{};
   failure_.clear();
   t_ = t0;
-  x_ = PackState(x0);
+  x_ = x0.Stacked();
   initialized_ = true;
   DoReset(t0, x_);
 }
@@ -185,7 +277,7 @@ AdvanceResult PlantIntegrator::Advance(double t1, const Vector8& tau, PlantState
     result.reason = problem;
   }
   if (!result.ok && failure_.empty()) failure_ = result.reason;
-  if (state != nullptr) *state = UnpackState(x_);
+  if (state != nullptr) *state = PlantState::FromStacked(x_);
   return result;
 }
 
@@ -193,23 +285,12 @@ AdvanceResult PlantIntegrator::Advance(double t1, const Vector8& tau, PlantState
 
 void ValidateRk4Options(const Rk4Options& o, const std::string& source,
                         const std::string& json_path) {
-  RequireBound(std::isfinite(o.max_substep_s) && o.max_substep_s > 0.0, o.max_substep_s,
-               "a number > 0", source, json_path + "/max_substep_s");
+  CheckFields(kRk4Fields, o, source, json_path);
 }
 
 void ValidateCvodeOptions(const CvodeOptions& c, const std::string& source,
                           const std::string& json_path) {
-  const std::string path = json_path + "/";
-  RequireBound(std::isfinite(c.relative_tolerance) && c.relative_tolerance >= 1e-15 &&
-                   c.relative_tolerance <= 1e-1,
-               c.relative_tolerance, "a number in [1e-15, 0.1]", source,
-               path + "relative_tolerance");
-  RequireBound(std::isfinite(c.absolute_tolerance) && c.absolute_tolerance > 0.0,
-               c.absolute_tolerance, "a number > 0", source, path + "absolute_tolerance");
-  RequireBound(c.max_steps > 0, static_cast<double>(c.max_steps), "an integer > 0", source,
-               path + "max_steps");
-  RequireBound(std::isfinite(c.max_step_s) && c.max_step_s >= 0.0, c.max_step_s,
-               "a number >= 0 (0: no limit)", source, path + "max_step_s");
+  CheckFields(kCvodeFields, c, source, json_path);
 }
 
 void ValidateIntegratorOptions(const IntegratorOptions& o, const std::string& source,
@@ -220,66 +301,20 @@ void ValidateIntegratorOptions(const IntegratorOptions& o, const std::string& so
 
 IntegratorOptions ParseIntegratorOptions(const nlohmann::json& j, const std::string& source,
                                          const std::string& json_path) {
-  RequireObject(j, source, json_path);
+  const JsonReader in(j, source, json_path, kIntegratorKeys);
   IntegratorOptions o;
-  for (const auto& [key, value] : j.items()) {
-    const std::string path = json_path + "/" + key;
-    if (key == "kind") {
-      o.kind = ParseEnum(kKindNames, value, source, path);
-    } else if (key == "rk4") {
-      RequireObject(value, source, path);
-      for (const auto& [rk4_key, rk4_value] : value.items()) {
-        if (rk4_key != "max_substep_s") UnknownKey(source, path + "/" + rk4_key, "max_substep_s");
-        o.rk4.max_substep_s = ParseNumber(rk4_value, source, path + "/" + rk4_key);
-      }
-    } else if (key == "cvode") {
-      RequireObject(value, source, path);
-      CvodeOptions& c = o.cvode;
-      for (const auto& [k, v] : value.items()) {
-        const std::string p = path + "/" + k;
-        if (k == "method") {
-          c.method = ParseEnum(kMethodNames, v, source, p);
-        } else if (k == "iteration") {
-          c.iteration = ParseEnum(kIterationNames, v, source, p);
-        } else if (k == "relative_tolerance") {
-          c.relative_tolerance = ParseNumber(v, source, p);
-        } else if (k == "absolute_tolerance") {
-          c.absolute_tolerance = ParseNumber(v, source, p);
-        } else if (k == "max_steps") {
-          c.max_steps = ParseCount(v, source, p);
-        } else if (k == "max_step_s") {
-          c.max_step_s = ParseNumber(v, source, p);
-        } else if (k == "zoh_strategy") {
-          c.zoh_strategy = ParseEnum(kZohNames, v, source, p);
-        } else if (k == "jacobian") {
-          c.jacobian = ParseEnum(kJacobianNames, v, source, p);
-        } else {
-          UnknownKey(source, p,
-                     "method, iteration, relative_tolerance, absolute_tolerance, max_steps, "
-                     "max_step_s, zoh_strategy, jacobian");
-        }
-      }
-    } else {
-      UnknownKey(source, path, "kind, cvode, rk4");
-    }
+  o.kind = ReadEnum<IntegratorKind>(in, "kind", o.kind, kKinds.values, kKinds.names);
+  if (const auto cvode = in.OptionalChild("cvode", kCvodeKeys)) {
+    ReadFields(*cvode, kCvodeFields, &o.cvode);
   }
-  ValidateIntegratorOptions(o, source, json_path);
+  if (const auto rk4 = in.OptionalChild("rk4", kRk4Keys)) ReadFields(*rk4, kRk4Fields, &o.rk4);
   return o;
 }
 
 void to_json(nlohmann::json& j, const IntegratorOptions& o) {
-  const CvodeOptions& c = o.cvode;
-  j = nlohmann::json{{"kind", NameOf(kKindNames, o.kind)},
-                     {"cvode",
-                      {{"method", NameOf(kMethodNames, c.method)},
-                       {"iteration", NameOf(kIterationNames, c.iteration)},
-                       {"relative_tolerance", c.relative_tolerance},
-                       {"absolute_tolerance", c.absolute_tolerance},
-                       {"max_steps", c.max_steps},
-                       {"max_step_s", c.max_step_s},
-                       {"zoh_strategy", NameOf(kZohNames, c.zoh_strategy)},
-                       {"jacobian", NameOf(kJacobianNames, c.jacobian)}}},
-                     {"rk4", {{"max_substep_s", o.rk4.max_substep_s}}}};
+  j = nlohmann::json{{"kind", NameOf(kKinds, o.kind)},
+                     {"cvode", WriteFields(kCvodeFields, o.cvode)},
+                     {"rk4", WriteFields(kRk4Fields, o.rk4)}};
 }
 
 void from_json(const nlohmann::json& j, IntegratorOptions& options) {

@@ -62,7 +62,7 @@ class PlantIntegrator {
   AdvanceResult Advance(double t1, const Vector8& tau, PlantState* state);
 
   double time() const { return t_; }
-  PlantState state() const { return UnpackState(x_); }
+  PlantState state() const { return PlantState::FromStacked(x_); }
   const SolverStatistics& statistics() const { return statistics_; }
   /// "rk4", "cvode_adams" or "cvode_bdf".
   virtual std::string name() const = 0;

@@ -21,8 +21,7 @@ double DifferenceStep(double x) {
 }  // namespace
 
 Vector16 PlantOde::Derivative(double t, const Vector16& x, const Vector8& tau) const {
-  const Vector8 xi = x.head<kNumDof>();
-  const Vector8 zeta = x.tail<kNumDof>();
+  const auto [xi, zeta] = PlantState::FromStacked(x);
   Vector16 f;
   f.head<kNumDof>() = XiDot(xi, zeta);
   f.tail<kNumDof>() = model_.ForwardDynamics(xi, zeta, tau, CurrentAt(t));
@@ -33,8 +32,7 @@ void PlantOde::Jacobian(double t, const Vector16& x, const Vector8& tau, const V
                         Matrix16* jacobian) const {
   Matrix16& jac = *jacobian;
   jac.setZero();
-  const Vector8 xi = x.head<kNumDof>();
-  const Vector8 zeta = x.tail<kNumDof>();
+  const auto [xi, zeta] = PlantState::FromStacked(x);
   const CurrentSample current = CurrentAt(t);
 
   jac.block<kNumDof, kNumDof>(0, kNumDof) = KinematicJacobian(xi);

@@ -1,5 +1,6 @@
 #pragma once
-// The plant as a first-order ODE in x = [xi; zeta] (16 states) with the input held:
+// The plant as a first-order ODE in x = [xi; zeta] (16 states, PlantState::Stacked() in
+// plant/types.h) with the input held:
 //
 //   x_dot = f(t, x) = [ J(xi) zeta                                   ]   (kinematics, Fossen 2.40)
 //                     [ M(q)^-1 (tau - bias(xi, zeta, current(t)))   ]   (uvms_model.h)
@@ -15,16 +16,6 @@
 namespace uvms {
 
 using Matrix16 = Eigen::Matrix<double, kStateSize, kStateSize>;
-
-/// x = [xi; zeta].
-inline Vector16 PackState(const PlantState& state) {
-  Vector16 x;
-  x << state.xi, state.zeta;
-  return x;
-}
-inline PlantState UnpackState(const Vector16& x) {
-  return PlantState{x.head<kNumDof>(), x.tail<kNumDof>()};
-}
 
 class PlantOde {
  public:

@@ -1,13 +1,13 @@
 #include "plant/ocean_current.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
+#include <string_view>
 
-#include "plant/input_error.h"
+#include "plant/json_reader.h"
 
 namespace uvms {
 
@@ -16,40 +16,45 @@ namespace {
 // Beyond this many nodes a grid is a typo (a step in ms read as s), not a study [-].
 constexpr double kMaxNodes = 1e8;
 
-std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
-
-// One number-valued key: its name in the JSON file, where it lives in the struct, and its bound.
-enum class Bound { kFinite, kNonNegative, kPositive };
-struct NumberKey {
-  const char* name;
+// One number-valued key: its name in the JSON file, where it lives in the struct, and its bound
+// with its unit. The one table behind parsing, to_json and ValidateOceanCurrentParameters.
+struct NumberField {
+  std::string_view key;
   double OceanCurrentParameters::*member;
-  Bound bound;
+  Range range;
 };
 
-constexpr NumberKey kNumberKeys[] = {
-    {"mean_speed_mps", &OceanCurrentParameters::mean_speed_mps, Bound::kNonNegative},
-    {"speed_sigma_mps", &OceanCurrentParameters::speed_sigma_mps, Bound::kNonNegative},
-    {"speed_time_constant_s", &OceanCurrentParameters::speed_time_constant_s, Bound::kPositive},
-    {"mean_direction_rad", &OceanCurrentParameters::mean_direction_rad, Bound::kFinite},
-    {"direction_sigma_rad", &OceanCurrentParameters::direction_sigma_rad, Bound::kNonNegative},
+constexpr std::array<NumberField, 11> kNumberFields{{
+    {"mean_speed_mps", &OceanCurrentParameters::mean_speed_mps, Range::NonNegative("m/s")},
+    {"speed_sigma_mps", &OceanCurrentParameters::speed_sigma_mps, Range::NonNegative("m/s")},
+    {"speed_time_constant_s", &OceanCurrentParameters::speed_time_constant_s, Range::Positive("s")},
+    {"mean_direction_rad", &OceanCurrentParameters::mean_direction_rad, Range::Any("rad")},
+    {"direction_sigma_rad", &OceanCurrentParameters::direction_sigma_rad,
+     Range::NonNegative("rad")},
     {"direction_time_constant_s", &OceanCurrentParameters::direction_time_constant_s,
-     Bound::kPositive},
-    {"mean_vertical_angle_rad", &OceanCurrentParameters::mean_vertical_angle_rad, Bound::kFinite},
+     Range::Positive("s")},
+    {"mean_vertical_angle_rad", &OceanCurrentParameters::mean_vertical_angle_rad,
+     Range::Any("rad")},
     {"vertical_angle_sigma_rad", &OceanCurrentParameters::vertical_angle_sigma_rad,
-     Bound::kNonNegative},
+     Range::NonNegative("rad")},
     {"vertical_angle_time_constant_s", &OceanCurrentParameters::vertical_angle_time_constant_s,
-     Bound::kPositive},
-    {"grid_step_s", &OceanCurrentParameters::grid_step_s, Bound::kPositive},
-    {"max_speed_mps", &OceanCurrentParameters::max_speed_mps, Bound::kNonNegative},
-};
-constexpr const char* kEnabledKey = "enabled";
+     Range::Positive("s")},
+    {"grid_step_s", &OceanCurrentParameters::grid_step_s, Range::Positive("s")},
+    {"max_speed_mps", &OceanCurrentParameters::max_speed_mps, Range::NonNegative("m/s")},
+}};
+constexpr std::string_view kEnabledKey = "enabled";
 
-std::string KeyPath(const std::string& json_path, const char* key) { return json_path + "/" + key; }
+// "enabled" and then every number's key, in the table's order.
+constexpr std::array<std::string_view, 1 + kNumberFields.size()> kKeys = [] {
+  std::array<std::string_view, 1 + kNumberFields.size()> keys;
+  keys[0] = kEnabledKey;
+  for (std::size_t i = 0; i < kNumberFields.size(); ++i) keys[i + 1] = kNumberFields[i].key;
+  return keys;
+}();
+
+std::string KeyPath(const std::string& json_path, std::string_view key) {
+  return json_path + "/" + std::string(key);
+}
 
 // One step of the exactly discretised Gauss-Markov process, phi = exp(-h/T).
 double GaussMarkovStep(double x, double mu, double sigma, double phi, double w) {
@@ -60,63 +65,28 @@ double GaussMarkovStep(double x, double mu, double sigma, double phi, double w) 
 
 void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::string& source,
                                     const std::string& json_path) {
-  for (const NumberKey& key : kNumberKeys) {
-    const double value = p.*key.member;
-    const char* expected = nullptr;
-    if (!std::isfinite(value)) {
-      expected = "a finite number";
-    } else if (key.bound == Bound::kNonNegative && value < 0.0) {
-      expected = "a number >= 0";
-    } else if (key.bound == Bound::kPositive && !(value > 0.0)) {
-      expected = "a number > 0";
-    }
-    if (expected != nullptr) {
-      throw InputError(
-          FormatInputError(source, KeyPath(json_path, key.name), FormatNumber(value), expected));
-    }
+  for (const NumberField& field : kNumberFields) {
+    CheckNumber(p.*field.member, field.range, source, KeyPath(json_path, field.key));
   }
-  if (p.mean_speed_mps > p.max_speed_mps) {
-    throw InputError(FormatInputError(
-        source, KeyPath(json_path, "mean_speed_mps"), FormatNumber(p.mean_speed_mps),
-        "a number <= max_speed_mps = " + FormatNumber(p.max_speed_mps)));
-  }
+  // The mean speed must be one the clamp lets through.
+  CheckNumber(p.mean_speed_mps, Range::Closed(0.0, p.max_speed_mps, "m/s"), source,
+              KeyPath(json_path, "mean_speed_mps"));
 }
 
 void to_json(nlohmann::json& j, const OceanCurrentParameters& p) {
   j = nlohmann::json::object();
   j[kEnabledKey] = p.enabled;
-  for (const NumberKey& key : kNumberKeys) j[key.name] = p.*key.member;
+  for (const NumberField& field : kNumberFields) j[field.key] = p.*field.member;
 }
 
 OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
                                                    const std::string& source,
                                                    const std::string& json_path) {
-  if (!j.is_object()) {
-    throw InputError(FormatInputError(source, json_path, j.dump(), "an object"));
-  }
+  const JsonReader in(j, source, json_path, kKeys);
   OceanCurrentParameters p;
-  for (const auto& [name, value] : j.items()) {
-    if (name == kEnabledKey) {
-      if (!value.is_boolean()) {
-        throw InputError(FormatInputError(source, KeyPath(json_path, kEnabledKey), value.dump(),
-                                          "true or false"));
-      }
-      p.enabled = value.get<bool>();
-      continue;
-    }
-    const auto* key = std::find_if(std::begin(kNumberKeys), std::end(kNumberKeys),
-                                   [&](const NumberKey& k) { return name == k.name; });
-    if (key == std::end(kNumberKeys)) {
-      std::string known = kEnabledKey;
-      for (const NumberKey& k : kNumberKeys) known += std::string(", ") + k.name;
-      throw InputError(FormatInputError(source, KeyPath(json_path, name.c_str()), "unknown key",
-                                        "one of " + known));
-    }
-    if (!value.is_number()) {
-      throw InputError(
-          FormatInputError(source, KeyPath(json_path, key->name), value.dump(), "a number"));
-    }
-    p.*(key->member) = value.get<double>();
+  p.enabled = in.Boolean(kEnabledKey, p.enabled);
+  for (const NumberField& field : kNumberFields) {
+    p.*field.member = in.Number(field.key, p.*field.member, field.range);
   }
   ValidateOceanCurrentParameters(p, source, json_path);
   return p;

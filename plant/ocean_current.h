@@ -65,7 +65,8 @@ OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
                                                    const std::string& source,
                                                    const std::string& json_path);
 /// Throws InputError (with `source` and `json_path` as in ParseOceanCurrentParameters) if a
-/// value is out of its bound.
+/// value is out of its bound: the same bounds and messages as a file's, and mean_speed_mps at
+/// most max_speed_mps.
 void ValidateOceanCurrentParameters(const OceanCurrentParameters& parameters,
                                     const std::string& source, const std::string& json_path);
 

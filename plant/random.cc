@@ -8,6 +8,7 @@
 
 #include "plant/random.h"
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
@@ -138,36 +139,31 @@ namespace {
 // Taylor series of cos and sin for |theta| <= pi/4 by Horner's rule in z = theta^2,
 // p <- c_k - z p from the highest term down; the first omitted term is below 3e-21.
 template <std::size_t N>
-double AlternatingSeries(const double (&coefficients)[N], double z) {
+double AlternatingSeries(const std::array<double, N>& coefficients, double z) {
   double p = 0.0;
   for (double c : coefficients) p = c - z * p;
   return p;
 }
 
-constexpr double kCosCoefficients[] = {
-    1.0 / 6402373705728000.0,  // 1/18!
-    1.0 / 20922789888000.0,    // 1/16!
-    1.0 / 87178291200.0,       // 1/14!
-    1.0 / 479001600.0,         // 1/12!
-    1.0 / 3628800.0,           // 1/10!
-    1.0 / 40320.0,             // 1/8!
-    1.0 / 720.0,               // 1/6!
-    1.0 / 24.0,                // 1/4!
-    1.0 / 2.0,                 // 1/2!
-    1.0,                       // 1/0!
-};
-constexpr double kSinCoefficients[] = {
-    1.0 / 121645100408832000.0,  // 1/19!
-    1.0 / 355687428096000.0,     // 1/17!
-    1.0 / 1307674368000.0,       // 1/15!
-    1.0 / 6227020800.0,          // 1/13!
-    1.0 / 39916800.0,            // 1/11!
-    1.0 / 362880.0,              // 1/9!
-    1.0 / 5040.0,                // 1/7!
-    1.0 / 120.0,                 // 1/5!
-    1.0 / 6.0,                   // 1/3!
-    1.0,                         // 1/1!
-};
+// 1/k! for k = first, first - 2, ..., first % 2: the series' coefficients in Horner's order.
+// Every factorial up to 18! is exact in a double and 19! = 19 * 18! is rounded once, so each
+// entry equals the correctly rounded 1/k! that a decimal literal would give.
+template <int kFirst>
+constexpr std::array<double, kFirst / 2 + 1> InverseFactorials() {
+  std::array<double, kFirst / 2 + 1> out{};
+  for (int i = 0; i <= kFirst / 2; ++i) {
+    double factorial = 1.0;
+    for (int j = 2; j <= kFirst - 2 * i; ++j) factorial *= j;
+    out[i] = 1.0 / factorial;
+  }
+  return out;
+}
+
+constexpr auto kCosCoefficients = InverseFactorials<18>();  // 1/18!, 1/16!, ..., 1/0!
+constexpr auto kSinCoefficients = InverseFactorials<19>();  // 1/19!, 1/17!, ..., 1/1!
+static_assert(kCosCoefficients[0] == 1.0 / 6402373705728000.0);
+static_assert(kSinCoefficients[0] == 1.0 / 121645100408832000.0);
+static_assert(kSinCoefficients[9] == 1.0 && kCosCoefficients[8] == 0.5);
 
 double CosSeries(double theta) { return AlternatingSeries(kCosCoefficients, theta * theta); }
 double SinSeries(double theta) {

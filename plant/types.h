@@ -9,6 +9,15 @@
 // clang-format on
 // Frames: E earth-fixed NED (z down, gravity +z); V vehicle frame at its centre of gravity,
 // x forward, y starboard, z down.
+//
+// One state, three spellings of it, one relation between them:
+//  - PlantState {xi, zeta}: what controllers, traces and the sampled loop pass around;
+//  - the arguments (xi, zeta) of the model's functions (plant/uvms_model.h, kinematics.h):
+//    exactly PlantState's two members;
+//  - Vector16 x = [xi; zeta], xi in entries 0-7 and zeta in 8-15: the integrators' state
+//    (integrators/plant_ode.h), whose derivative is [xi_dot; zeta_dot].
+// PlantState::Stacked() and PlantState::FromStacked() are the one conversion between the first
+// and the last.
 
 #include <Eigen/Core>
 
@@ -31,6 +40,17 @@ using Matrix8 = Eigen::Matrix<double, kNumDof, kNumDof>;
 struct PlantState {
   Vector8 xi = Vector8::Zero();    ///< [m, rad]
   Vector8 zeta = Vector8::Zero();  ///< [m/s, rad/s]
+
+  /// x = [xi; zeta], the integrators' state. Fixed-size: allocates nothing.
+  Vector16 Stacked() const {
+    Vector16 x;
+    x << xi, zeta;
+    return x;
+  }
+  /// The inverse of Stacked().
+  static PlantState FromStacked(const Vector16& x) {
+    return PlantState{x.head<kNumDof>(), x.tail<kNumDof>()};
+  }
 };
 
 /// The ocean current as the plant sees it at one instant: an earth-frame, irrotational,

@@ -53,7 +53,7 @@ from uvms_tools import (DOF_SYMBOLS, DOF_UNITS, TAU_COLUMNS, TAU_TEX, TAU_UNITS,
 DPI = 110
 XI = XI_COLUMNS  # "x_m" ... "q2_rad"
 XI_LABEL = DOF_SYMBOLS
-TAU = TAU_COLUMNS  # "tau_Fx_N" ... "tau_tau2_Nm"
+TAU = TAU_COLUMNS  # "tau_Fx_N" ... "tau_tau2_N_m"
 TAU_LABEL = [f"${tex}$ [{unit}]" for tex, unit in zip(TAU_TEX, TAU_UNITS)]  # "$F_x$ [N]" ...
 S_UNIT = [f"{unit}/s" for unit in DOF_UNITS]
 INPUT_GROUPS = [("position", [0, 1, 2], "Fig. 5: position control inputs"),

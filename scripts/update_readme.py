@@ -129,7 +129,7 @@ ROBUST_METRICS = ["rms_position_error_m", "rms_attitude_error_deg", "rms_joint_e
                   "tv_tau_per_s", "mean_square_input_N2"]
 ROBUST_RELATIVE = 0.02
 NOT_APPLICABLE = "—"
-# (trace column, name, unit): ("tau_Fx_N", "F_x", "N") ... ("tau_tau2_Nm", "τ_2", "N m")
+# (trace column, name, unit): ("tau_Fx_N", "F_x", "N") ... ("tau_tau2_N_m", "τ_2", "N m")
 TAU = list(zip(TAU_COLUMNS, TAU_TEXT, TAU_UNITS))
 FIGURES = [  # (file suffix, caption); per study, in this order
     ("trajectory_3d", "desired and actual 3-D trajectory (the paper's Fig. 4)"),

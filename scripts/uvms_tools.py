@@ -26,7 +26,7 @@ import tempfile
 #
 # The trace columns (the C++ WriteTraceCsv) are built from these: "x_m" ... "q2_rad" (XI_COLUMNS)
 # for the state, "d_" + c for the reference, "e_" + c for the error, "s_" + c + "_per_s" for the
-# sliding variable; "tau_Fx_N" ... "tau_tau2_Nm" (TAU_COLUMNS) for the inputs.
+# sliding variable; "tau_Fx_N" ... "tau_tau2_N_m" (TAU_COLUMNS) for the inputs.
 
 DOF_NAMES = ["x", "y", "z", "phi", "theta", "psi", "q1", "q2"]
 DOF_UNITS = ["m", "m", "m", "rad", "rad", "rad", "rad", "rad"]
@@ -37,7 +37,7 @@ TAU_NAMES = ["Fx", "Fy", "Fz", "Wx", "Wy", "Wz", "tau1", "tau2"]
 TAU_UNITS = ["N", "N", "N", "N m", "N m", "N m", "N m", "N m"]
 TAU_TEXT = ["F_x", "F_y", "F_z", "W_x", "W_y", "W_z", "τ_1", "τ_2"]  # in Markdown
 TAU_TEX = ["F_x", "F_y", "F_z", "W_x", "W_y", "W_z", r"\tau_1", r"\tau_2"]  # matplotlib mathtext
-TAU_COLUMNS = [f"tau_{name}_{unit.replace(' ', '')}" for name, unit in zip(TAU_NAMES, TAU_UNITS)]
+TAU_COLUMNS = [f"tau_{name}_{unit.replace(' ', '_')}" for name, unit in zip(TAU_NAMES, TAU_UNITS)]
 
 
 # --- traces ------------------------------------------------------------------------------------

@@ -65,21 +65,15 @@ def pointer(path):
     return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in path)
 
 
+# Python type -> JSON Schema type, bool before int (a bool is an int in Python).
+JSON_TYPES = ((type(None), "null"), (bool, "boolean"), (dict, "object"), (list, "array"),
+              (int, "integer"), (float, "number"), (str, "string"))
+
+
 def json_type(value):
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "boolean"
-    if isinstance(value, dict):
-        return "object"
-    if isinstance(value, list):
-        return "array"
-    if isinstance(value, int):
-        return "integer"
-    if isinstance(value, float):
-        return "number"
-    if isinstance(value, str):
-        return "string"
+    for python_type, name in JSON_TYPES:
+        if isinstance(value, python_type):
+            return name
     return type(value).__name__
 
 

@@ -23,11 +23,13 @@
 #include <limits>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "plant/json_reader.h"
 #include "plant/types.h"
 
 namespace uvms {
@@ -59,7 +61,8 @@ struct Trace {
   std::size_t size() const { return t.size(); }
 };
 
-/// How a trace is measured. Plain aggregate; study files set it under "metrics".
+/// How a trace is measured. Plain aggregate; study files set it under "metrics". Every option is
+/// one entry of Fields(), the table that reads, writes and checks it.
 struct MetricsOptions {
   /// End of the transient phase and start of the tracking phase: the transient metrics cover
   /// [t_0, t_0 + transient_s), the tracking metrics t >= t_0 + transient_s [s].
@@ -83,6 +86,15 @@ struct MetricsOptions {
   /// (nor the window); the frequency resolution is 1 to 2 / hf_segment_s [s].
   double hf_segment_s = 10.0;
 
+  /// One option: its JSON key, its member and the range (with its unit) it must lie in.
+  struct Field {
+    std::string_view key;
+    double MetricsOptions::*member;
+    Range range;
+  };
+  /// Every option, in the order of the members above.
+  static std::span<const Field> Fields();
+
   bool operator==(const MetricsOptions&) const = default;
 };
 
@@ -90,7 +102,12 @@ struct MetricsOptions {
 /// InputError naming `source`, the JSON path, the value and the bound.
 MetricsOptions MetricsOptionsFromJson(const nlohmann::json& object, const std::string& source,
                                       const std::string& json_path = "/metrics");
+/// Every option by its key; MetricsOptionsFromJson(ToJson(o), ...) == o.
 nlohmann::json ToJson(const MetricsOptions& options);
+/// Holds options built in code to the bounds of the JSON reader: throws InputError
+/// "SOURCE: JSON_PATH/KEY: VALUE: expected RANGE" for the first option outside its range.
+void CheckMetricsOptions(const MetricsOptions& options, const std::string& source,
+                         const std::string& json_path = "");
 
 /// Tracking metrics of one error signal: a single DOF's |e_i|, or a group's Euclidean norm
 /// |e_g| (position [m]; attitude, joints [deg]). Unit u = m or deg.
@@ -137,6 +154,25 @@ struct HeadlineMetrics {
   double tv_total_per_s = kMetricNaN;          ///< [N/s, mixed]
   double mean_square_input_N2 = kMetricNaN;    ///< [N^2, mixed]
 };
+
+/// One headline metric by name: the late window reports them all (`late_<name>`), the batch
+/// means the intensive ones a table publishes (`batch_hw_<name>`, where in_batches).
+struct HeadlineField {
+  std::string_view name;
+  double HeadlineMetrics::*member;
+  bool in_batches;
+};
+/// Every headline metric but the window start, in the order of the metric names.
+inline constexpr std::array<HeadlineField, 8> kHeadlineFields{{
+    {"rms_position_error_m", &HeadlineMetrics::rms_position_error_m, true},
+    {"rms_attitude_error_deg", &HeadlineMetrics::rms_attitude_error_deg, true},
+    {"rms_joint_error_deg", &HeadlineMetrics::rms_joint_error_deg, true},
+    {"max_position_error_m", &HeadlineMetrics::max_position_error_m, false},
+    {"max_attitude_error_deg", &HeadlineMetrics::max_attitude_error_deg, false},
+    {"max_joint_error_deg", &HeadlineMetrics::max_joint_error_deg, false},
+    {"tv_tau_per_s", &HeadlineMetrics::tv_total_per_s, true},
+    {"mean_square_input_N2", &HeadlineMetrics::mean_square_input_N2, true},
+}};
 
 /// Batches of the tracking window for the half-widths of TrialMetrics::batch_half_width.
 inline constexpr int kTrackingBatches = 5;
@@ -205,24 +241,10 @@ struct TrialMetrics {
   HeadlineMetrics batch_half_width;
 };
 
-/// Measures a trace. Throws std::invalid_argument when the columns differ in length, t is not
+/// Measures a trace. Throws InputError for options outside their bounds (CheckMetricsOptions,
+/// source "metrics options"), std::invalid_argument when the columns differ in length, t is not
 /// strictly increasing, or the window holds fewer than 2 samples. Non-finite samples propagate
-/// as NaN metrics. About 2 ms for 10,000 samples.
+/// as NaN metrics. About 2 ms for 10,000 samples. The metrics by name: metric_names.h.
 TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options);
-
-/// Every metric of `metrics` by name, in a fixed order: the names are JSON keys that carry their
-/// unit (factors joined by '_', e.g. effort_N2_s = N^2 s; "per" divides). The s-based metrics
-/// appear only when present. This is how Monte Carlo statistics and the tuner address a metric.
-std::vector<std::pair<std::string, double>> ScalarMetrics(const TrialMetrics& metrics);
-
-/// Every name ScalarMetrics can return (with the s-based ones), in its order.
-std::vector<std::string> MetricNames();
-
-/// The value of one named metric; throws std::out_of_range for a name that is not there.
-double MetricValue(const TrialMetrics& metrics, std::string_view name);
-
-/// A flat object {name: value} of ScalarMetrics; NaN is written as null. nlohmann::json keeps
-/// its keys sorted, so the order is stable (alphabetical, not ScalarMetrics').
-nlohmann::json ToJson(const TrialMetrics& metrics);
 
 }  // namespace uvms

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/analysis/json_input.h"
+#include "studies/analysis/json_output.h"
 
 namespace uvms {
 namespace {

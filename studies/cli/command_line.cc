@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
 #include "plant/input_error.h"
+#include "studies/scaleout/parallel.h"
 
 namespace uvms::cli {
 
@@ -38,6 +40,24 @@ std::optional<std::string> Arguments::Option(const std::string& name) {
     }
   }
   return std::nullopt;
+}
+
+std::optional<std::int64_t> Arguments::Integer(const std::string& name,
+                                               const IntegerRange& range) {
+  const std::optional<std::string> text = Option(name);
+  if (!text) return std::nullopt;
+  std::int64_t value = 0;
+  const char* end = text->data() + text->size();
+  const auto [stop, error] = std::from_chars(text->data(), end, value);
+  if (text->empty() || error != std::errc() || stop != end || !range.Contains(value)) {
+    throw InputError(FormatInputError("command line", name, *text, range.Describe()));
+  }
+  return value;
+}
+
+int Arguments::Threads() {
+  const std::optional<std::int64_t> threads = Integer("--threads", {.lower = 1, .upper = 1024});
+  return threads ? static_cast<int>(*threads) : parallel::DefaultThreads();
 }
 
 std::vector<std::string> Arguments::Repeated(const std::string& name) {

@@ -1,10 +1,13 @@
 #pragma once
 // Small helpers shared by the subcommands of `uvmsbench`.
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "plant/json_reader.h"
 
 namespace uvms::cli {
 
@@ -19,6 +22,11 @@ class Arguments {
   /// Removes `--name VALUE` (or `--name=VALUE`) and returns VALUE; throws InputError when the
   /// value is missing.
   std::optional<std::string> Option(const std::string& name);
+  /// Removes `--name N` and returns N, which must be a whole decimal integer in `range`
+  /// ("4x", "1e3", "" and " 4" are refused); the one integer parser of every command.
+  std::optional<std::int64_t> Integer(const std::string& name, const IntegerRange& range);
+  /// `--threads N` in [1, 1024], or parallel::DefaultThreads() when absent.
+  int Threads();
   /// Every occurrence of a repeatable option, in order.
   std::vector<std::string> Repeated(const std::string& name);
   /// Removes and returns the next positional argument.

@@ -1,36 +1,34 @@
+#include <array>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
+#include "plant/dof_vocabulary.h"
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/urdf_export.h"
 #include "plant/uvms_model.h"
+#include "studies/analysis/json_output.h"
 #include "studies/cli/commands.h"
-#include "studies/analysis/json_input.h"
 
 namespace uvms::cli {
 namespace {
 
-Vector8 ReadState8(const nlohmann::json& state, const char* key) {
-  const std::string path = std::string("/") + key;
-  if (!state.contains(key)) {
-    throw InputError(FormatInputError("--state", path, "missing", "an array of 8 numbers"));
-  }
-  const nlohmann::json& value = state[key];
-  if (!value.is_array() || value.size() != kNumDof) {
-    throw InputError(FormatInputError("--state", path, value.dump(), "an array of 8 numbers"));
-  }
-  Vector8 x;
-  for (int i = 0; i < kNumDof; ++i) {
-    if (!value[i].is_number() || !std::isfinite(value[i].get<double>())) {
-      throw InputError(FormatInputError("--state", path + "/" + std::to_string(i), value[i].dump(),
-                                        "a finite number"));
-    }
-    x[i] = value[i].get<double>();
-  }
-  return x;
-}
+constexpr std::array<std::string_view, 2> kStateKeys{"xi", "zeta"};
+
+// Any finite number, in the unit of each entry: xi's (plant/dof_vocabulary.h) and its rate's.
+constexpr std::array<Range, kNumDof> kXiRanges = [] {
+  std::array<Range, kNumDof> ranges;
+  for (int i = 0; i < kNumDof; ++i) ranges[i] = Range::Any(kDofUnits[i]);
+  return ranges;
+}();
+constexpr std::array<Range, kNumDof> kZetaRanges = [] {
+  std::array<Range, kNumDof> ranges;
+  for (int i = 0; i < kNumDof; ++i) ranges[i] = Range::Any(IsAngle(i) ? "rad/s" : "m/s");
+  return ranges;
+}();
 
 }  // namespace
 
@@ -53,21 +51,13 @@ int RunModelCommand(Arguments& args) {
                                       "--state '{\"xi\":[8 numbers],\"zeta\":[8 numbers]}' or "
                                       "--urdf"));
   }
-  const nlohmann::json state = ParseJsonArgument("--state", *state_text);
-  if (!state.is_object()) {
-    throw InputError(FormatInputError("--state", "/", state.dump(), "an object {xi, zeta}"));
-  }
-  for (auto it = state.begin(); it != state.end(); ++it) {
-    if (it.key() != "xi" && it.key() != "zeta") {
-      throw InputError(FormatInputError("--state", "/" + it.key(), it.value().dump(),
-                                        "no such key (known: xi, zeta)"));
-    }
-  }
-  const Vector8 xi = ReadState8(state, "xi");
-  const Vector8 zeta = ReadState8(state, "zeta");
+  const nlohmann::json state = ParseJsonText(*state_text, "--state");
+  const JsonReader in(state, "--state", "", kStateKeys);
+  const Vector8 xi = in.Vector<kNumDof>("xi", kXiRanges);
+  const Vector8 zeta = in.Vector<kNumDof>("zeta", kZetaRanges);
   if (IsNearEulerSingularity(xi)) {
-    throw InputError(FormatInputError("--state", "/xi/4", std::to_string(xi[4]),
-                                      "a pitch angle away from +-pi/2 (ZYX Euler singularity)"));
+    in.Fail("xi", in.Required("xi"),
+            "a pose whose theta (entry 4) is away from +-pi/2 (ZYX Euler singularity)");
   }
   const UvmsModel model(parameters);
   const Matrix8 M = model.MassMatrix(xi);

@@ -14,10 +14,9 @@
 
 namespace uvms::cli {
 
-
 int RunRunCommand(Arguments& args, const ControllerRegistry& registry) {
   const std::optional<std::string> out = args.Option("--out");
-  const std::optional<std::string> threads_text = args.Option("--threads");
+  const int threads = args.Threads();
   const std::vector<std::string> overrides = args.Repeated("--set");
   const std::optional<std::string> study_path = args.Positional();
   args.ExpectNoneLeft("run");
@@ -25,49 +24,35 @@ int RunRunCommand(Arguments& args, const ControllerRegistry& registry) {
     throw InputError(FormatInputError("command line", "run", "missing arguments",
                                       "uvmsbench run STUDY.json --out FILE.json"));
   }
-  int threads = parallel::DefaultThreads();
-  if (threads_text) {
-    try {
-      threads = std::stoi(*threads_text);
-    } catch (const std::exception&) {
-      threads = 0;
-    }
-    if (threads < 1 || threads > 1024) {
-      throw InputError(
-          FormatInputError("command line", "--threads", *threads_text, "an integer in [1, 1024]"));
-    }
-  }
-  nlohmann::json document = ReadJsonFile(*study_path);
+  nlohmann::json document = ReadStudyDocument(*study_path);
   for (const std::string& o : overrides) ApplyOverride(&document, o);
   const Study study = ParseStudy(document, *study_path, registry);
 
   const auto start = std::chrono::steady_clock::now();
-  std::vector<double> wall_times;
   const bool progress = parallel::Rank() == 0 && isatty(STDERR_FILENO);
-  const std::vector<nlohmann::json> rows =
-      RunTrials(study, registry, threads, progress, &wall_times);
+  const std::vector<TrialResult> results = RunTrials(study, registry, threads, progress);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (parallel::Rank() != 0) return 0;
 
   double trial_seconds = 0.0;
-  for (double w : wall_times) trial_seconds += w;
+  for (const TrialResult& result : results) trial_seconds += result.wall_time_s;
   const nlohmann::json head = {
       {"schema", "uvmsbench.result/1"},
       {"study", ToJson(study)},
-      {"controllers", SummarizeControllers(study, rows)},
-      {"paired_differences", PairedDifferences(study, rows)},
+      {"controllers", SummarizeControllers(study, results)},
+      {"paired_differences", PairedDifferences(study, results)},
   };
   const nlohmann::json timing = {
       {"wall_time_s", wall},
       {"threads", threads},
       {"ranks", parallel::Ranks()},
-      {"trials_run", rows.size()},
-      {"trials_per_s", rows.size() / std::max(wall, 1e-9)},
-      {"mean_trial_wall_time_s", trial_seconds / std::max<std::size_t>(rows.size(), 1)},
+      {"trials_run", results.size()},
+      {"trials_per_s", results.size() / std::max(wall, 1e-9)},
+      {"mean_trial_wall_time_s", trial_seconds / std::max<std::size_t>(results.size(), 1)},
   };
-  cli::WriteFileAtomically(*out, FormatResultTable(head, rows, timing, BuildProvenance()));
-  std::cerr << "wrote " << *out << " (" << rows.size() << " trials, " << wall << " s)\n";
+  cli::WriteFileAtomically(*out, FormatResultTable(head, study, results, timing, BuildProvenance()));
+  std::cerr << "wrote " << *out << " (" << results.size() << " trials, " << wall << " s)\n";
   return 0;
 }
 

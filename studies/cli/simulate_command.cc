@@ -12,7 +12,7 @@ namespace uvms::cli {
 int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
   const std::optional<std::string> controller = args.Option("--controller");
   const std::vector<std::string> overrides = args.Repeated("--set");
-  const std::optional<std::string> trial_text = args.Option("--trial");
+  const std::int64_t trial = args.Integer("--trial", {.lower = 0}).value_or(0);
   const std::optional<std::string> trace_path = args.Option("--trace");
   const std::optional<std::string> study_path = args.Positional();
   args.ExpectNoneLeft("simulate");
@@ -20,7 +20,7 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
     throw InputError(FormatInputError("command line", "simulate", "no study file",
                                       "uvmsbench simulate STUDY.json"));
   }
-  nlohmann::json document = ReadJsonFile(*study_path);
+  nlohmann::json document = ReadStudyDocument(*study_path);
   if (controller) {
     // A controller not in the study runs with its registry defaults.
     bool listed = false;
@@ -33,17 +33,6 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
   }
   for (const std::string& o : overrides) ApplyOverride(&document, o);
   const Study study = ParseStudy(document, *study_path, registry);
-  std::int64_t trial = 0;
-  if (trial_text) {
-    try {
-      std::size_t used = 0;
-      trial = std::stoll(*trial_text, &used);
-      if (used != trial_text->size() || trial < 0) throw std::invalid_argument("trial");
-    } catch (const std::exception&) {
-      throw InputError(
-          FormatInputError("command line", "--trial", *trial_text, "a trial index >= 0"));
-    }
-  }
   const std::size_t index = controller ? study.ControllerIndex(*controller) : 0;
   const TrialRunner runner(study, registry);
   TrialRecording recording;

@@ -1,5 +1,5 @@
 // `uvmsbench tune TUNE.json --out FILE.json [--threads N] [--pareto] [--quiet]`: NLopt gain
-// tuning (studies/tuning.h, docs/tuning.md).
+// tuning (studies/tuning/tuner.h, docs/tuning.md).
 
 #include <chrono>
 #include <filesystem>
@@ -14,7 +14,9 @@
 #include "studies/scaleout/parallel.h"
 #include "studies/cli/provenance.h"
 #include "studies/simulation/study.h"
-#include "studies/tuning/tuning.h"
+#include "studies/tuning/report.h"
+#include "studies/tuning/tune_file.h"
+#include "studies/tuning/tuner.h"
 
 namespace uvms::cli {
 namespace {
@@ -123,12 +125,7 @@ int RunTuneCommand(Arguments& args, const ControllerRegistry& registry) {
   json controllers = json::array(), entries = json::array(), timings = json::array();
   std::size_t evaluations = 0;
   for (const std::string& name : spec.controllers) {
-    const json parameters = spec.document.value("parameters", json());
-    const tuning::SearchSpace space(
-        registry.Find(name), tuning::BaselineParameters(study, registry, name),
-        spec.parameters.at(name), spec.grouping, spec.source,
-        parameters.is_object() && parameters.contains(name) ? "/parameters/" + name
-                                                            : "/parameters");
+    const tuning::SearchSpace space = tuning::SearchSpaceFor(spec, study, registry, name);
     const tuning::TrialSetRunner runner =
         tuning::SimulationRunner(study, registry, name, metrics, threads);
     const tuning::EvaluationObserver observer = [&](const tuning::Evaluation& e,

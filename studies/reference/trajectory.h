@@ -16,17 +16,10 @@
 #include <variant>
 #include <vector>
 
+#include "plant/reference.h"
 #include "plant/types.h"
 
 namespace uvms {
-
-/// The reference at one instant: xi_d, xi_d_dot and xi_d_ddot, ordered like xi
-/// (x y z [m], phi theta psi [rad], q1 q2 [rad]).
-struct TrajectoryPoint {
-  Vector8 position = Vector8::Zero();      ///< xi_d [m, rad]
-  Vector8 velocity = Vector8::Zero();      ///< d(xi_d)/dt [m/s, rad/s]
-  Vector8 acceleration = Vector8::Zero();  ///< d^2(xi_d)/dt^2 [m/s^2, rad/s^2]
-};
 
 /// Seed paper, Section 4 (simulation): x = x0 + r cos(omega t), y = y0 + r sin(omega t),
 /// z = z0 + w t, with omega = 2 pi / period; attitude and joints held constant. The paper's case
@@ -42,7 +35,7 @@ struct HelixTrajectory {
   /// (q1, q2) = (10, 20) deg [rad]
   Eigen::Vector2d joints_rad{0.17453292519943295, 0.3490658503988659};
 
-  TrajectoryPoint Evaluate(double t_s) const;
+  Reference Evaluate(double t_s) const;
   bool operator==(const HelixTrajectory&) const = default;
 };
 
@@ -53,7 +46,7 @@ struct SetpointTrajectory {
   Vector8 initial = Vector8::Zero();  ///< xi_d before the step [m, rad]
   Vector8 target = Vector8::Zero();   ///< xi_d from the step on [m, rad]
 
-  TrajectoryPoint Evaluate(double t_s) const;
+  Reference Evaluate(double t_s) const;
   bool operator==(const SetpointTrajectory&) const = default;
 };
 
@@ -73,7 +66,7 @@ struct WaypointTrajectory {
   /// At least one; times >= 0 and strictly increasing.
   std::vector<Waypoint> waypoints;
 
-  TrajectoryPoint Evaluate(double t_s) const;
+  Reference Evaluate(double t_s) const;
   bool operator==(const WaypointTrajectory&) const = default;
 };
 
@@ -105,7 +98,7 @@ class Trajectory {
   static const std::vector<std::string_view>& KnownTypes();
 
   /// xi_d and its derivatives at time t [s]. Allocates nothing.
-  TrajectoryPoint Evaluate(double t_s) const;
+  Reference Evaluate(double t_s) const;
 
   /// "helix", "setpoint" or "waypoints".
   std::string_view type() const;

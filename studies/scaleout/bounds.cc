@@ -10,11 +10,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "plant/dof_vocabulary.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
-#include "studies/analysis/json_input.h"
-#include "studies/scaleout/parallel.h"
+#include "studies/analysis/json_output.h"
 #include "studies/analysis/statistics.h"
+#include "studies/scaleout/parallel.h"
 #include "studies/simulation/trial.h"
 
 namespace uvms {
@@ -59,37 +61,35 @@ PooledQuantiles Pool(std::vector<std::vector<double>>* per_dof) {
   return q;
 }
 
-std::string FormatNumber(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", x);
-  return text;
-}
-
 }  // namespace
 
 const std::vector<std::string>& DofNames() {
-  static const std::vector<std::string> names = {"x", "y", "z", "phi", "theta", "psi", "q1", "q2"};
+  static const std::vector<std::string> names(kDofNames.begin(), kDofNames.end());
   return names;
 }
 
 const std::vector<std::string>& DisturbanceUnits() {
-  static const std::vector<std::string> units = {"m/s^2",   "m/s^2",   "m/s^2",   "rad/s^2",
-                                                 "rad/s^2", "rad/s^2", "rad/s^2", "rad/s^2"};
+  // d is an acceleration in xi coordinates: xi's unit per second squared.
+  static const std::vector<std::string> units = [] {
+    std::vector<std::string> out;
+    for (const std::string_view unit : kDofUnits) out.push_back(std::string(unit) + "/s^2");
+    return out;
+  }();
   return units;
 }
 
-BodyReference BodyReferenceOf(const TrajectoryPoint& reference) {
+BodyReference BodyReferenceOf(const Reference& reference) {
   BodyReference body;
-  body.zeta = ZetaFromXiDot(reference.position, reference.velocity);
-  body.zeta_dot = ZetaFromXiDot(
-      reference.position,
-      reference.acceleration - KinematicJacobianDotTimesZeta(reference.position, body.zeta));
+  body.zeta = ZetaFromXiDot(reference.xi_d, reference.xi_d_dot);
+  body.zeta_dot =
+      ZetaFromXiDot(reference.xi_d,
+                    reference.xi_d_ddot - KinematicJacobianDotTimesZeta(reference.xi_d, body.zeta));
   return body;
 }
 
 Vector8 MatchedDisturbance(const UvmsModel& plant, const UvmsModel& nominal,
-                           const TrajectoryPoint& reference, const CurrentSample& current) {
-  const Vector8& xi = reference.position;
+                           const Reference& reference, const CurrentSample& current) {
+  const Vector8& xi = reference.xi_d;
   if (IsNearEulerSingularity(xi)) {
     throw std::domain_error(
         "the reference reaches the Euler singularity (theta = " + FormatNumber(xi[4]) + " rad)");
@@ -119,9 +119,9 @@ std::vector<Vector8> DisturbanceAlongReference(const Study& study, const UvmsMod
   return d;
 }
 
-Vector8 SurfaceNoiseStd(const TrajectoryPoint& reference, const Vector8& c,
-                        const Vector8& xi_noise_std, const Vector8& zeta_noise_std) {
-  const Vector8& xi = reference.position;
+Vector8 SurfaceNoiseStd(const Reference& reference, const Vector8& c, const Vector8& xi_noise_std,
+                        const Vector8& zeta_noise_std) {
+  const Vector8& xi = reference.xi_d;
   // ds/dxi_m = -(diag(c) + d(J zeta_d)/dxi): on the attitude rows the slope and the rotation act
   // on the same noise n_xi,k, so they add before squaring.
   Matrix8 S_xi = c.asDiagonal();
@@ -193,7 +193,7 @@ DisturbanceBounds ComputeDisturbanceBounds(const Study& study, const ControllerR
     if (!study.realism.noise_enabled) continue;
     std::vector<std::vector<double>> samples(kNumDof);
     for (std::int64_t k = 0; k < n; ++k) {
-      const TrajectoryPoint point =
+      const Reference point =
           study.trajectory.Evaluate(static_cast<double>(k) / study.control_rate_hz);
       const Vector8 sigma =
           SurfaceNoiseStd(point, noise.c, study.realism.xi_noise_std, study.realism.zeta_noise_std);
@@ -245,9 +245,10 @@ std::string FormatDisturbanceBounds(const DisturbanceBounds& bounds) {
                 "p99|d|", "max|d|", "", ("sigma_s p50 (" + noise.label + ")").c_str());
   out << line;
   for (int i = 0; i < kNumDof; ++i) {
+    const std::string s_unit = std::string(kDofUnits[i]) + "/s";  // s is a rate of xi
     std::snprintf(line, sizeof line, "%-6s %-8s %11.4e %11.4e %11.4e   %-7s %11.4e\n",
                   DofNames()[i].c_str(), DisturbanceUnits()[i].c_str(), bounds.d_abs_p50[i],
-                  bounds.d_abs_p99[i], bounds.d_abs_max[i], i < 3 ? "m/s" : "rad/s", noise.p50[i]);
+                  bounds.d_abs_p99[i], bounds.d_abs_max[i], s_unit.c_str(), noise.p50[i]);
     out << line;
   }
   return out.str();

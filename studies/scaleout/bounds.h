@@ -38,9 +38,9 @@
 
 #include "controllers/registry.h"
 #include "plant/ocean_current.h"
+#include "plant/reference.h"
 #include "plant/uvms_model.h"
 #include "studies/simulation/study.h"
-#include "studies/reference/trajectory.h"
 
 namespace uvms {
 
@@ -69,7 +69,8 @@ struct DisturbanceBounds {
   std::vector<SurfaceNoise> sigma_s;
 };
 
-/// Names and units of the 8 DOFs, ordered like xi: "x" ... "q2", "m/s^2" | "rad/s^2".
+/// The 8 DOFs' names (plant/dof_vocabulary.h: "x" ... "q2") and the units of d ("m/s^2" |
+/// "rad/s^2"), ordered like xi: the "dofs" and "units" of ToJson.
 const std::vector<std::string>& DofNames();
 const std::vector<std::string>& DisturbanceUnits();
 
@@ -79,12 +80,12 @@ struct BodyReference {
   Vector8 zeta = Vector8::Zero();
   Vector8 zeta_dot = Vector8::Zero();
 };
-BodyReference BodyReferenceOf(const TrajectoryPoint& reference);
+BodyReference BodyReferenceOf(const Reference& reference);
 
 /// d = J Mhat^-1 (tau_true - tau_nominal) at one reference point: `plant` with `current`,
 /// `nominal` without [m/s^2 | rad/s^2]. Throws std::domain_error at the Euler singularity.
 Vector8 MatchedDisturbance(const UvmsModel& plant, const UvmsModel& nominal,
-                           const TrajectoryPoint& reference, const CurrentSample& current);
+                           const Reference& reference, const CurrentSample& current);
 
 /// d at every control sample t_k = k / control_rate_hz of the study's reference, k = 0..K-1,
 /// for the given models; `current` may be null (no current).
@@ -94,8 +95,8 @@ std::vector<Vector8> DisturbanceAlongReference(const Study& study, const UvmsMod
 
 /// sigma_s at one reference point for slope c and the noise levels (formula above)
 /// [m/s | rad/s].
-Vector8 SurfaceNoiseStd(const TrajectoryPoint& reference, const Vector8& c,
-                        const Vector8& xi_noise_std, const Vector8& zeta_noise_std);
+Vector8 SurfaceNoiseStd(const Reference& reference, const Vector8& c, const Vector8& xi_noise_std,
+                        const Vector8& zeta_noise_std);
 
 /// Trials 0..trials-1 of the study, each with its ocean current (as TrialRunner::Run draws it)
 /// and its nominal model (TrialRunner::NominalParameters), on `threads` threads (and the MPI

@@ -6,21 +6,83 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <cstring>
 #include <map>
+#include <stdexcept>
+#include <type_traits>
 
 #include "plant/input_error.h"
-#include "studies/analysis/json_input.h"
+#include "studies/analysis/json_output.h"
+#include "studies/analysis/metric_names.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/analysis/statistics.h"
 
 namespace uvms {
 namespace {
 
-double RowMetric(const nlohmann::json& row, const std::string& name) {
-  const nlohmann::json& metrics = row.at("metrics");
+// A trial's result as bytes, for the one place it crosses a process boundary: the gather of
+// parallel::DistributedMap, between MPI ranks running the same binary. TrialMetrics holds only
+// doubles, fixed-size Eigen vectors and optionals of them, so its bytes are its value (NaN
+// payloads included) on every rank; the failure reason is the one variable-length field.
+static_assert(std::is_trivially_destructible_v<TrialMetrics>);
+static_assert(std::is_trivially_copyable_v<SolverStatistics>);
+
+template <typename T>
+void AppendBytes(std::string* out, const T& value) {
+  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+template <typename T>
+void ReadBytes(const std::string& in, std::size_t* offset, T* value) {
+  if (*offset + sizeof(T) > in.size()) throw std::runtime_error("truncated trial result");
+  std::memcpy(static_cast<void*>(value), in.data() + *offset, sizeof(T));
+  *offset += sizeof(T);
+}
+
+std::string TrialResultToBytes(const TrialResult& r) {
+  std::string out;
+  AppendBytes(&out, r.controller);
+  AppendBytes(&out, r.trial);
+  AppendBytes(&out, r.ok);
+  AppendBytes(&out, r.failure_time_s);
+  AppendBytes(&out, r.metrics);
+  AppendBytes(&out, r.solver);
+  AppendBytes(&out, r.wall_time_s);
+  AppendBytes(&out, r.failure_reason.size());
+  out += r.failure_reason;
+  return out;
+}
+
+TrialResult TrialResultFromBytes(const std::string& in) {
+  TrialResult r;
+  std::size_t offset = 0;
+  ReadBytes(in, &offset, &r.controller);
+  ReadBytes(in, &offset, &r.trial);
+  ReadBytes(in, &offset, &r.ok);
+  ReadBytes(in, &offset, &r.failure_time_s);
+  ReadBytes(in, &offset, &r.metrics);
+  ReadBytes(in, &offset, &r.solver);
+  ReadBytes(in, &offset, &r.wall_time_s);
+  std::size_t length = 0;
+  ReadBytes(in, &offset, &length);
+  if (offset + length != in.size()) throw std::runtime_error("malformed trial result");
+  r.failure_reason = in.substr(offset, length);
+  return r;
+}
+
+// Every scalar metric of a trial by name, non-finite values as NaN: what the table's row writes
+// (as null) and what the statistics read.
+std::map<std::string, double> NamedMetrics(const TrialResult& result) {
+  std::map<std::string, double> out;
+  for (const auto& [name, value] : ScalarMetrics(result.metrics)) {
+    out[name] = std::isfinite(value) ? value : std::nan("");
+  }
+  return out;
+}
+
+double NamedMetric(const std::map<std::string, double>& metrics, const std::string& name) {
   const auto it = metrics.find(name);
-  if (it == metrics.end() || !it->is_number()) return std::nan("");
-  return it->get<double>();
+  return it == metrics.end() ? std::nan("") : it->second;
 }
 
 }  // namespace
@@ -41,9 +103,8 @@ nlohmann::json TrialRow(const Study& study, const TrialResult& result) {
   };
 }
 
-std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegistry& registry,
-                                      int threads, bool show_progress,
-                                      std::vector<double>* wall_times_s) {
+std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry& registry,
+                                   int threads, bool show_progress) {
   const TrialRunner runner(study, registry);
   const std::int64_t trials = study.trials;
   const std::int64_t total = static_cast<std::int64_t>(study.controllers.size()) * trials;
@@ -58,26 +119,17 @@ std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegist
     if (done >= n) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
-  const std::vector<std::string> texts = parallel::DistributedMap(
+  const std::vector<std::string> bytes = parallel::DistributedMap(
       total, threads,
       [&](std::int64_t w) {
-        const TrialResult result = runner.Run(static_cast<std::size_t>(w / trials),
-                                              study.first_trial + w % trials, nullptr);
-        // The wall time travels with the row but is split off before the row is published.
-        nlohmann::json row = TrialRow(study, result);
-        row["wall_time_s"] = result.wall_time_s;
-        return row.dump();
+        return TrialResultToBytes(runner.Run(static_cast<std::size_t>(w / trials),
+                                             study.first_trial + w % trials, nullptr));
       },
       show_progress ? std::function<void(std::int64_t, std::int64_t)>(progress) : nullptr);
-  std::vector<nlohmann::json> rows;
-  rows.reserve(texts.size());
-  for (const std::string& text : texts) {
-    nlohmann::json row = nlohmann::json::parse(text);
-    if (wall_times_s != nullptr) wall_times_s->push_back(row.at("wall_time_s").get<double>());
-    row.erase("wall_time_s");
-    rows.push_back(std::move(row));
-  }
-  return rows;
+  std::vector<TrialResult> results;
+  results.reserve(bytes.size());
+  for (const std::string& b : bytes) results.push_back(TrialResultFromBytes(b));
+  return results;
 }
 
 const std::vector<std::string>& HeadlineMetrics() {
@@ -89,7 +141,7 @@ const std::vector<std::string>& HeadlineMetrics() {
   return names;
 }
 
-nlohmann::json SummarizeControllers(const Study& study, const std::vector<nlohmann::json>& rows) {
+nlohmann::json SummarizeControllers(const Study& study, const std::vector<TrialResult>& results) {
   nlohmann::json out = nlohmann::json::array();
   const std::size_t trials = static_cast<std::size_t>(study.trials);
   for (std::size_t c = 0; c < study.controllers.size(); ++c) {
@@ -98,15 +150,15 @@ nlohmann::json SummarizeControllers(const Study& study, const std::vector<nlohma
     std::map<std::string, std::vector<double>> samples;
     std::vector<std::string> order;
     for (std::size_t i = 0; i < trials; ++i) {
-      const nlohmann::json& row = rows[c * trials + i];
-      if (row.at("status") != "ok") {
-        failures.push_back({{"trial", row.at("trial")},
-                            {"time_s", row.at("failure_time_s")},
-                            {"reason", row.at("failure_reason")}});
+      const TrialResult& result = results[c * trials + i];
+      if (!result.ok) {
+        failures.push_back({{"trial", result.trial},
+                            {"time_s", FiniteOrNull(result.failure_time_s)},
+                            {"reason", result.failure_reason}});
       }
-      for (auto it = row.at("metrics").begin(); it != row.at("metrics").end(); ++it) {
-        if (!samples.count(it.key())) order.push_back(it.key());
-        samples[it.key()].push_back(it->is_number() ? it->get<double>() : std::nan(""));
+      for (const auto& [name, value] : NamedMetrics(result)) {
+        if (!samples.count(name)) order.push_back(name);
+        samples[name].push_back(value);
       }
     }
     nlohmann::json statistics = nlohmann::json::object();
@@ -122,17 +174,20 @@ nlohmann::json SummarizeControllers(const Study& study, const std::vector<nlohma
   return out;
 }
 
-nlohmann::json PairedDifferences(const Study& study, const std::vector<nlohmann::json>& rows) {
+nlohmann::json PairedDifferences(const Study& study, const std::vector<TrialResult>& results) {
   nlohmann::json out = nlohmann::json::array();
   const std::size_t trials = static_cast<std::size_t>(study.trials);
   const std::size_t n = study.controllers.size();
+  std::vector<std::map<std::string, double>> named;
+  named.reserve(results.size());
+  for (const TrialResult& result : results) named.push_back(NamedMetrics(result));
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = a + 1; b < n; ++b) {
       for (const std::string& metric : HeadlineMetrics()) {
         std::vector<double> x(trials), y(trials);
         for (std::size_t i = 0; i < trials; ++i) {
-          x[i] = RowMetric(rows[a * trials + i], metric);
-          y[i] = RowMetric(rows[b * trials + i], metric);
+          x[i] = NamedMetric(named[a * trials + i], metric);
+          y[i] = NamedMetric(named[b * trials + i], metric);
         }
         nlohmann::json entry = ToJson(ComparePaired(x, y));
         entry["a"] = study.controllers[a].label;
@@ -145,15 +200,16 @@ nlohmann::json PairedDifferences(const Study& study, const std::vector<nlohmann:
   return out;
 }
 
-std::string FormatResultTable(const nlohmann::json& head, const std::vector<nlohmann::json>& rows,
+std::string FormatResultTable(const nlohmann::json& head, const Study& study,
+                              const std::vector<TrialResult>& results,
                               const nlohmann::json& timing, const nlohmann::json& provenance) {
   std::string text = "{\n";
   for (auto it = head.begin(); it != head.end(); ++it) {
     text += "  " + nlohmann::json(it.key()).dump() + ": " + it->dump(2) + ",\n";
   }
   text += "  \"trials\": [\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    text += "    " + rows[i].dump() + (i + 1 < rows.size() ? ",\n" : "\n");
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    text += "    " + TrialRow(study, results[i]).dump() + (i + 1 < results.size() ? ",\n" : "\n");
   }
   text += "  ],\n";
   text += "  \"timing\": " + timing.dump() + ",\n";

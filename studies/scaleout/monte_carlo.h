@@ -23,22 +23,23 @@ namespace uvms {
 /// solver statistics. Deterministic (no timings).
 nlohmann::json TrialRow(const Study& study, const TrialResult& result);
 
-/// Runs every (controller, trial) of the study; rows ordered by controller, then trial.
-/// `wall_times_s` (optional) receives each row's wall time.
-std::vector<nlohmann::json> RunTrials(const Study& study, const ControllerRegistry& registry,
-                                      int threads, bool show_progress,
-                                      std::vector<double>* wall_times_s = nullptr);
+/// Runs every (controller, trial) of the study; results ordered by controller, then trial, the
+/// same on every rank. They stay typed until the table is written; only the gather between MPI
+/// ranks carries them as bytes.
+std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry& registry,
+                                   int threads, bool show_progress);
 
 /// Statistics of every metric for each controller, and paired differences between
 /// controllers on the headline metrics.
-nlohmann::json SummarizeControllers(const Study& study, const std::vector<nlohmann::json>& rows);
-nlohmann::json PairedDifferences(const Study& study, const std::vector<nlohmann::json>& rows);
+nlohmann::json SummarizeControllers(const Study& study, const std::vector<TrialResult>& results);
+nlohmann::json PairedDifferences(const Study& study, const std::vector<TrialResult>& results);
 
 /// The metrics the README table and the paired comparisons report.
 const std::vector<std::string>& HeadlineMetrics();
 
-/// The complete table as text: rows one per line, so the file diffs well.
-std::string FormatResultTable(const nlohmann::json& head, const std::vector<nlohmann::json>& rows,
+/// The complete table as text: one TrialRow per line, so the file diffs well.
+std::string FormatResultTable(const nlohmann::json& head, const Study& study,
+                              const std::vector<TrialResult>& results,
                               const nlohmann::json& timing, const nlohmann::json& provenance);
 
 }  // namespace uvms

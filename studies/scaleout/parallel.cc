@@ -59,14 +59,16 @@ int DefaultThreads() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
-std::vector<std::string> DistributedMap(
-    std::int64_t n, int threads, const std::function<std::string(std::int64_t)>& work,
-    const std::function<void(std::int64_t, std::int64_t)>& progress) {
-  const int rank = Rank(), ranks = Ranks();
-  std::vector<std::int64_t> mine;
-  for (std::int64_t i = rank; i < n; i += ranks) mine.push_back(i);
-  std::vector<std::string> local(mine.size());
+namespace {
 
+// Runs work(mine[k]) for every k on `threads` threads; the first exception stops the others and
+// is rethrown. progress(done * ranks, n) on rank 0 estimates the global count.
+std::vector<std::string> RunLocally(const std::vector<std::int64_t>& mine, std::int64_t n,
+                                    int threads,
+                                    const std::function<std::string(std::int64_t)>& work,
+                                    const std::function<void(std::int64_t, std::int64_t)>& progress) {
+  const int rank = Rank(), ranks = Ranks();
+  std::vector<std::string> local(mine.size());
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> done{0};
   std::mutex progress_mutex;
@@ -97,13 +99,17 @@ std::vector<std::string> DistributedMap(
   worker();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  return local;
+}
 
-  if (ranks == 1) return local;
 #ifdef UVMS_WITH_MPI
-  // Every rank gets every result: lengths first, then the bytes, both with Allgatherv.
-  std::vector<long long> lengths(mine.size());
+// Every rank gets every result, ordered by item: lengths first, then the bytes, both with
+// Allgatherv. Rank r holds items r, r + ranks, ... (`local`, in that order).
+std::vector<std::string> GatherAll(const std::vector<std::string>& local, std::int64_t n) {
+  const int ranks = Ranks();
+  std::vector<long long> lengths(local.size());
   std::string bytes;
-  for (std::size_t k = 0; k < mine.size(); ++k) {
+  for (std::size_t k = 0; k < local.size(); ++k) {
     lengths[k] = static_cast<long long>(local[k].size());
     bytes += local[k];
   }
@@ -143,6 +149,20 @@ std::vector<std::string> DistributedMap(
     }
   }
   return results;
+}
+#endif
+
+}  // namespace
+
+std::vector<std::string> DistributedMap(
+    std::int64_t n, int threads, const std::function<std::string(std::int64_t)>& work,
+    const std::function<void(std::int64_t, std::int64_t)>& progress) {
+  std::vector<std::int64_t> mine;
+  for (std::int64_t i = Rank(); i < n; i += Ranks()) mine.push_back(i);
+  std::vector<std::string> local = RunLocally(mine, n, threads, work, progress);
+  if (Ranks() == 1) return local;
+#ifdef UVMS_WITH_MPI
+  return GatherAll(local, n);
 #else
   throw std::logic_error("more than one rank without MPI");
 #endif

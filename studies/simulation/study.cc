@@ -1,48 +1,129 @@
 #include "studies/simulation/study.h"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <numbers>
 #include <set>
+#include <string_view>
 
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
-#include "studies/analysis/json_input.h"
+#include "studies/analysis/json_output.h"
 
 namespace uvms {
 namespace {
 
-RealismOptions ParseRealism(const JsonInput& in, const nlohmann::json& node,
-                            const std::string& path) {
+using nlohmann::json;
+
+constexpr std::array<std::string_view, 17> kStudyKeys{
+    "schema",        "name",        "description", "model",       "duration_s", "control_rate_hz",
+    "initial_state", "trajectory",  "integrator",  "current",     "realism",    "sanity",
+    "metrics",       "controllers", "trials",      "first_trial", "seed"};
+constexpr std::array<std::string_view, 1> kSchemas{"uvmsbench.study/1"};
+constexpr std::array<std::string_view, 2> kStateKeys{"xi", "zeta"};
+constexpr std::array<std::string_view, 4> kRealismKeys{
+    "saturation", "measurement_noise", "measurement_delay_samples", "model_mismatch"};
+constexpr std::array<std::string_view, 2> kSaturationKeys{"enabled", "tau_max"};
+constexpr std::array<std::string_view, 3> kNoiseKeys{"enabled", "xi_std", "zeta_std"};
+constexpr std::array<std::string_view, 2> kMismatchKeys{"enabled", "spread"};
+constexpr std::array<std::string_view, 3> kSanityKeys{"max_position_error_m", "max_speed_mps",
+                                                      "max_angular_rate_radps"};
+constexpr std::array<std::string_view, 3> kControllerKeys{"name", "label", "params"};
+
+// A per-DOF vector (one number for all 8, or 8 ordered like xi or tau) holds translations and
+// rotations alike, so one unit names both.
+constexpr std::string_view kXiUnit = "m | rad";
+constexpr std::string_view kZetaUnit = "m/s | rad/s";
+constexpr std::string_view kTauUnit = "N | N m";
+
+RealismOptions ParseRealism(const JsonReader& study) {
   RealismOptions r;
-  if (node.is_null()) return r;
-  in.Object(node, path,
-            {"saturation", "measurement_noise", "measurement_delay_samples", "model_mismatch"});
-  if (node.contains("saturation")) {
-    const std::string p = JoinPath(path, "saturation");
-    const nlohmann::json& n = node["saturation"];
-    in.Object(n, p, {"enabled", "tau_max"});
-    r.saturation_enabled = in.Boolean(n, p, "enabled", true);
-    r.tau_max = in.Vector8Or(n, p, "tau_max", r.tau_max, 1e-9, 1e9);
+  // A null "realism" has always meant "all off", as a missing one does.
+  if (!study.Has("realism") || study.Required("realism").is_null()) return r;
+  const JsonReader in = study.Child("realism", kRealismKeys);
+  // Each part, once present, is on unless it says otherwise.
+  if (const auto n = in.OptionalChild("saturation", kSaturationKeys)) {
+    r.saturation_enabled = n->Boolean("enabled", true);
+    r.tau_max = n->OneOrN<kNumDof>("tau_max", r.tau_max, Range::Closed(1e-9, 1e9, kTauUnit), "tau");
   }
-  if (node.contains("measurement_noise")) {
-    const std::string p = JoinPath(path, "measurement_noise");
-    const nlohmann::json& n = node["measurement_noise"];
-    in.Object(n, p, {"enabled", "xi_std", "zeta_std"});
-    r.noise_enabled = in.Boolean(n, p, "enabled", true);
-    r.xi_noise_std = in.Vector8Or(n, p, "xi_std", r.xi_noise_std, 0.0, 10.0);
-    r.zeta_noise_std = in.Vector8Or(n, p, "zeta_std", r.zeta_noise_std, 0.0, 10.0);
+  if (const auto n = in.OptionalChild("measurement_noise", kNoiseKeys)) {
+    r.noise_enabled = n->Boolean("enabled", true);
+    r.xi_noise_std =
+        n->OneOrN<kNumDof>("xi_std", r.xi_noise_std, Range::Closed(0.0, 10.0, kXiUnit), "xi");
+    r.zeta_noise_std =
+        n->OneOrN<kNumDof>("zeta_std", r.zeta_noise_std, Range::Closed(0.0, 10.0, kZetaUnit), "xi");
   }
-  r.measurement_delay_samples =
-      static_cast<int>(in.Integer(node, path, "measurement_delay_samples", 0, 0, 1));
-  if (node.contains("model_mismatch")) {
-    const std::string p = JoinPath(path, "model_mismatch");
-    const nlohmann::json& n = node["model_mismatch"];
-    in.Object(n, p, {"enabled", "spread"});
-    r.mismatch_enabled = in.Boolean(n, p, "enabled", true);
-    r.mismatch_spread = in.Number(n, p, "spread", r.mismatch_spread, 0.0, 0.9);
+  r.measurement_delay_samples = static_cast<int>(in.Integer(
+      "measurement_delay_samples", r.measurement_delay_samples, {.lower = 0, .upper = 1}));
+  if (const auto n = in.OptionalChild("model_mismatch", kMismatchKeys)) {
+    r.mismatch_enabled = n->Boolean("enabled", true);
+    r.mismatch_spread = n->Number("spread", r.mismatch_spread, Range::Closed(0.0, 0.9, ""));
   }
   return r;
+}
+
+// The paper's initial pose, xi0 = [2 2 0 10deg 20deg 0 0 0], at rest, unless the study says
+// otherwise.
+PlantState ParseInitialState(const JsonReader& study) {
+  PlantState x;
+  x.xi << 2.0, 2.0, 0.0, 10.0 * std::numbers::pi / 180.0, 20.0 * std::numbers::pi / 180.0, 0.0, 0.0,
+      0.0;
+  const auto in = study.OptionalChild("initial_state", kStateKeys);
+  if (!in) return x;
+  x.xi = in->OneOrN<kNumDof>("xi", x.xi, Range::Closed(-1e6, 1e6, kXiUnit), "xi");
+  x.zeta = in->OneOrN<kNumDof>("zeta", x.zeta, Range::Closed(-1e3, 1e3, kZetaUnit), "xi");
+  if (IsNearEulerSingularity(x.xi)) {
+    in->Fail("xi", in->Required("xi"),
+             "a pose whose theta (entry 4) is away from +-pi/2 (ZYX Euler singularity)");
+  }
+  return x;
+}
+
+SanityBounds ParseSanity(const JsonReader& study) {
+  SanityBounds s;
+  const auto in = study.OptionalChild("sanity", kSanityKeys);
+  if (!in) return s;
+  s.max_position_error_m =
+      in->Number("max_position_error_m", s.max_position_error_m, Range::Closed(1e-6, 1e9, "m"));
+  s.max_speed_mps = in->Number("max_speed_mps", s.max_speed_mps, Range::Closed(1e-6, 1e9, "m/s"));
+  s.max_angular_rate_radps = in->Number("max_angular_rate_radps", s.max_angular_rate_radps,
+                                        Range::Closed(1e-6, 1e9, "rad/s"));
+  return s;
+}
+
+// Each entry is a registered controller's name, or {name, label, params}.
+std::vector<ControllerSpec> ParseControllers(const JsonReader& study,
+                                             const ControllerRegistry& registry) {
+  const json& list = study.Required("controllers");
+  if (!list.is_array() || list.empty()) {
+    study.Fail("controllers", list, "a non-empty array of {name, label, params}");
+  }
+  const std::vector<std::string> names = registry.Names();
+  const std::vector<std::string_view> known(names.begin(), names.end());
+  std::vector<ControllerSpec> out;
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = study.PathOf("controllers") + "/" + std::to_string(i);
+    // A bare name reads as {"name": ...}, so that both forms are refused alike.
+    const json bare = list[i].is_string() ? json{{"name", list[i]}} : json();
+    const JsonReader in = list[i].is_string()
+                              ? JsonReader(bare, study.source(), path, kControllerKeys)
+                              : study.Element("controllers", i, kControllerKeys);
+    ControllerSpec spec;
+    spec.name = in.Enum("name", known);
+    spec.label = in.String("label", "");
+    if (spec.label.empty()) spec.label = spec.name;  // "" has always meant the name
+    if (!labels.insert(spec.label).second) {
+      in.Fail("label", spec.label, "a label not used by another controller");
+    }
+    const json* params = in.Find("params");
+    spec.params = registry.ResolveParameters(spec.name, params != nullptr ? *params : json(),
+                                             study.source(), path + "/params");
+    out.push_back(std::move(spec));
+  }
+  return out;
 }
 
 nlohmann::json ToJson(const RealismOptions& r) {
@@ -85,124 +166,49 @@ std::size_t Study::ControllerIndex(const std::string& label_or_name) const {
 
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry) {
-  const JsonInput in(source);
-  in.Object(document, "",
-            {"schema", "name", "description", "model", "duration_s", "control_rate_hz",
-             "initial_state", "trajectory", "integrator", "current", "realism", "sanity", "metrics",
-             "controllers", "trials", "first_trial", "seed"});
+  const JsonReader in(document, source, "", kStudyKeys);
   Study study;
   study.source = source;
-  const std::string schema = in.String(document, "", "schema", "uvmsbench.study/1");
-  if (schema != "uvmsbench.study/1") {
-    in.Fail("/schema", document["schema"], "\"uvmsbench.study/1\"");
-  }
-  study.name = in.String(document, "", "name", std::filesystem::path(source).stem().string());
-  study.description = in.String(document, "", "description", "");
-  study.model_path = in.String(document, "", "model", "../plant/models/paper_uvms.json");
+  in.Enum("schema", "uvmsbench.study/1", kSchemas);
+  study.name = in.String("name", std::filesystem::path(source).stem().string());
+  study.description = in.String("description", "");
+  study.model_path = in.String("model", "../plant/models/paper_uvms.json");
   study.resolved_model_path = ResolveModelPath(study.model_path, source);
-  try {
-    study.plant = LoadModelParameters(study.resolved_model_path);
-  } catch (const InputError& e) {
-    throw InputError(source + ": /model: " + e.what());
-  }
-  study.duration_s = in.Number(document, "", "duration_s", study.duration_s, 1e-3, 1e5);
+  // The model file's own refusal names that file and the place in it.
+  study.plant = LoadModelParameters(study.resolved_model_path);
+  study.duration_s = in.Number("duration_s", study.duration_s, Range::Closed(1e-3, 1e5, "s"));
   study.control_rate_hz =
-      in.Number(document, "", "control_rate_hz", study.control_rate_hz, 0.1, 1e5);
-
-  // The paper's initial pose, xi0 = [2 2 0 10deg 20deg 0 0 0], at rest.
-  study.initial_state.xi << 2.0, 2.0, 0.0, 10.0 * M_PI / 180.0, 20.0 * M_PI / 180.0, 0.0, 0.0, 0.0;
-  if (document.contains("initial_state")) {
-    const nlohmann::json& n = document["initial_state"];
-    in.Object(n, "/initial_state", {"xi", "zeta"});
-    study.initial_state.xi =
-        in.Vector8Or(n, "/initial_state", "xi", study.initial_state.xi, -1e6, 1e6);
-    study.initial_state.zeta =
-        in.Vector8Or(n, "/initial_state", "zeta", study.initial_state.zeta, -1e3, 1e3);
-    if (IsNearEulerSingularity(study.initial_state.xi)) {
-      in.Fail("/initial_state/xi/4", study.initial_state.xi[4],
-              "a pitch angle away from +-pi/2 (ZYX Euler singularity)");
-    }
-  }
-  study.trajectory = Trajectory::FromJson(document.value("trajectory", nlohmann::json::object()),
-                                          source, "/trajectory");
-  study.integrator = ParseIntegratorOptions(document.value("integrator", nlohmann::json::object()),
-                                            source, "/integrator");
-  study.current = ParseOceanCurrentParameters(document.value("current", nlohmann::json::object()),
-                                              source, "/current");
-  study.realism = ParseRealism(in, document.value("realism", nlohmann::json()), "/realism");
-  if (document.contains("sanity")) {
-    const nlohmann::json& n = document["sanity"];
-    in.Object(n, "/sanity", {"max_position_error_m", "max_speed_mps", "max_angular_rate_radps"});
-    SanityBounds& s = study.sanity;
-    s.max_position_error_m =
-        in.Number(n, "/sanity", "max_position_error_m", s.max_position_error_m, 1e-6, 1e9);
-    s.max_speed_mps = in.Number(n, "/sanity", "max_speed_mps", s.max_speed_mps, 1e-6, 1e9);
-    s.max_angular_rate_radps =
-        in.Number(n, "/sanity", "max_angular_rate_radps", s.max_angular_rate_radps, 1e-6, 1e9);
-  }
-  study.metrics = MetricsOptionsFromJson(document.value("metrics", nlohmann::json::object()),
-                                         source, "/metrics");
-  if (study.metrics.transient_s >= study.duration_s) {
-    in.Fail("/metrics/transient_s", study.metrics.transient_s,
-            "less than duration_s = " + std::to_string(study.duration_s));
-  }
-
-  if (!document.contains("controllers")) {
-    in.Fail("/controllers", nlohmann::json(), "a non-empty array of {name, label, params}");
-  }
-  const nlohmann::json& controllers = document["controllers"];
-  if (!controllers.is_array() || controllers.empty()) {
-    in.Fail("/controllers", controllers, "a non-empty array of {name, label, params}");
-  }
-  std::set<std::string> labels;
-  for (std::size_t i = 0; i < controllers.size(); ++i) {
-    const std::string path = "/controllers/" + std::to_string(i);
-    const nlohmann::json& c = controllers[i];
-    ControllerSpec spec;
-    if (c.is_string()) {
-      spec.name = c.get<std::string>();
-    } else {
-      in.Object(c, path, {"name", "label", "params"});
-      if (!c.contains("name")) in.Fail(path + "/name", nlohmann::json(), "a controller name");
-      spec.name = in.String(c, path, "name", "");
-      spec.label = in.String(c, path, "label", "");
-    }
-    if (!registry.Contains(spec.name)) {
-      std::string known;
-      for (const std::string& n : registry.Names()) known += (known.empty() ? "" : ", ") + n;
-      in.Fail(path + "/name", spec.name, "a registered controller (" + known + ")");
-    }
-    if (spec.label.empty()) spec.label = spec.name;
-    if (!labels.insert(spec.label).second) {
-      in.Fail(path + "/label", spec.label, "a label not used by another controller");
-    }
-    const nlohmann::json params =
-        c.is_object() ? c.value("params", nlohmann::json()) : nlohmann::json();
-    spec.params = registry.ResolveParameters(spec.name, params, source, path + "/params");
-    study.controllers.push_back(std::move(spec));
-  }
-  study.trials = in.Integer(document, "", "trials", study.trials, 1, 1000000);
+      in.Number("control_rate_hz", study.control_rate_hz, Range::Closed(0.1, 1e5, "Hz"));
+  study.initial_state = ParseInitialState(in);
+  study.trajectory =
+      Trajectory::FromJson(document.value("trajectory", json::object()), source, "/trajectory");
+  study.integrator =
+      ParseIntegratorOptions(document.value("integrator", json::object()), source, "/integrator");
+  study.current =
+      ParseOceanCurrentParameters(document.value("current", json::object()), source, "/current");
+  study.realism = ParseRealism(in);
+  study.sanity = ParseSanity(in);
+  study.metrics =
+      MetricsOptionsFromJson(document.value("metrics", json::object()), source, "/metrics");
+  // The transient phase must end before the trial does, or the tracking window is empty.
+  CheckNumber(study.metrics.transient_s,
+              Range{.lower = 0.0, .upper = study.duration_s, .upper_open = true, .unit = "s"},
+              source, "/metrics/transient_s");
+  study.controllers = ParseControllers(in, registry);
+  study.trials = in.Integer("trials", study.trials, {.lower = 1, .upper = 1000000});
   study.first_trial =
-      in.Integer(document, "", "first_trial", study.first_trial, 0, 1000000000000LL);
-  study.seed = static_cast<std::uint64_t>(in.Integer(document, "", "seed",
-                                                     static_cast<std::int64_t>(study.seed), 0,
-                                                     std::numeric_limits<std::int64_t>::max()));
+      in.Integer("first_trial", study.first_trial, {.lower = 0, .upper = 1000000000000LL});
+  study.seed = static_cast<std::uint64_t>(
+      in.Integer("seed", static_cast<std::int64_t>(study.seed), {.lower = 0}));
   return study;
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw InputError(FormatInputError(path, "", "unreadable", "a readable JSON file"));
-  try {
-    return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(
-        FormatInputError(path, "", "not JSON", std::string("valid JSON (") + e.what() + ")"));
-  }
+nlohmann::json ReadStudyDocument(const std::string& path) {
+  return ReadJsonFile(path, "a readable study file (uvmsbench.study/1)");
 }
 
 Study LoadStudy(const std::string& path, const ControllerRegistry& registry) {
-  return ParseStudy(ReadJsonFile(path), path, registry);
+  return ParseStudy(ReadStudyDocument(path), path, registry);
 }
 
 void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
@@ -213,10 +219,11 @@ void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  nlohmann::json value;
+  // A value that is not JSON is taken as a string, so that `--set name=run1` needs no quotes.
+  json value;
   try {
-    value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
+    value = ParseJsonText(text, "--set " + key);
+  } catch (const InputError&) {
     value = text;
   }
   nlohmann::json* node = document;

@@ -10,6 +10,7 @@
 
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
+#include "plant/json_reader.h"
 #include "plant/model_parameters.h"
 #include "plant/ocean_current.h"
 #include "studies/analysis/metrics.h"
@@ -89,10 +90,11 @@ struct Study {
 /// its folder). Validates everything, controllers' parameters included, before any trial runs.
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry);
-/// Reads and parses a study file.
+/// Reads (plant/json_reader.h's ReadJsonFile) and parses a study file.
 Study LoadStudy(const std::string& path, const ControllerRegistry& registry);
-/// Reads a JSON file; InputError if unreadable or not JSON.
-nlohmann::json ReadJsonFile(const std::string& path);
+/// A study file's JSON as written, before `--set` overrides and parsing: plant/json_reader.h's
+/// ReadJsonFile with the one description every command uses.
+nlohmann::json ReadStudyDocument(const std::string& path);
 /// Applies `--set key=value` overrides to a study document before parsing: key is a dotted
 /// path ("duration_s", "integrator.kind", "controllers.0.params.eps"); value is parsed as JSON,
 /// or taken as a string if it is not JSON.

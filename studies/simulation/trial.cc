@@ -3,21 +3,70 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <sstream>
+#include <optional>
+#include <string_view>
 
+#include "plant/dof_vocabulary.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
 
 namespace uvms {
 namespace {
 
-std::string FormatTime(double t) {
-  std::ostringstream out;
-  out << t;
-  return out.str();
+bool AllFinite(const PlantState& x) { return x.xi.allFinite() && x.zeta.allFinite(); }
+
+// Why the state at a sample ends the trial (the study's sanity bounds), or nullopt.
+std::optional<std::string> SanityFailure(const Study& study, const PlantState& state,
+                                         const Reference& reference) {
+  if (!AllFinite(state)) return "non-finite state";
+  const double position_error = (reference.xi_d.head<3>() - state.xi.head<3>()).norm();
+  if (position_error > study.sanity.max_position_error_m) {
+    return "position error " + FormatNumber(position_error) + " m beyond the sanity bound " +
+           FormatNumber(study.sanity.max_position_error_m) + " m";
+  }
+  if (state.zeta.head<3>().norm() > study.sanity.max_speed_mps ||
+      state.zeta.tail<5>().cwiseAbs().maxCoeff() > study.sanity.max_angular_rate_radps) {
+    return "velocity beyond the sanity bounds";
+  }
+  return std::nullopt;
 }
 
-bool AllFinite(const PlantState& x) { return x.xi.allFinite() && x.zeta.allFinite(); }
+// The state as the controller measures it: the true state plus the study's white noise, drawn
+// xi first, then zeta, in DOF order (the stream's order is part of a trial's identity).
+PlantState Measure(const RealismOptions& realism, const PlantState& state, RandomStream* noise) {
+  PlantState measurement = state;
+  if (!realism.noise_enabled) return measurement;
+  for (int i = 0; i < kNumDof; ++i) {
+    measurement.xi[i] += realism.xi_noise_std[i] * noise->NextNormal();
+  }
+  for (int i = 0; i < kNumDof; ++i) {
+    measurement.zeta[i] += realism.zeta_noise_std[i] * noise->NextNormal();
+  }
+  return measurement;
+}
+
+// Empties the recording and reserves room for n samples (and the current, when recorded).
+void PrepareRecording(std::int64_t n, bool with_current, TrialRecording* rec) {
+  rec->trace.Clear();
+  rec->trace.Reserve(static_cast<std::size_t>(n));
+  rec->current_E.clear();
+  if (with_current) rec->current_E.reserve(static_cast<std::size_t>(n));
+}
+
+// Appends sample k to the recording.
+void RecordSample(double t, const PlantState& state, const Reference& reference,
+                  const Vector8& tau, const Controller& controller, const OceanCurrent& current,
+                  bool with_current, TrialRecording* rec) {
+  rec->trace.t.push_back(t);
+  rec->trace.xi.push_back(state.xi);
+  rec->trace.xi_d.push_back(reference.xi_d);
+  rec->trace.tau.push_back(tau);
+  rec->trace.zeta.push_back(state.zeta);
+  if (controller.has_sliding_surface()) rec->trace.s.push_back(controller.sliding_variable());
+  if (controller.boundary_layer()) rec->trace.boundary_layer.push_back(*controller.boundary_layer());
+  if (with_current) rec->current_E.push_back(current.Sample(t).velocity_E);
+}
 
 }  // namespace
 
@@ -70,11 +119,8 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
   const std::int64_t n = study_.num_samples();
   TrialRecording local;
   TrialRecording& rec = recording != nullptr ? *recording : local;
-  rec.trace.Clear();
-  rec.trace.Reserve(static_cast<std::size_t>(n));
-  rec.current_E.clear();
+  PrepareRecording(n, recording != nullptr, &rec);
   rec.trace.sliding_band = controller->QuasiSlidingBand(study_.sample_period_s());
-  if (recording != nullptr) rec.current_E.reserve(static_cast<std::size_t>(n));
 
   const RealismOptions& realism = study_.realism;
   PlantState state = study_.initial_state;
@@ -88,40 +134,18 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
 
   for (std::int64_t k = 0; k < n && result.ok; ++k) {
     const double t = static_cast<double>(k) / study_.control_rate_hz;
-    const TrajectoryPoint point = study_.trajectory.Evaluate(t);
-
-    const double position_error = (point.position.head<3>() - state.xi.head<3>()).norm();
-    if (!AllFinite(state)) {
-      fail(t, "non-finite state");
+    const Reference reference = study_.trajectory.Evaluate(t);
+    if (const std::optional<std::string> reason = SanityFailure(study_, state, reference)) {
+      fail(t, *reason);
       break;
     }
-    if (position_error > study_.sanity.max_position_error_m) {
-      fail(t, "position error " + FormatTime(position_error) + " m beyond the sanity bound " +
-                  FormatTime(study_.sanity.max_position_error_m) + " m");
-      break;
-    }
-    if (state.zeta.head<3>().norm() > study_.sanity.max_speed_mps ||
-        state.zeta.tail<5>().cwiseAbs().maxCoeff() > study_.sanity.max_angular_rate_radps) {
-      fail(t, "velocity beyond the sanity bounds");
-      break;
-    }
-
-    PlantState measurement = state;
-    if (realism.noise_enabled) {
-      for (int i = 0; i < kNumDof; ++i) {
-        measurement.xi[i] += realism.xi_noise_std[i] * noise.NextNormal();
-      }
-      for (int i = 0; i < kNumDof; ++i) {
-        measurement.zeta[i] += realism.zeta_noise_std[i] * noise.NextNormal();
-      }
-    }
+    const PlantState measurement = Measure(realism, state, &noise);
     const PlantState& seen =
         realism.measurement_delay_samples > 0 ? previous_measurement : measurement;
 
     Vector8 tau;
     try {
-      tau =
-          controller->Step(t, seen, Reference{point.position, point.velocity, point.acceleration});
+      tau = controller->Step(t, seen, reference);
     } catch (const std::exception& e) {
       fail(t, std::string("controller: ") + e.what());
       break;
@@ -130,16 +154,7 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
     if (realism.saturation_enabled) {
       tau = tau.cwiseMax(-realism.tau_max).cwiseMin(realism.tau_max);
     }
-
-    rec.trace.t.push_back(t);
-    rec.trace.xi.push_back(state.xi);
-    rec.trace.xi_d.push_back(point.position);
-    rec.trace.tau.push_back(tau);
-    rec.trace.zeta.push_back(state.zeta);
-    if (controller->has_sliding_surface()) rec.trace.s.push_back(controller->sliding_variable());
-    if (controller->boundary_layer())
-      rec.trace.boundary_layer.push_back(*controller->boundary_layer());
-    if (recording != nullptr) rec.current_E.push_back(current.Sample(t).velocity_E);
+    RecordSample(t, state, reference, tau, *controller, current, recording != nullptr, &rec);
 
     if (k + 1 == n) break;
     const double t_next = static_cast<double>(k + 1) / study_.control_rate_hz;
@@ -161,23 +176,22 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
 }
 
 void WriteTraceCsv(const std::string& path, const TrialRecording& recording) {
-  static const char* kXi[kNumDof] = {"x_m",       "y_m",     "z_m",    "phi_rad",
-                                     "theta_rad", "psi_rad", "q1_rad", "q2_rad"};
-  static const char* kTau[kNumDof] = {"Fx_N",  "Fy_N",  "Fz_N",    "Wx_Nm",
-                                      "Wy_Nm", "Wz_Nm", "tau1_Nm", "tau2_Nm"};
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write trace " + path);
   const Trace& tr = recording.trace;
   const bool has_s = !tr.s.empty();
   const bool has_current = recording.current_E.size() == tr.size();
+  // Column names from plant/dof_vocabulary.h: NAME_UNIT, e.g. x_m, tau_Wx_N_m.
+  const auto columns = [&](std::string_view prefix, const auto& names, const auto& units,
+                           std::string_view suffix) {
+    for (int i = 0; i < kNumDof; ++i) out << "," << prefix << names[i] << "_" << units[i] << suffix;
+  };
   out << "t_s";
-  for (const char* name : kXi) out << "," << name;
-  for (const char* name : kXi) out << ",d_" << name;
-  for (const char* name : kXi) out << ",e_" << name;
-  if (has_s) {
-    for (const char* name : kXi) out << ",s_" << name << "_per_s";
-  }
-  for (const char* name : kTau) out << ",tau_" << name;
+  columns("", kDofNames, kDofUnits, "");
+  columns("d_", kDofNames, kDofUnits, "");
+  columns("e_", kDofNames, kDofUnits, "");
+  if (has_s) columns("s_", kDofNames, kDofUnits, "_per_s");
+  columns("tau_", kTauNames, kTauUnits, "");
   if (has_current) out << ",current_x_mps,current_y_mps,current_z_mps";
   out << "\n";
   out.precision(10);

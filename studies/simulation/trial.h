@@ -2,11 +2,13 @@
 // One trial: the sampled-data loop of a controller on the plant, with the study's disturbance,
 // noise, delay, saturation and model mismatch for that trial index.
 //
+// clang-format off
 //   for k = 0 .. N-1, t_k = k h (h = 1 / control rate):
-//     y_k   = [xi; zeta](t_k) + noise_k                 measurement (RandomPurpose
-//     kMeasurementNoise) tau_k = controller.Step(t_k, y_{k-d}, xi_d(t_k))  d = measurement delay, 0
-//     or 1 sample u_k   = clamp(tau_k, -tau_max, tau_max)           actuator saturation integrate
-//     the plant on [t_k, t_k+1] with u_k held (zero-order hold)
+//     y_k   = [xi; zeta](t_k) + noise_k                  measurement (kMeasurementNoise stream)
+//     tau_k = controller.Step(t_k, y_{k-d}, xi_d(t_k))   d = measurement delay, 0 or 1 sample
+//     u_k   = clamp(tau_k, -tau_max, tau_max)            actuator saturation
+//     integrate the plant on [t_k, t_k+1] with u_k held  zero-order hold
+// clang-format on
 //
 // The controller runs once per sample, never inside the ODE right-hand side. Every random draw
 // comes from the stream of (master seed, trial index, purpose), so trial i sees the same current,

@@ -1,3 +1,17 @@
-# uvms_tuning: gain tuning of a controller on a study with NLopt.
-add_library(uvms_tuning tuning.cc)
-target_link_libraries(uvms_tuning PUBLIC uvms_scaleout NLopt::nlopt)
+# Gain tuning of a controller on a study with NLopt, in two targets so that the build keeps the
+# optimiser pure:
+#
+#   uvms_tuning_optimizer  optimizer.cc: NLopt over the unit box. Links NLopt alone, so that it
+#                          cannot reach the plant, the studies or JSON, and its tests link
+#                          nothing else.
+#   uvms_tuning            the search space, the cost, the tune file, the tuner and the report,
+#                          on top of the optimiser and the scale-out (simulation, MPI).
+#
+# The layers above the optimiser stay one target: each needs the next below it and all of them
+# the registry and the study, so a split would add targets without cutting a dependency.
+add_library(uvms_tuning_optimizer optimizer.cc)
+target_include_directories(uvms_tuning_optimizer PUBLIC ${UVMS_SOURCE_ROOT})
+target_link_libraries(uvms_tuning_optimizer PUBLIC NLopt::nlopt)
+
+add_library(uvms_tuning search_space.cc cost.cc tune_file.cc tuner.cc report.cc)
+target_link_libraries(uvms_tuning PUBLIC uvms_tuning_optimizer uvms_scaleout)

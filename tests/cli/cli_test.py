@@ -74,13 +74,17 @@ def case_bad_input(a):
         bad = os.path.join(tmp, "bad.json")
         json.dump(doc, open(bad, "w"))
         err = run(a.binary, "run", bad, "--out", os.path.join(tmp, "o.json"), expect=2).stderr
-        check("bad.json" in err and "/duration_s_typo" in err, f"names file and path: {err}")
+        check(err == f"uvmsbench: {bad}: /duration_s_typo: 3: expected one of the keys: schema, "
+              "name, description, model, duration_s, control_rate_hz, initial_state, trajectory, "
+              "integrator, current, realism, sanity, metrics, controllers, trials, first_trial, "
+              "seed\n", f"names file, path, value and the keys: {err}")
         check(len(err.strip().splitlines()) == 1, "one line")
         check(not os.path.exists(os.path.join(tmp, "o.json")), "no table written")
         # Out-of-range values and unknown controller parameters.
-        err = run(a.binary, "simulate", os.path.join(a.source, STUDY), "--set", "duration_s=-1",
-                  expect=2).stderr
-        check("/duration_s" in err and "-1" in err, err)
+        study = os.path.join(a.source, STUDY)
+        err = run(a.binary, "simulate", study, "--set", "duration_s=-1", expect=2).stderr
+        check(err == f"uvmsbench: {study}: /duration_s: -1: expected a finite number in "
+              "[0.001, 1e+05] [s]\n", err)
         err = run(a.binary, "simulate", os.path.join(a.source, STUDY), "--set",
                   "controllers.0.params.epz=1", expect=2).stderr
         check("epz" in err, err)
@@ -94,7 +98,13 @@ def case_bad_input(a):
         json.dump(model, open(mpath, "w"))
         err = run(a.binary, "model", "--model", mpath, "--urdf", expect=2).stderr
         check("m.json" in err and "/vehicle/mass/value" in err, err)
-        run(a.binary, "model", "--state", '{"xi":[1]}', expect=2)
+        err = run(a.binary, "model", "--state", '{"xi":[1]}', expect=2).stderr
+        check(err == "uvmsbench: --state: /xi: [1]: expected an array of 8 numbers, each a finite "
+              "number\n", err)
+        err = run(a.binary, "model", "--state", '{"xi":', expect=2).stderr
+        check(err == "uvmsbench: --state: /: not JSON at column 7: expected valid JSON (syntax "
+              "error while parsing value - unexpected end of input; expected '[', '{', or a "
+              "literal)\n", err)
         run(a.binary, "frobnicate", expect=2)
 
 

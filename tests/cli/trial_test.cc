@@ -6,13 +6,15 @@
 #include <cmath>
 
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "studies/simulation/study.h"
 
 namespace uvms {
 namespace {
 
 nlohmann::json BaseStudy() {
-  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current_noise.json");
+  nlohmann::json doc = ReadJsonFile(
+      std::string(UVMS_SOURCE_DIR) + "/studies/compare_current_noise.json", "a study file");
   doc["model"] = std::string(UVMS_SOURCE_DIR) + "/plant/models/paper_uvms.json";
   doc["duration_s"] = 4.0;
   doc["metrics"] = {{"transient_s", 1.0}};
@@ -107,23 +109,81 @@ TEST(TrialTest, AnUnstableLoopIsAFailedTrialWithAReason) {
   EXPECT_TRUE(std::isnan(result.metrics.position_error.rms));
 }
 
-TEST(TrialTest, UnknownKeysAndBadValuesAreRefusedWithThePath) {
-  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
-  nlohmann::json doc = BaseStudy();
-  doc["realism"]["saturation"]["tau_maximum"] = 3;
+// The one-line message of Parse(doc), or "accepted".
+std::string ParseError(const nlohmann::json& doc, const ControllerRegistry& registry) {
   try {
     Parse(doc, registry);
-    FAIL() << "accepted an unknown key";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/realism/saturation/tau_maximum"), std::string::npos)
-        << e.what();
+    return e.what();
   }
+  return "accepted";
+}
+
+TEST(TrialTest, UnknownKeysAndBadValuesAreRefusedWithThePath) {
+  const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  const std::string source = std::string(UVMS_SOURCE_DIR) + "/studies/test.json";
+  nlohmann::json doc = BaseStudy();
+  doc["realism"]["saturation"]["tau_maximum"] = 3;
+  EXPECT_EQ(ParseError(doc, registry),
+            source +
+                ": /realism/saturation/tau_maximum: 3: expected one of the keys: enabled, "
+                "tau_max");
   doc = BaseStudy();
   doc["control_rate_hz"] = -5;
-  EXPECT_THROW(Parse(doc, registry), InputError);
+  EXPECT_EQ(ParseError(doc, registry),
+            source + ": /control_rate_hz: -5: expected a finite number in [0.1, 1e+05] [Hz]");
   doc = BaseStudy();
   doc["metrics"]["transient_s"] = 10.0;  // beyond the 4 s duration
-  EXPECT_THROW(Parse(doc, registry), InputError);
+  EXPECT_EQ(ParseError(doc, registry),
+            source + ": /metrics/transient_s: 10: expected a finite number in [0, 4) [s]");
+  doc = BaseStudy();
+  doc["realism"]["measurement_noise"]["xi_std"] = {0.01, 0.01};
+  EXPECT_EQ(ParseError(doc, registry),
+            source +
+                ": /realism/measurement_noise/xi_std: [0.01,0.01]: expected one number or an "
+                "array of 8 numbers ordered like xi, each a finite number in [0, 10] "
+                "[m | rad]");
+  doc = BaseStudy();
+  doc["controllers"] = {"smc_eal", {{"name", "smc_eal"}}};
+  EXPECT_EQ(ParseError(doc, registry),
+            source +
+                ": /controllers/1/label: \"smc_eal\": expected a label not used by another "
+                "controller");
+  doc = BaseStudy();
+  doc["controllers"] = {"smc_eel"};
+  const std::string names = [&] {
+    std::string out;
+    for (const std::string& name : registry.Names()) out += (out.empty() ? "" : ", ") + name;
+    return out;
+  }();
+  EXPECT_EQ(ParseError(doc, registry),
+            source + ": /controllers/0/name: \"smc_eel\": expected one of: " + names);
+  doc = BaseStudy();
+  doc["initial_state"] = {{"xi", {0, 0, 0, 0, 1.5707963267948966, 0, 0, 0}}};
+  EXPECT_EQ(ParseError(doc, registry),
+            source +
+                ": /initial_state/xi: [0,0,0,0,1.5707963267948966,0,0,0]: expected a pose "
+                "whose theta (entry 4) is away from +-pi/2 (ZYX Euler singularity)");
+  doc = BaseStudy();
+  doc["model"] = source + ".missing";
+  EXPECT_EQ(ParseError(doc, registry),
+            source + ".missing: /: unreadable: expected a readable model file");
+  // A null "realism" is all off, as it always was; other objects must be objects.
+  doc = BaseStudy();
+  doc["realism"] = nullptr;
+  EXPECT_EQ(Parse(doc, registry).realism, RealismOptions{});
+}
+
+TEST(TrialTest, OverridesParseJsonOrTakeAString) {
+  nlohmann::json doc = BaseStudy();
+  ApplyOverride(&doc, "duration_s=2.5");
+  ApplyOverride(&doc, "name=run1");
+  ApplyOverride(&doc, "metrics={\"transient_s\": 0.5}");
+  ApplyOverride(&doc, "description={\"a\":");  // not JSON: kept as the text
+  EXPECT_EQ(doc["duration_s"], 2.5);
+  EXPECT_EQ(doc["name"], "run1");
+  EXPECT_EQ(doc["metrics"], nlohmann::json({{"transient_s", 0.5}}));
+  EXPECT_EQ(doc["description"], "{\"a\":");
 }
 
 }  // namespace

@@ -10,10 +10,12 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "controllers/registry.h"
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/xi_form.h"
 #include "tests/controllers/controller_testing.h"
@@ -170,45 +172,57 @@ TEST_P(ControllerContractTest, RefusesNonFiniteInputsAndTimeGoingBack) {
   EXPECT_NO_THROW(controller->Step(0.5, x, r));
 }
 
-// Expects Create() to throw an InputError whose message contains every one of `needles`.
+// Expects Create() to throw an InputError with exactly `message`.
 void ExpectRefused(const std::string& name, const nlohmann::json& params,
-                   const std::vector<std::string>& needles) {
+                   const std::string& message) {
   try {
     TestRegistry().Create(name, params, PaperModel());
     ADD_FAILURE() << name << " accepted " << params.dump();
   } catch (const InputError& e) {
-    for (const std::string& needle : needles) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-          << "message '" << e.what() << "' lacks '" << needle << "' (params " << params.dump()
-          << ")";
-    }
+    EXPECT_EQ(std::string(e.what()), message) << "params " << params.dump();
   }
 }
 
-std::string Number(double x) { return nlohmann::json(x).dump(); }
-
 TEST_P(ControllerContractTest, RefusesBadParameters) {
   const std::string& name = GetParam();
-  ExpectRefused(name, {{"no_such_key", 1.0}}, {"no_such_key"});
-  ExpectRefused(name, nlohmann::json::array({1.0}), {"object"});
+  const std::string source = "controller '" + name + "'";
+  std::vector<std::string_view> keys;
+  for (const ParameterDescription& d : entry().parameters) keys.push_back(d.name);
+  ExpectRefused(name, {{"no_such_key", 1.0}},
+                source + ": /no_such_key: 1: expected one of the keys: " + JoinNames(keys));
+  ExpectRefused(name, nlohmann::json::array({1.0}), source + ": /: [1.0]: expected an object");
   for (const ParameterDescription& d : entry().parameters) {
     const std::string key = "/" + d.name;
-    const std::string bound = "[" + Number(d.lower) + ", " + Number(d.upper) + "]";
+    // "SOURCE: /KEY: VALUE: expected BOUND", the bound in the description's unit.
+    const auto refusal = [&](const std::string& path, const std::string& value,
+                             const std::string& expected) {
+      return source + ": " + path + ": " + value + ": expected " + expected;
+    };
+    const std::string bound = "a finite number in [" + FormatNumber(d.lower) + ", " +
+                              FormatNumber(d.upper) + "] [" + d.unit + "]";
     const double below = d.lower - std::max(1.0, std::abs(d.lower));
     const double above = d.upper + std::max(1.0, std::abs(d.upper));
-    ExpectRefused(name, {{d.name, below}}, {key, Number(below), bound});
-    ExpectRefused(name, {{d.name, above}}, {key, Number(above), bound});
-    ExpectRefused(name, {{d.name, std::numeric_limits<double>::quiet_NaN()}}, {key, "nan"});
-    ExpectRefused(name, {{d.name, "fast"}}, {key, "\"fast\""});
-    ExpectRefused(name, {{d.name, true}}, {key, "true"});
+    ExpectRefused(name, {{d.name, below}}, refusal(key, FormatNumber(below), bound));
+    ExpectRefused(name, {{d.name, above}}, refusal(key, FormatNumber(above), bound));
+    ExpectRefused(name, {{d.name, std::numeric_limits<double>::quiet_NaN()}},
+                  refusal(key, "nan", bound));
+    // Neither a number nor an array: a per-DOF parameter names both forms it takes.
+    const std::string shape =
+        d.per_dof ? "one number or an array of 8 numbers ordered like xi (x y z phi theta psi "
+                    "q1 q2), each " +
+                        bound
+                  : bound;
+    ExpectRefused(name, {{d.name, "fast"}}, refusal(key, "\"fast\"", shape));
+    ExpectRefused(name, {{d.name, true}}, refusal(key, "true", shape));
     if (d.per_dof) {
-      std::vector<double> seven(7, d.default_value[0]);
-      ExpectRefused(name, {{d.name, seven}}, {key, "7 values", "8"});
+      const nlohmann::json seven = std::vector<double>(7, d.default_value[0]);
+      ExpectRefused(name, {{d.name, seven}}, refusal(key, ShowJson(seven), shape));
       std::vector<double> eight(d.default_value.data(), d.default_value.data() + kNumDof);
       eight[5] = above;
-      ExpectRefused(name, {{d.name, eight}}, {key + "/5", Number(above), bound});
+      ExpectRefused(name, {{d.name, eight}}, refusal(key + "/5", FormatNumber(above), bound));
     } else {
-      ExpectRefused(name, {{d.name, std::vector<double>(8, d.default_value[0])}}, {key});
+      const nlohmann::json eight = std::vector<double>(8, d.default_value[0]);
+      ExpectRefused(name, {{d.name, eight}}, refusal(key, ShowJson(eight), bound));
     }
   }
 }

@@ -42,8 +42,8 @@ TEST(ControllerRegistryTest, BuiltInHoldsTheSevenControllersSorted) {
 TEST(ControllerRegistryTest, UnknownNameListsTheKnownOnes) {
   const ControllerRegistry registry = ControllerRegistry::BuiltIn();
   EXPECT_EQ(MessageOf([&] { registry.Create("smc_x", nullptr, PaperModel()); }),
-            "unknown controller 'smc_x'; known: ctc, pid, smc_bl, smc_cr, smc_eal, smc_pr, "
-            "smc_sta");
+            "controller registry: /: \"smc_x\": expected one of: ctc, pid, smc_bl, smc_cr, "
+            "smc_eal, smc_pr, smc_sta");
 }
 
 TEST(ControllerRegistryTest, ErrorsNameTheFileAndPathTheCallerGives) {
@@ -53,8 +53,8 @@ TEST(ControllerRegistryTest, ErrorsNameTheFileAndPathTheCallerGives) {
                     PaperModel(), "study.json", "/controllers/1/params");
   });
   EXPECT_EQ(message,
-            "study.json: /controllers/1/params/eps/2: -2.0: expected a finite number "
-            "in [0.0001, 100.0] [m/s^2 | rad/s^2]");
+            "study.json: /controllers/1/params/eps/2: -2: expected a finite number "
+            "in [1e-04, 100] [m/s^2 | rad/s^2]");
 }
 
 TEST(ControllerRegistryTest, MissingKeysTakeTheDefaults) {
@@ -85,10 +85,13 @@ TEST(ControllerRegistryTest, AddRefusesInconsistentParameterDescriptions) {
   ControllerEntry entry =
       MakeControllerEntry<ComputedTorqueController, CtcParameters>("ctc2", "computed torque");
   entry.parameters[0].default_value.setConstant(1e6);
-  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("/kp (default)"));
+  EXPECT_EQ(MessageOf([&] { registry.Add(entry); }),
+            "controller 'ctc2': /kp (default): 1e+06: expected a finite number in [0.001, 10000] "
+            "[1/s^2]");
   entry = MakeControllerEntry<ComputedTorqueController, CtcParameters>("ctc2", "ctc");
   entry.parameters[1].lower = 0.0;
-  EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("log-scale"));
+  EXPECT_EQ(MessageOf([&] { registry.Add(entry); }),
+            "controller 'ctc2': /kd: lower = 0: expected lower > 0 for a log-scale parameter");
   entry = MakeControllerEntry<ComputedTorqueController, CtcParameters>("ctc2", "ctc");
   entry.parameters[1].name = "kp";
   EXPECT_THAT(MessageOf([&] { registry.Add(entry); }), HasSubstr("unique"));
@@ -144,8 +147,8 @@ TEST(ControllerParametersTest, AggregatesRoundTripThroughJson) {
 TEST(ControllerParametersTest, ConstructorsHoldCppCallersToTheSameBounds) {
   SmcEalParameters eal;
   eal.k = -1.0;
-  EXPECT_THAT(MessageOf([&] { ExponentialReachingSmc(eal, PaperModel()); }),
-              HasSubstr("smc_eal: /k: -1.0"));
+  EXPECT_EQ(MessageOf([&] { ExponentialReachingSmc(eal, PaperModel()); }),
+            "smc_eal: /k: -1: expected a finite number in [0.01, 100] [1/s]");
   SmcPrParameters pr;
   pr.a = 1.0;
   EXPECT_THROW(PowerRateSmc(pr, PaperModel()), InputError);
@@ -165,10 +168,11 @@ TEST(ControllerPluginTest, LoadsTheExamplePlugin) {
   auto controller = registry.Create("pd_gravity", {{"kp", 100.0}}, PaperModel());
   EXPECT_TRUE(
       controller->Step(0.0, testing::PaperInitialState(), testing::PaperHelix(0.0)).allFinite());
-  EXPECT_THAT(MessageOf([&] {
-                registry.Create("pd_gravity", {{"kd", 0.0}}, PaperModel());
-              }),
-              HasSubstr("/kd: 0.0"));
+  EXPECT_EQ(MessageOf([&] {
+              registry.Create("pd_gravity", {{"kd", 0.0}}, PaperModel());
+            }),
+            "controller 'pd_gravity': /kd: 0: expected a finite number in [0.001, 1e+05] "
+            "[N s/m | N m s/rad]");
   // Loading it again would register its names twice.
   EXPECT_THAT(MessageOf([&] { LoadControllerPlugin(UVMS_EXAMPLE_PLUGIN_PATH, &registry); }),
               HasSubstr("'pd_gravity' is already registered"));

@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "integrators/cvode_integrator.h"
@@ -71,7 +73,7 @@ TEST(PlantOdeTest, DerivativeIsKinematicsAndDynamics) {
   const OceanCurrent current(SomeCurrent(), 10.0, RandomStream(1, 0, RandomPurpose::kOceanCurrent));
   const PlantOde ode(PaperModel(), &current);
   const PlantState s = NontrivialState();
-  const Vector16 f = ode.Derivative(3.3, PackState(s), NontrivialInput());
+  const Vector16 f = ode.Derivative(3.3, s.Stacked(), NontrivialInput());
   EXPECT_EQ(f.head<8>(), XiDot(s.xi, s.zeta));
   EXPECT_EQ(f.tail<8>(),
             PaperModel().ForwardDynamics(s.xi, s.zeta, NontrivialInput(), current.Sample(3.3)));
@@ -85,7 +87,7 @@ TEST(PlantOdeTest, StructuredJacobianMatchesDifferenceQuotient) {
     PlantState s;
     for (int i = 0; i < 8; ++i) s.xi[i] = 2.0 * rng.NextUniform() - 1.0;
     for (int i = 0; i < 8; ++i) s.zeta[i] = 2.0 * rng.NextUniform() - 1.0;
-    const Vector16 x = PackState(s);
+    const Vector16 x = s.Stacked();
     const double t = 9.0 * rng.NextUniform();
     const Vector16 f = ode.Derivative(t, x, NontrivialInput());
     Matrix16 structured, plain;
@@ -102,7 +104,7 @@ TEST(PlantOdeTest, StructuredJacobianMatchesDifferenceQuotient) {
 TEST(PlantOdeTest, DerivativeAndJacobianAllocateNothing) {
   const OceanCurrent current(SomeCurrent(), 10.0, RandomStream(1, 0, RandomPurpose::kOceanCurrent));
   const PlantOde ode(PaperModel(), &current);
-  const Vector16 x = PackState(NontrivialState());
+  const Vector16 x = NontrivialState().Stacked();
   Vector16 f = Vector16::Zero();
   Matrix16 jacobian;
   testing::NoAllocationScope scope;
@@ -120,7 +122,7 @@ std::vector<double> Rk4Errors(const OceanCurrent* current, const std::vector<dou
     rk4.Reset(0.0, NontrivialState());
     PlantState s;
     EXPECT_TRUE(rk4.Advance(1.0, NontrivialInput(), &s).ok);
-    return PackState(s);
+    return s.Stacked();
   };
   const Vector16 reference = run(0.0003125);
   std::vector<double> errors;
@@ -286,9 +288,9 @@ TEST_P(EveryIntegratorTest, SameSeedGivesABitwiseIdenticalTrajectory) {
   ASSERT_EQ(run_b.states.size(), run_a.states.size());
   ASSERT_EQ(run_a_again.states.size(), run_a.states.size());
   for (std::size_t k = 0; k < run_a.states.size(); ++k) {
-    const Vector16 xa = PackState(run_a.states[k]);
-    const Vector16 xb = PackState(run_b.states[k]);
-    const Vector16 xa2 = PackState(run_a_again.states[k]);
+    const Vector16 xa = run_a.states[k].Stacked();
+    const Vector16 xb = run_b.states[k].Stacked();
+    const Vector16 xa2 = run_a_again.states[k].Stacked();
     ASSERT_EQ(std::memcmp(xa.data(), xb.data(), sizeof(double) * kStateSize), 0) << k;
     ASSERT_EQ(std::memcmp(xa.data(), xa2.data(), sizeof(double) * kStateSize), 0) << k;
   }
@@ -401,7 +403,7 @@ TEST_P(EveryIntegratorTest, MisuseThrows) {
   // t1 = time(): nothing to do.
   const AdvanceResult result = integrator->Advance(1.0, Vector8::Zero(), &s);
   EXPECT_TRUE(result.ok);
-  EXPECT_EQ(PackState(s), PackState(NontrivialState()));
+  EXPECT_EQ(s.Stacked(), NontrivialState().Stacked());
 }
 
 // --- CVODE against a fine RK4 under a sampled-data input.
@@ -494,21 +496,78 @@ std::string OptionsError(const std::string& text) {
 }
 
 TEST(IntegratorOptionsTest, RejectsBadInputNamingPathValueAndBound) {
-  EXPECT_EQ(OptionsError(R"({"cvode": {"relative_tolerance": 0}})"),
-            "study.json: /integrator/cvode/relative_tolerance: 0: expected a number in "
-            "[1e-15, 0.1]");
-  EXPECT_EQ(OptionsError(R"({"kind": "euler"})"),
-            "study.json: /integrator/kind: \"euler\": expected one of \"cvode\", \"rk4\"");
-  EXPECT_EQ(OptionsError(R"({"cvode": {"max_steps": 1.5}})"),
-            "study.json: /integrator/cvode/max_steps: 1.5: expected an integer");
-  EXPECT_EQ(OptionsError(R"({"rk4": {"max_substep_s": -1}})"),
-            "study.json: /integrator/rk4/max_substep_s: -1: expected a number > 0");
-  EXPECT_NE(
-      OptionsError(R"({"cvode": {"rtol": 1e-6}})").find("/integrator/cvode/rtol: unknown key"),
-      std::string::npos);
+  // {input, the whole message}
+  const std::pair<const char*, const char*> kCases[] = {
+      {R"({"cvode": {"relative_tolerance": 0}})",
+       "study.json: /integrator/cvode/relative_tolerance: 0: expected a finite number in "
+       "[1e-15, 0.1] [-]"},
+      {R"({"cvode": {"absolute_tolerance": "tight"}})",
+       "study.json: /integrator/cvode/absolute_tolerance: \"tight\": expected a finite "
+       "number > 0 [m | rad | m/s | rad/s]"},
+      {R"({"cvode": {"max_step_s": -0.5}})",
+       "study.json: /integrator/cvode/max_step_s: -0.5: expected a finite number >= 0 [s]"},
+      {R"({"kind": "euler"})",
+       "study.json: /integrator/kind: \"euler\": expected one of: cvode, rk4"},
+      {R"({"cvode": {"method": 1}})",
+       "study.json: /integrator/cvode/method: 1: expected one of: adams, bdf"},
+      {R"({"cvode": {"jacobian": "exact"}})",
+       "study.json: /integrator/cvode/jacobian: \"exact\": expected one of: structured, "
+       "internal_difference_quotient"},
+      {R"({"cvode": {"max_steps": 1.5}})",
+       "study.json: /integrator/cvode/max_steps: 1.5: expected an integer >= 1"},
+      {R"({"cvode": {"max_steps": 0}})",
+       "study.json: /integrator/cvode/max_steps: 0: expected an integer >= 1"},
+      {R"({"rk4": {"max_substep_s": -1}})",
+       "study.json: /integrator/rk4/max_substep_s: -1: expected a finite number > 0 [s]"},
+      {R"({"rk4": 5e-3})", "study.json: /integrator/rk4: 0.005: expected an object"},
+      {R"({"cvode": {"rtol": 1e-6}})",
+       "study.json: /integrator/cvode/rtol: 1e-06: expected one of the keys: method, "
+       "iteration, relative_tolerance, absolute_tolerance, max_steps, max_step_s, "
+       "zoh_strategy, jacobian"},
+      {R"({"step": 1})",
+       "study.json: /integrator/step: 1: expected one of the keys: kind, cvode, rk4"},
+      {R"({"rk4": {"substep": 1}})",
+       "study.json: /integrator/rk4/substep: 1: expected one of the keys: max_substep_s"},
+  };
+  for (const auto& [input, message] : kCases) EXPECT_EQ(OptionsError(input), message) << input;
   EXPECT_THROW(CvodeIntegrator(PaperModel(), nullptr,
                                Cvode(CvodeMethod::kBdf, ZohStrategy::kStopTime, 1e-8, -1.0)),
                InputError);
+}
+
+std::string ValidationError(const IntegratorOptions& options) {
+  try {
+    ValidateIntegratorOptions(options, "integrator options", "");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(IntegratorOptionsTest, ValuesBuiltInCodeMeetTheFileBounds) {
+  IntegratorOptions o;
+  EXPECT_EQ(ValidationError(o), "no error");
+  o.cvode.max_steps = 0;
+  EXPECT_EQ(ValidationError(o),
+            "integrator options: /cvode/max_steps: 0: expected an integer >= 1");
+  o = IntegratorOptions{};
+  o.cvode.relative_tolerance = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ValidationError(o),
+            "integrator options: /cvode/relative_tolerance: nan: expected a finite number in "
+            "[1e-15, 0.1] [-]");
+  o = IntegratorOptions{};
+  o.rk4.max_substep_s = 0.0;
+  EXPECT_EQ(ValidationError(o),
+            "integrator options: /rk4/max_substep_s: 0: expected a finite number > 0 [s]");
+}
+
+// The echo in result tables: every key, enumerations by name, max_steps as an integer.
+TEST(IntegratorOptionsTest, DefaultsWriteTheSameJsonAsEver) {
+  EXPECT_EQ(nlohmann::json(IntegratorOptions{}).dump(),
+            R"({"cvode":{"absolute_tolerance":1e-11,"iteration":"default",)"
+            R"("jacobian":"structured","max_step_s":0.0,"max_steps":20000,"method":"adams",)"
+            R"("relative_tolerance":1e-09,"zoh_strategy":"reinit_each_sample"},"kind":"cvode",)"
+            R"("rk4":{"max_substep_s":0.005}})");
 }
 
 }  // namespace

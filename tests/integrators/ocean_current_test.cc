@@ -13,8 +13,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plant/input_error.h"
@@ -270,24 +272,57 @@ std::string ParseError(const std::string& text) {
 }
 
 TEST(OceanCurrentParametersTest, RejectsBadInputNamingKeyValueAndBound) {
-  EXPECT_EQ(ParseError(R"({"speed_sigma_mps": -0.1})"),
-            "study.json: /disturbances/current/speed_sigma_mps: -0.10000000000000001: expected a "
-            "number >= 0");
-  EXPECT_EQ(ParseError(R"({"grid_step_s": 0})"),
-            "study.json: /disturbances/current/grid_step_s: 0: expected a number > 0");
-  EXPECT_NE(ParseError(R"({"mean_sped_mps": 1})")
-                .find("/disturbances/current/mean_sped_mps: "
-                      "unknown key: expected one of enabled, "),
-            std::string::npos);
-  EXPECT_EQ(ParseError(R"({"enabled": 1})"),
-            "study.json: /disturbances/current/enabled: 1: expected true or false");
-  EXPECT_EQ(ParseError(R"({"mean_speed_mps": "fast"})"),
-            "study.json: /disturbances/current/mean_speed_mps: \"fast\": expected a number");
-  EXPECT_EQ(ParseError(R"({"mean_speed_mps": 3, "max_speed_mps": 2})"),
-            "study.json: /disturbances/current/mean_speed_mps: 3: expected a number <= "
-            "max_speed_mps = 2");
-  EXPECT_EQ(ParseError(R"([1, 2])"),
-            "study.json: /disturbances/current: [1,2]: expected an object");
+  // {input, the whole message}
+  const std::pair<const char*, const char*> kCases[] = {
+      {R"({"speed_sigma_mps": -0.1})",
+       "study.json: /disturbances/current/speed_sigma_mps: -0.1: expected a finite number "
+       ">= 0 [m/s]"},
+      {R"({"grid_step_s": 0})",
+       "study.json: /disturbances/current/grid_step_s: 0: expected a finite number > 0 [s]"},
+      {R"({"mean_direction_rad": "north"})",
+       "study.json: /disturbances/current/mean_direction_rad: \"north\": expected a finite "
+       "number [rad]"},
+      {R"({"mean_sped_mps": 1})",
+       "study.json: /disturbances/current/mean_sped_mps: 1: expected one of the keys: "
+       "enabled, mean_speed_mps, speed_sigma_mps, speed_time_constant_s, "
+       "mean_direction_rad, direction_sigma_rad, direction_time_constant_s, "
+       "mean_vertical_angle_rad, vertical_angle_sigma_rad, vertical_angle_time_constant_s, "
+       "grid_step_s, max_speed_mps"},
+      {R"({"enabled": 1})", "study.json: /disturbances/current/enabled: 1: expected true or false"},
+      {R"({"mean_speed_mps": "fast"})",
+       "study.json: /disturbances/current/mean_speed_mps: \"fast\": expected a finite "
+       "number >= 0 [m/s]"},
+      {R"({"mean_speed_mps": true})",
+       "study.json: /disturbances/current/mean_speed_mps: true: expected a finite number "
+       ">= 0 [m/s]"},
+      {R"({"mean_speed_mps": 3, "max_speed_mps": 2})",
+       "study.json: /disturbances/current/mean_speed_mps: 3: expected a finite number in "
+       "[0, 2] [m/s]"},
+      {R"([1, 2])", "study.json: /disturbances/current: [1,2]: expected an object"},
+  };
+  for (const auto& [input, message] : kCases) EXPECT_EQ(ParseError(input), message) << input;
+}
+
+TEST(OceanCurrentParametersTest, ValuesBuiltInCodeMeetTheFileBounds) {
+  OceanCurrentParameters p;
+  p.direction_time_constant_s = std::numeric_limits<double>::infinity();
+  try {
+    OceanCurrent(p, 1.0, RandomStream(1, 0, {}));
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "ocean current: /direction_time_constant_s: inf: expected a finite number > 0 [s]");
+  }
+}
+
+// The echo in result tables: every key, numbers as JSON floats.
+TEST(OceanCurrentParametersTest, DefaultsWriteTheSameJsonAsEver) {
+  EXPECT_EQ(nlohmann::json(OceanCurrentParameters{}).dump(),
+            R"({"direction_sigma_rad":0.1,"direction_time_constant_s":120.0,"enabled":false,)"
+            R"("grid_step_s":0.1,"max_speed_mps":2.0,"mean_direction_rad":0.0,)"
+            R"("mean_speed_mps":0.3,"mean_vertical_angle_rad":0.0,"speed_sigma_mps":0.05,)"
+            R"("speed_time_constant_s":60.0,"vertical_angle_sigma_rad":0.02,)"
+            R"("vertical_angle_time_constant_s":120.0})");
 }
 
 }  // namespace

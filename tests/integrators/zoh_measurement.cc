@@ -190,7 +190,7 @@ void TimeJacobians(int repeats) {
   const PlantOde ode(model, &current);
   PlantState s = testing::SlowHelixStart();
   s.zeta << 0.1, -0.05, 0.02, 0.01, -0.02, 0.03, 0.1, -0.1;
-  const Vector16 x = PackState(s);
+  const Vector16 x = s.Stacked();
   const Vector8 tau = (Vector8() << 10, -5, 20, 1, -1, 2, 0.5, -0.5).finished();
   const Vector16 f = ode.Derivative(1.0, x, tau);
   constexpr int kBatch = 20000;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
@@ -81,8 +82,8 @@ TEST(ModelParametersTest, RigidSwitchLeavesTheRigidBodiesOnly) {
 struct BadInput {
   std::string name;
   std::function<void(json&)> edit;
-  std::string path;   ///< JSON pointer the message must name
-  std::string bound;  ///< what the message must say was expected
+  std::string path;      ///< JSON pointer the message must name
+  std::string expected;  ///< what the message must say was expected, exactly
 };
 
 std::ostream& operator<<(std::ostream& os, const BadInput& c) { return os << c.name; }
@@ -96,63 +97,93 @@ std::vector<BadInput> BadInputs() {
   const auto erase = [](const std::string& parent, const std::string& key) {
     return [parent, key](json& d) { d[Pointer(parent)].erase(key); };
   };
+  const std::string required = "a value (the key is required)";
   return {
-      {"MissingVehicleMass", erase("/vehicle", "mass"), "/vehicle/mass", "required"},
-      {"MissingLinkMass", erase("/links/1", "mass"), "/links/1/mass", "required"},
-      {"MissingMassValue", erase("/vehicle/mass", "value"), "/vehicle/mass/value", "required"},
-      {"NegativeMass", set("/links/1/mass/value", -1.0), "/links/1/mass/value", "(0, "},
-      {"ZeroMass", set("/vehicle/mass/value", 0.0), "/vehicle/mass/value", "(0, "},
-      {"NonPositiveDefiniteInertia",
-       set("/vehicle/inertia/value", json::parse("[[1, 2, 0], [2, 1, 0], [0, 0, 1]]")),
-       "/vehicle/inertia/value", "positive-definite"},
+      {"MissingVehicleMass", erase("/vehicle", "mass"), "/vehicle/mass", required},
+      {"MissingLinkMass", erase("/links/1", "mass"), "/links/1/mass", required},
+      {"MissingMassValue", erase("/vehicle/mass", "value"), "/vehicle/mass/value", required},
+      {"MissingSource", erase("/gravity", "source"), "/gravity/source", required},
+      {"NegativeMass", set("/links/1/mass/value", -1.0), "/links/1/mass/value",
+       "a finite number in (0, 1e+06] [kg]"},
+      {"ZeroMass", set("/vehicle/mass/value", 0.0), "/vehicle/mass/value",
+       "a finite number in (0, 1e+06] [kg]"},
+      {"MassNotANumber", set("/vehicle/mass/value", "heavy"), "/vehicle/mass/value",
+       "a finite number in (0, 1e+06] [kg]"},
+      {"MassABoolean", set("/vehicle/mass/value", true), "/vehicle/mass/value",
+       "a finite number in (0, 1e+06] [kg]"},
+      {"GravityTooLarge", set("/gravity/value", 981.0), "/gravity/value",
+       "a finite number in [0, 100] [m/s^2]"},
+      // Semi-definite: a zero principal moment is refused too.
+      {"SingularInertia",
+       set("/vehicle/inertia/value", json::parse("[[1, 0, 0], [0, 1, 0], [0, 0, 0]]")),
+       "/vehicle/inertia/value",
+       "a positive-definite matrix (its smallest eigenvalue is 0 [kg m^2])"},
       {"NegativeInertia",
        set("/links/0/inertia/value", json::parse("[[-1, 0, 0], [0, 1, 0], [0, 0, 1]]")),
-       "/links/0/inertia/value", "positive-definite"},
+       "/links/0/inertia/value",
+       "a positive-definite matrix (its smallest eigenvalue is -1 [kg m^2])"},
       {"AsymmetricInertia",
        set("/vehicle/inertia/value", json::parse("[[1, 0.1, 0], [0, 1, 0], [0, 0, 1]]")),
-       "/vehicle/inertia/value", "symmetric"},
+       "/vehicle/inertia/value", "a symmetric matrix"},
       // Positive definite, but no rigid body has it: 3 > 1 + 1.
       {"InertiaBreakingTriangleInequality",
        set("/links/1/inertia/value", json::parse("[[1, 0, 0], [0, 1, 0], [0, 0, 3]]")),
-       "/links/1/inertia/value", "triangle inequality"},
+       "/links/1/inertia/value",
+       "principal moments satisfying the triangle inequality I3 <= I1 + I2"},
+      {"InertiaFlat", set("/vehicle/inertia/value", json::parse("[1, 0, 0, 0, 1, 0, 0, 0, 1]")),
+       "/vehicle/inertia/value", "a 3x3 array of numbers [kg m^2]"},
       {"InertiaRowTooShort", set("/vehicle/inertia/value/2", json::parse("[0, 1]")),
-       "/vehicle/inertia/value/2", "array of 3"},
+       "/vehicle/inertia/value/2", "an array of 3 numbers, each a finite number"},
+      {"InertiaEntryNotANumber", set("/vehicle/inertia/value/1/2", "x"),
+       "/vehicle/inertia/value/1/2", "a finite number in [-1e+06, 1e+06] [kg m^2]"},
       {"AddedMassTooShort", set("/vehicle/added_mass/value", json::parse("[1, 2, 3, 4, 5]")),
-       "/vehicle/added_mass/value", "array of 6"},
+       "/vehicle/added_mass/value", "an array of 6 numbers, each a finite number"},
       {"DragTooLong", set("/vehicle/quadratic_drag/value", json::parse("[1, 2, 3, 4, 5, 6, 7]")),
-       "/vehicle/quadratic_drag/value", "array of 6"},
-      {"CenterOfMassTooShort", set("/links/1/center_of_mass/value", json::parse("[0, 0]")),
-       "/links/1/center_of_mass/value", "array of 3"},
-      {"TooManyLinks", [](json& d) { d["links"].push_back(d["links"][1]); }, "/links",
-       "array of 2"},
-      {"UnknownTopLevelKey", set("/massx", 1.0), "/massx", "no such key"},
-      {"UnknownVehicleKey", set("/vehicle/mass_kg", 85.2), "/vehicle/mass_kg", "no such key"},
-      {"UnknownQuantityKey", set("/links/0/mass/valeu", 2.6), "/links/0/mass/valeu", "no such key"},
-      {"WrongUnit", set("/vehicle/mass/unit", "g"), "/vehicle/mass/unit", "\"kg\""},
+       "/vehicle/quadratic_drag/value", "an array of 6 numbers, each a finite number"},
       {"NegativeDrag", set("/vehicle/quadratic_drag/value/3", -0.01),
-       "/vehicle/quadratic_drag/value/3", "[0, "},
-      {"MassNotANumber", set("/vehicle/mass/value", "heavy"), "/vehicle/mass/value", "a number"},
+       "/vehicle/quadratic_drag/value/3", "a finite number in [0, 1e+06] [kg m^2]"},
+      {"NegativeAddedMass", set("/vehicle/added_mass/value/0", -1), "/vehicle/added_mass/value/0",
+       "a finite number in [0, 1e+06] [kg]"},
+      {"CenterOfMassTooShort", set("/links/1/center_of_mass/value", json::parse("[0, 0]")),
+       "/links/1/center_of_mass/value", "an array of 3 numbers, each a finite number"},
+      {"TooManyLinks", [](json& d) { d["links"].push_back(d["links"][1]); }, "/links",
+       "an array of 2 elements"},
+      {"JointNotAnObject", set("/links/0/joint", 3), "/links/0/joint", "an object"},
+      {"UnknownTopLevelKey", set("/massx", 1.0), "/massx",
+       "one of the keys: schema, name, description, rigid, gravity, vehicle, links"},
+      {"UnknownVehicleKey", set("/vehicle/mass_kg", 85.2), "/vehicle/mass_kg",
+       "one of the keys: mass, inertia, buoyancy_fraction, center_of_buoyancy, added_mass, "
+       "quadratic_drag"},
+      {"UnknownQuantityKey", set("/links/0/mass/valeu", 2.6), "/links/0/mass/valeu",
+       "one of the keys: value, unit, source, note"},
+      {"WrongSchema", set("/schema", "uvmsbench.model/2"), "/schema", "one of: uvmsbench.model/1"},
+      {"NameNotAString", set("/name", 7), "/name", "a string"},
+      {"RigidNotABoolean", set("/rigid", 1), "/rigid", "true or false"},
+      {"WrongUnit", set("/vehicle/mass/unit", "g"), "/vehicle/mass/unit", "the unit \"kg\""},
+      {"WrongUnitOfACoefficientVector", set("/vehicle/quadratic_drag/unit", "kg/m"),
+       "/vehicle/quadratic_drag/unit",
+       "the unit [\"kg/m\",\"kg/m\",\"kg/m\",\"kg m^2\",\"kg m^2\",\"kg m^2\"]"},
+      {"EmptySource", set("/vehicle/mass/source", ""), "/vehicle/mass/source",
+       "a non-empty string saying where the value comes from"},
       {"NonUnitAxis", set("/links/1/joint/axis/value", json::parse("[0, 0.5, 0]")),
-       "/links/1/joint/axis/value", "unit vector"},
-      {"MissingSource", erase("/gravity", "source"), "/gravity/source", "required"},
+       "/links/1/joint/axis/value", "a unit vector"},
   };
 }
 
 class BadInputTest : public ::testing::TestWithParam<BadInput> {};
 
-TEST_P(BadInputTest, RefusedWithFilePathAndBound) {
+TEST_P(BadInputTest, RefusedWithFilePathValueAndBound) {
   json document = PaperDocument();
   GetParam().edit(document);
+  // "FILE: PATH: VALUE: expected BOUND" on one line, VALUE as the edited document holds it.
+  const json::json_pointer pointer = Pointer(GetParam().path);
+  const std::string value = document.contains(pointer) ? ShowJson(document[pointer]) : "missing";
   try {
     ParseModelParameters(document, "test.json");
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    const std::string message = e.what();
-    // "FILE: PATH: VALUE: expected BOUND" on one line.
-    EXPECT_EQ(message.rfind("test.json: " + GetParam().path + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find("expected"), std::string::npos) << message;
-    EXPECT_NE(message.find(GetParam().bound), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(std::string(e.what()),
+              "test.json: " + GetParam().path + ": " + value + ": expected " + GetParam().expected);
   }
 }
 
@@ -161,13 +192,29 @@ INSTANTIATE_TEST_SUITE_P(ModelFile, BadInputTest, ::testing::ValuesIn(BadInputs(
                            return info.param.name;
                          });
 
-TEST(ModelParametersTest, UnreadableFileNamesTheFile) {
+std::string LoadError(const std::string& path) {
   try {
-    LoadModelParameters("/nonexistent/model.json");
-    FAIL() << "accepted";
+    LoadModelParameters(path);
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/model.json"), std::string::npos);
+    return e.what();
   }
+  return "accepted";
+}
+
+TEST(ModelParametersTest, UnreadableFileNamesTheFile) {
+  EXPECT_EQ(LoadError("/nonexistent/model.json"),
+            "/nonexistent/model.json: /: unreadable: expected a readable model file");
+}
+
+TEST(ModelParametersTest, MalformedFileNamesLineAndColumn) {
+  const std::string path =
+      (std::filesystem::path(::testing::TempDir()) / "model_parameters_test_malformed.json")
+          .string();
+  std::ofstream(path) << "{\n  \"schema\": \"uvmsbench.model/1\",\n}\n";  // trailing comma
+  const std::string message = LoadError(path);
+  EXPECT_EQ(message.rfind(path + ": /: not JSON at line 3, column 1: expected valid JSON (", 0), 0u)
+      << message;
+  std::filesystem::remove(path);
 }
 
 }  // namespace

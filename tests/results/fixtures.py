@@ -1,12 +1,13 @@
 """Small synthetic inputs for the results tooling tests: a result table (uvmsbench.result/1), a
 tune table (uvmsbench.tune/1) and trace CSVs, shaped exactly like the C++ writers' output
-(studies/monte_carlo.cc, studies/tuning.cc, studies/trial.cc WriteTraceCsv) but tiny, so that
+(studies/scaleout/monte_carlo.cc, studies/tuning/, studies/simulation/trial.cc WriteTraceCsv) but tiny, so that
 the tests need no simulation and run in about a second."""
 
 import json
 import math
 import os
 import random
+import sys
 
 HEADLINE = ["rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg",
             "tv_tau_per_s", "effort_N2_s", "mean_square_input_N2"]
@@ -31,7 +32,7 @@ SLIDING = dict([("reaching_time_s", 0.4), ("sliding_fraction_min", 0.95)]
                + [(f"reaching_time_{d}_s", 0.3) for d in DOFS]
                + [(f"sliding_fraction_{d}", 0.97) for d in DOFS])
 XI = ["x_m", "y_m", "z_m", "phi_rad", "theta_rad", "psi_rad", "q1_rad", "q2_rad"]
-TAU = ["Fx_N", "Fy_N", "Fz_N", "Wx_Nm", "Wy_Nm", "Wz_Nm", "tau1_Nm", "tau2_Nm"]
+TAU = ["Fx_N", "Fy_N", "Fz_N", "Wx_N_m", "Wy_N_m", "Wz_N_m", "tau1_N_m", "tau2_N_m"]
 CONTROLLERS = [
     ("smc_eal", {"c": [1.0] * 8, "eps": [0.05] * 8, "k": 20.0}),
     ("pid", {"kp": [1400.0, 4000.0, 6600.0, 450.0, 630.0, 730.0, 3.0, 3.0],
@@ -137,7 +138,7 @@ def trial_metrics(rng, i, label, name, failed):
 def result_table(name="fixture_study", trials=3, fail=("pid", 1), controllers=CONTROLLERS,
                  values=None, disturbed=False, first_trial=None):
     """A complete, valid result table; `fail` = (label, t) marks the t-th trial failed. Rows are
-    numbered from `first_trial` (as studies/monte_carlo.cc numbers them), 0 without it.
+    numbered from `first_trial` (as studies/scaleout/monte_carlo.cc numbers them), 0 without it.
     `values`, if given, is {label: {metric: value or [one value per trial]}} and overrides (or,
     for a metric not made otherwise, adds) those metrics of that controller's rows."""
     rng = random.Random(7)
@@ -296,3 +297,11 @@ def write_json(path, doc):
     with open(path, "w", encoding="utf-8") as f:
         json.dump(doc, f, indent=1, sort_keys=True)
         f.write("\n")
+
+
+def report(failures):
+    """Prints every failed check of a self-checking test script; its exit code (1 if any)."""
+    if failures:
+        print("\n".join("FAIL " + f for f in failures), file=sys.stderr)
+        return 1
+    return 0

@@ -142,10 +142,7 @@ def main():
               text.rstrip().endswith("<!-- results:end -->"))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    if failures:
-        print("\n".join("FAIL " + f for f in failures), file=sys.stderr)
-        return 1
-    return 0
+    return fixtures.report(failures)
 
 
 

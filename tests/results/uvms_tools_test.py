@@ -140,8 +140,8 @@ def test_dof_and_input_tables():
                              "q2_rad"]
     assert ut.DOF_NAMES == ["x", "y", "z", "phi", "theta", "psi", "q1", "q2"]
     assert ut.DOF_SYMBOLS == ["x", "y", "z", "φ", "θ", "ψ", "q₁", "q₂"]
-    assert ut.TAU_COLUMNS == ["tau_Fx_N", "tau_Fy_N", "tau_Fz_N", "tau_Wx_Nm", "tau_Wy_Nm",
-                              "tau_Wz_Nm", "tau_tau1_Nm", "tau_tau2_Nm"]
+    assert ut.TAU_COLUMNS == ["tau_Fx_N", "tau_Fy_N", "tau_Fz_N", "tau_Wx_N_m", "tau_Wy_N_m",
+                              "tau_Wz_N_m", "tau_tau1_N_m", "tau_tau2_N_m"]
     assert ut.TAU_UNITS == ["N"] * 3 + ["N m"] * 5
     assert ut.TAU_TEXT == ["F_x", "F_y", "F_z", "W_x", "W_y", "W_z", "τ_1", "τ_2"]
     assert ut.TAU_TEX[6:] == [r"\tau_1", r"\tau_2"]
@@ -158,8 +158,8 @@ def test_the_scripts_labels_are_unchanged():
                                       r"$\tau_2$ [N m]"]
     assert plot_results.S_UNIT == ["m/s"] * 3 + ["rad/s"] * 5
     assert update_readme.TAU[0] == ("tau_Fx_N", "F_x", "N")
-    assert update_readme.TAU[3] == ("tau_Wx_Nm", "W_x", "N m")
-    assert update_readme.TAU[7] == ("tau_tau2_Nm", "τ_2", "N m")
+    assert update_readme.TAU[3] == ("tau_Wx_N_m", "W_x", "N m")
+    assert update_readme.TAU[7] == ("tau_tau2_N_m", "τ_2", "N m")
 
 
 # --- tables --------------------------------------------------------------------------------------

@@ -74,7 +74,7 @@ def main():
         fixtures.write_json(os.path.join(good, "tune_fixture.json"), tune)
         expect("valid result and tune tables pass", good, 0, "2 of 2 file(s) valid")
         # compare_tuned.json runs trials first_trial .. first_trial + trials - 1, and its rows
-        # carry those numbers (studies/monte_carlo.cc).
+        # carry those numbers (studies/scaleout/monte_carlo.cc).
         held_out = os.path.join(tmp, "held_out")
         fixtures.write_json(os.path.join(held_out, "compare_tuned.json"),
                             fixtures.result_table("compare_tuned", first_trial=1000))
@@ -163,10 +163,7 @@ def main():
                schemas=schemas)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    if failures:
-        print("\n".join("FAIL " + f for f in failures), file=sys.stderr)
-        return 1
-    return 0
+    return fixtures.report(failures)
 
 
 

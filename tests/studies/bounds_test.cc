@@ -8,8 +8,10 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
 #include "studies/cli/commands.h"
@@ -24,9 +26,9 @@ const ModelParameters& Paper() {
 }
 
 /// At rest at zero attitude with the paper's joint angles (10, 20) deg.
-TrajectoryPoint RestingReference() {
-  TrajectoryPoint point;
-  point.position << 0, 0, 0, 0, 0, 0, 10 * std::numbers::pi / 180, 20 * std::numbers::pi / 180;
+Reference RestingReference() {
+  Reference point;
+  point.xi_d << 0, 0, 0, 0, 0, 0, 10 * std::numbers::pi / 180, 20 * std::numbers::pi / 180;
   return point;
 }
 
@@ -51,17 +53,17 @@ TEST(BoundsTest, VehicleMassMismatchOnASurgeAccelerationByHand) {
   const double dm = Paper().vehicle.mass_kg - nominal_parameters.vehicle.mass_kg;
   const double a = 0.3;  // [m/s^2]
   for (const double u : {0.0, 0.5}) {
-    TrajectoryPoint point = RestingReference();
-    point.velocity[0] = u;  // surge drag is then the same in both models
-    point.acceleration[0] = a;
+    Reference point = RestingReference();
+    point.xi_d_dot[0] = u;  // surge drag is then the same in both models
+    point.xi_d_ddot[0] = a;
     const Vector8 d = MatchedDisturbance(plant, nominal, point, {});
-    const Matrix8 Mhat_inverse = nominal.MassMatrix(point.position).inverse();
+    const Matrix8 Mhat_inverse = nominal.MassMatrix(point.xi_d).inverse();
     const Vector8 expected = Mhat_inverse.col(0) * dm * a;
     EXPECT_TRUE(RelativelyNear(d, expected, 1e-12)) << "u = " << u;
     EXPECT_NEAR(d[0], dm * a * Mhat_inverse(0, 0), 1e-12 * std::abs(d[0])) << "u = " << u;
     // The surge error is of the order of the mass error over the surge inertia (vehicle, added
     // mass and arm): d_x ~ dm a / M_xx, within the arm's coupling.
-    EXPECT_GT(d[0], 0.9 * dm * a / nominal.MassMatrix(point.position)(0, 0));
+    EXPECT_GT(d[0], 0.9 * dm * a / nominal.MassMatrix(point.xi_d)(0, 0));
   }
 }
 
@@ -78,13 +80,13 @@ TEST(BoundsTest, RigidVehicleMassMismatchAddsTheWeight) {
   const UvmsModel plant(true_parameters), nominal(nominal_parameters);
   const double dm = true_parameters.vehicle.mass_kg - nominal_parameters.vehicle.mass_kg;
   const double a = -0.2, g = true_parameters.gravity_mps2;
-  TrajectoryPoint point = RestingReference();
-  point.velocity[0] = 0.4;
-  point.acceleration[0] = a;
+  Reference point = RestingReference();
+  point.xi_d_dot[0] = 0.4;
+  point.xi_d_ddot[0] = a;
   Vector8 dtau = Vector8::Zero();
   dtau[0] = dm * a;
   dtau[2] = -dm * g;
-  const Vector8 expected = nominal.MassMatrix(point.position).inverse() * dtau;
+  const Vector8 expected = nominal.MassMatrix(point.xi_d).inverse() * dtau;
   EXPECT_TRUE(RelativelyNear(MatchedDisturbance(plant, nominal, point, {}), expected, 1e-12));
 }
 
@@ -95,14 +97,14 @@ TEST(BoundsTest, YawMapsTheBodyFrameErrorIntoTheEarthFrame) {
   nominal_parameters.vehicle.mass_kg *= 1.2;
   const UvmsModel plant(Paper()), nominal(nominal_parameters);
   const double dm = Paper().vehicle.mass_kg - nominal_parameters.vehicle.mass_kg;
-  TrajectoryPoint point = RestingReference();
-  point.position[5] = std::numbers::pi / 6;
-  point.acceleration[0] = 0.25;
-  const Matrix3 R = RotationZyx(0, 0, point.position[5]);
+  Reference point = RestingReference();
+  point.xi_d[5] = std::numbers::pi / 6;
+  point.xi_d_ddot[0] = 0.25;
+  const Matrix3 R = RotationZyx(0, 0, point.xi_d[5]);
   Vector8 dtau = Vector8::Zero();
-  dtau.head<3>() = dm * R.transpose() * point.acceleration.head<3>();
+  dtau.head<3>() = dm * R.transpose() * point.xi_d_ddot.head<3>();
   const Vector8 expected =
-      KinematicJacobian(point.position) * nominal.MassMatrix(point.position).inverse() * dtau;
+      KinematicJacobian(point.xi_d) * nominal.MassMatrix(point.xi_d).inverse() * dtau;
   EXPECT_TRUE(RelativelyNear(MatchedDisturbance(plant, nominal, point, {}), expected, 1e-12));
 }
 
@@ -126,8 +128,8 @@ TEST(BoundsTest, SteadyCurrentAtRestIsFossensDragAndMunkMoment) {
   dtau[0] = drag[0] * std::abs(ur) * ur;
   dtau[1] = drag[1] * std::abs(vr) * vr;
   dtau[5] = (MA(1, 1) - MA(0, 0)) * ur * vr;
-  const TrajectoryPoint point = RestingReference();
-  const Matrix8 M_inverse = plant.MassMatrix(point.position).inverse();
+  const Reference point = RestingReference();
+  const Matrix8 M_inverse = plant.MassMatrix(point.xi_d).inverse();
   EXPECT_TRUE(
       RelativelyNear(MatchedDisturbance(plant, plant, point, current), M_inverse * dtau, 1e-12));
 
@@ -155,14 +157,14 @@ TEST(BoundsTest, SurfaceNoiseAtRestAtZeroAttitudeByHand) {
 // noise turns the measured velocity v by (n_phi, n_theta, n_psi) x v and adds, on x,
 // sigma_theta^2 v_z^2 + sigma_psi^2 v_y^2 (and cyclically on y and z).
 TEST(BoundsTest, SurfaceNoiseOfAMovingReferenceAddsTheRotatedVelocity) {
-  TrajectoryPoint point = RestingReference();
-  point.velocity << 0.3, -0.2, 0.5, 0, 0, 0, 0, 0;
+  Reference point = RestingReference();
+  point.xi_d_dot << 0.3, -0.2, 0.5, 0, 0, 0, 0, 0;
   const Vector8 c = Vector8::Constant(1.5);
   const Vector8 sx =
       (Vector8() << 0.01, 0.01, 0.01, 0.002, 0.003, 0.004, 0.0035, 0.0035).finished();
   const Vector8 sz = Vector8::Constant(0.005);
   const Vector8 sigma = SurfaceNoiseStd(point, c, sx, sz);
-  const Vector3 v = point.velocity.head<3>();
+  const Vector3 v = point.xi_d_dot.head<3>();
   const Vector3 sa = sx.segment<3>(3);
   const Vector3 rotated(sa[1] * sa[1] * v[2] * v[2] + sa[2] * sa[2] * v[1] * v[1],
                         sa[2] * sa[2] * v[0] * v[0] + sa[0] * sa[0] * v[2] * v[2],
@@ -178,21 +180,21 @@ TEST(BoundsTest, SurfaceNoiseOfAMovingReferenceAddsTheRotatedVelocity) {
 // controller computes, s = c (xi_d - xi_m) + xi_d_dot - J(xi_m) zeta_m (step 1e-6 max(1, |x|);
 // truncation ~1e-12 and rounding ~1e-10 relative, hence the stated 1e-8).
 TEST(BoundsTest, SurfaceNoiseMatchesFiniteDifferencesOfS) {
-  TrajectoryPoint point;
-  point.position << 1, -2, 3, 0.2, -0.3, 1.0, 0.4, -0.5;
-  point.velocity << 0.3, -0.2, 0.5, 0.05, -0.04, 0.1, 0.2, -0.1;
+  Reference point;
+  point.xi_d << 1, -2, 3, 0.2, -0.3, 1.0, 0.4, -0.5;
+  point.xi_d_dot << 0.3, -0.2, 0.5, 0.05, -0.04, 0.1, 0.2, -0.1;
   const Vector8 zeta_d = BodyReferenceOf(point).zeta;
   const Vector8 c = (Vector8() << 1, 2, 0.5, 1, 3, 1, 2, 1).finished();
   const Vector8 sx = (Vector8() << 0.01, 0.02, 0.01, 0.003, 0.004, 0.005, 0.0035, 0.002).finished();
   const Vector8 sz =
       (Vector8() << 0.005, 0.004, 0.006, 0.002, 0.003, 0.001, 0.0035, 0.001).finished();
   const auto s = [&](const Vector8& xi_m, const Vector8& zeta_m) -> Vector8 {
-    return c.cwiseProduct(point.position - xi_m) + point.velocity - XiDot(xi_m, zeta_m);
+    return c.cwiseProduct(point.xi_d - xi_m) + point.xi_d_dot - XiDot(xi_m, zeta_m);
   };
   Vector8 variance = Vector8::Zero();
   for (int k = 0; k < kNumDof; ++k) {
-    const double hx = 1e-6 * std::max(1.0, std::abs(point.position[k]));
-    Vector8 up = point.position, down = point.position;
+    const double hx = 1e-6 * std::max(1.0, std::abs(point.xi_d[k]));
+    Vector8 up = point.xi_d, down = point.xi_d;
     up[k] += hx;
     down[k] -= hx;
     variance += ((s(up, zeta_d) - s(down, zeta_d)) / (2 * hx)).cwiseAbs2() * sx[k] * sx[k];
@@ -200,8 +202,7 @@ TEST(BoundsTest, SurfaceNoiseMatchesFiniteDifferencesOfS) {
     Vector8 zu = zeta_d, zd = zeta_d;
     zu[k] += hz;
     zd[k] -= hz;
-    variance +=
-        ((s(point.position, zu) - s(point.position, zd)) / (2 * hz)).cwiseAbs2() * sz[k] * sz[k];
+    variance += ((s(point.xi_d, zu) - s(point.xi_d, zd)) / (2 * hz)).cwiseAbs2() * sz[k] * sz[k];
   }
   const Vector8 sigma = SurfaceNoiseStd(point, c, sx, sz);
   for (int i = 0; i < kNumDof; ++i) {
@@ -210,7 +211,8 @@ TEST(BoundsTest, SurfaceNoiseMatchesFiniteDifferencesOfS) {
 }
 
 nlohmann::json SmallStudy() {
-  nlohmann::json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/compare_current_noise.json");
+  nlohmann::json doc = ReadJsonFile(
+      std::string(UVMS_SOURCE_DIR) + "/studies/compare_current_noise.json", "a study file");
   doc["model"] = DefaultModelPath();
   doc["duration_s"] = 3.0;
   doc["metrics"]["transient_s"] = 1.0;
@@ -295,7 +297,22 @@ TEST(BoundsTest, DeterministicOnAnyNumberOfThreads) {
   EXPECT_EQ(one.at("schema"), "uvmsbench.bounds/1");
   EXPECT_EQ(one.at("d_abs_max_per_trial").size(), 4u);
   EXPECT_EQ(one.at("sigma_s").at("c=1").at("c"), nlohmann::json(std::vector<double>(8, 1.0)));
-  EXPECT_EQ(one.at("dofs").size(), 8u);
+  EXPECT_EQ(one.at("dofs"), nlohmann::json({"x", "y", "z", "phi", "theta", "psi", "q1", "q2"}));
+  EXPECT_EQ(one.at("units"), nlohmann::json({"m/s^2", "m/s^2", "m/s^2", "rad/s^2", "rad/s^2",
+                                             "rad/s^2", "rad/s^2", "rad/s^2"}));
+}
+
+TEST(BoundsTest, TableRowsNameTheDofAndItsUnits) {
+  DisturbanceBounds bounds;
+  bounds.sigma_s.push_back(SurfaceNoise{.label = "c=1"});
+  std::istringstream table(FormatDisturbanceBounds(bounds));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(table, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2u + kNumDof);
+  // dof (6), unit of d (8), three quantiles (11 each), the unit of s (7) and sigma_s.
+  EXPECT_EQ(lines[2], "x      m/s^2     0.0000e+00  0.0000e+00  0.0000e+00   m/s      0.0000e+00");
+  EXPECT_EQ(lines[6], "theta  rad/s^2   0.0000e+00  0.0000e+00  0.0000e+00   rad/s    0.0000e+00");
+  EXPECT_EQ(lines[9], "q2     rad/s^2   0.0000e+00  0.0000e+00  0.0000e+00   rad/s    0.0000e+00");
 }
 
 TEST(BoundsTest, RefusesNonPositiveTrials) {

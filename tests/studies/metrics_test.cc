@@ -2,6 +2,7 @@
 // a decaying exponential (docs/metrics.md gives the formulas).
 
 #include "studies/analysis/metrics.h"
+#include "studies/analysis/metric_names.h"
 
 #include <gtest/gtest.h>
 
@@ -324,9 +325,16 @@ TEST(MetricsTest, RefusesMalformedTraces) {
   Trace backwards = trace;
   backwards.t[3] = backwards.t[2];
   EXPECT_THROW(ComputeMetrics(backwards, {}), std::invalid_argument);
+  // Options built in code are held to the reader's bounds, by the same table.
   MetricsOptions bad;
   bad.settling_band_joint_deg = 0.0;
-  EXPECT_THROW(ComputeMetrics(trace, bad), std::invalid_argument);
+  try {
+    ComputeMetrics(trace, bad);
+    ADD_FAILURE() << "accepted a zero settling band";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "metrics options: /settling_band_joint_deg: 0: expected a finite number > 0 [deg]");
+  }
   // A non-finite sample makes the metrics it enters NaN.
   trace.tau[4][1] = std::nan("");
   const TrialMetrics m = ComputeMetrics(trace, {});
@@ -352,11 +360,9 @@ TEST(MetricsTest, OptionsFromJson) {
     return std::string("accepted");
   };
   EXPECT_EQ(message({{"transient", 1}}),
-            "s.json: /metrics/transient: 1: expected no such key (known: transient_s, "
-            "tracking_duration_s, "
-            "robustness_shift_s, "
-            "settling_band_position_m, settling_band_attitude_deg, settling_band_joint_deg, "
-            "hf_cutoff_hz, hf_segment_s)");
+            "s.json: /metrics/transient: 1: expected one of the keys: transient_s, "
+            "tracking_duration_s, robustness_shift_s, settling_band_position_m, "
+            "settling_band_attitude_deg, settling_band_joint_deg, hf_cutoff_hz, hf_segment_s");
   EXPECT_EQ(message({{"hf_cutoff_hz", 0}}),
             "s.json: /metrics/hf_cutoff_hz: 0: expected a finite number > 0 [Hz]");
   EXPECT_EQ(message({{"transient_s", -1}}),
@@ -364,6 +370,29 @@ TEST(MetricsTest, OptionsFromJson) {
   EXPECT_EQ(message({{"transient_s", "10"}}),
             "s.json: /metrics/transient_s: \"10\": expected a finite number >= 0 [s]");
   EXPECT_EQ(message(json::array()), "s.json: /metrics: []: expected an object");
+  EXPECT_EQ(message({{"hf_segment_s", true}}),
+            "s.json: /metrics/hf_segment_s: true: expected a finite number > 0 [s]");
+  // The one table: every key read is written back, in the struct's order, and checked.
+  ASSERT_EQ(MetricsOptions::Fields().size(), 8u);
+  const json defaults = ToJson(MetricsOptions{});
+  for (const MetricsOptions::Field& f : MetricsOptions::Fields()) {
+    EXPECT_EQ(defaults.at(std::string(f.key)), MetricsOptions{}.*f.member) << f.key;
+  }
+  EXPECT_EQ(defaults.dump(),
+            R"({"hf_cutoff_hz":5.0,"hf_segment_s":10.0,"robustness_shift_s":10.0,)"
+            R"("settling_band_attitude_deg":0.5,"settling_band_joint_deg":0.5,)"
+            R"("settling_band_position_m":0.01,"tracking_duration_s":0.0,"transient_s":0.0})");
+  EXPECT_NO_THROW(CheckMetricsOptions(MetricsOptions{}, "code"));
+  custom.tracking_duration_s = -1.0;
+  EXPECT_EQ(message(ToJson(custom)),
+            "s.json: /metrics/tracking_duration_s: -1: expected a finite number >= 0 [s]");
+  try {
+    CheckMetricsOptions(custom, "code", "/metrics");
+    ADD_FAILURE() << "accepted a negative tracking duration";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "code: /metrics/tracking_duration_s: -1: expected a finite number >= 0 [s]");
+  }
 }
 
 TEST(MetricsTest, TenThousandSamplesAreFast) {

@@ -26,17 +26,17 @@ Trajectory Parse(const json& j) { return Trajectory::FromJson(j, "study.json"); 
 void ExpectDerivativesMatchFiniteDifferences(const Trajectory& trajectory, double t) {
   const double eps = std::numeric_limits<double>::epsilon();
   const double h = std::cbrt(eps) * std::max(1.0, std::abs(t));
-  const TrajectoryPoint p = trajectory.Evaluate(t);
-  const TrajectoryPoint plus = trajectory.Evaluate(t + h);
-  const TrajectoryPoint minus = trajectory.Evaluate(t - h);
-  const Vector8 velocity_fd = (plus.position - minus.position) / (2.0 * h);
-  const Vector8 acceleration_fd = (plus.velocity - minus.velocity) / (2.0 * h);
+  const Reference p = trajectory.Evaluate(t);
+  const Reference plus = trajectory.Evaluate(t + h);
+  const Reference minus = trajectory.Evaluate(t - h);
+  const Vector8 velocity_fd = (plus.xi_d - minus.xi_d) / (2.0 * h);
+  const Vector8 acceleration_fd = (plus.xi_d_dot - minus.xi_d_dot) / (2.0 * h);
   for (int i = 0; i < kNumDof; ++i) {
-    EXPECT_NEAR(p.velocity[i], velocity_fd[i],
-                std::cbrt(eps) * std::max(1.0, std::abs(p.velocity[i])))
+    EXPECT_NEAR(p.xi_d_dot[i], velocity_fd[i],
+                std::cbrt(eps) * std::max(1.0, std::abs(p.xi_d_dot[i])))
         << trajectory.type() << " dof " << i << " t " << t;
-    EXPECT_NEAR(p.acceleration[i], acceleration_fd[i],
-                std::cbrt(eps) * std::max(1.0, std::abs(p.acceleration[i])))
+    EXPECT_NEAR(p.xi_d_ddot[i], acceleration_fd[i],
+                std::cbrt(eps) * std::max(1.0, std::abs(p.xi_d_ddot[i])))
         << trajectory.type() << " dof " << i << " t " << t;
   }
 }
@@ -54,28 +54,28 @@ TEST(HelixTest, DefaultIsThePapersHelix) {
   const Trajectory helix;
   EXPECT_EQ(helix.type(), "helix");
   for (double t : {0.0, 3.7, 12.5, 50.0, 99.9}) {
-    const TrajectoryPoint p = helix.Evaluate(t);
+    const Reference p = helix.Evaluate(t);
     const double w = 0.04 * kPi;
-    EXPECT_NEAR(p.position[0], 4.0 * std::cos(w * t), 1e-14);
-    EXPECT_NEAR(p.position[1], 4.0 * std::sin(w * t), 1e-14);
-    EXPECT_NEAR(p.position[2], 0.5 * t, 1e-14);
-    EXPECT_EQ(p.position.segment<3>(3), Vector3::Zero());
-    EXPECT_NEAR(p.position[6], 10.0 * kDeg, 1e-16);
-    EXPECT_NEAR(p.position[7], 20.0 * kDeg, 1e-16);
-    EXPECT_NEAR(p.velocity[0], -4.0 * w * std::sin(w * t), 1e-14);
-    EXPECT_NEAR(p.velocity[1], 4.0 * w * std::cos(w * t), 1e-14);
-    EXPECT_EQ(p.velocity[2], 0.5);
-    EXPECT_NEAR(p.acceleration[0], -4.0 * w * w * std::cos(w * t), 1e-14);
-    EXPECT_EQ(p.acceleration[2], 0.0);
-    EXPECT_EQ(p.velocity.tail<5>().norm() + p.acceleration.tail<6>().norm(), 0.0);
+    EXPECT_NEAR(p.xi_d[0], 4.0 * std::cos(w * t), 1e-14);
+    EXPECT_NEAR(p.xi_d[1], 4.0 * std::sin(w * t), 1e-14);
+    EXPECT_NEAR(p.xi_d[2], 0.5 * t, 1e-14);
+    EXPECT_EQ(p.xi_d.segment<3>(3), Vector3::Zero());
+    EXPECT_NEAR(p.xi_d[6], 10.0 * kDeg, 1e-16);
+    EXPECT_NEAR(p.xi_d[7], 20.0 * kDeg, 1e-16);
+    EXPECT_NEAR(p.xi_d_dot[0], -4.0 * w * std::sin(w * t), 1e-14);
+    EXPECT_NEAR(p.xi_d_dot[1], 4.0 * w * std::cos(w * t), 1e-14);
+    EXPECT_EQ(p.xi_d_dot[2], 0.5);
+    EXPECT_NEAR(p.xi_d_ddot[0], -4.0 * w * w * std::cos(w * t), 1e-14);
+    EXPECT_EQ(p.xi_d_ddot[2], 0.0);
+    EXPECT_EQ(p.xi_d_dot.tail<5>().norm() + p.xi_d_ddot.tail<6>().norm(), 0.0);
   }
   // A quarter turn (12.5 s) reaches (0, 4, 6.25) m; the speed along the circle is r omega.
-  const TrajectoryPoint quarter = helix.Evaluate(12.5);
-  EXPECT_NEAR(quarter.position[0], 0.0, 1e-14);
-  EXPECT_NEAR(quarter.position[1], 4.0, 1e-14);
-  EXPECT_NEAR(quarter.position[2], 6.25, 1e-14);
-  EXPECT_NEAR(quarter.velocity.head<2>().norm(), 4.0 * 0.04 * kPi, 1e-14);
-  EXPECT_NEAR(quarter.acceleration.head<2>().norm(), 4.0 * std::pow(0.04 * kPi, 2), 1e-15);
+  const Reference quarter = helix.Evaluate(12.5);
+  EXPECT_NEAR(quarter.xi_d[0], 0.0, 1e-14);
+  EXPECT_NEAR(quarter.xi_d[1], 4.0, 1e-14);
+  EXPECT_NEAR(quarter.xi_d[2], 6.25, 1e-14);
+  EXPECT_NEAR(quarter.xi_d_dot.head<2>().norm(), 4.0 * 0.04 * kPi, 1e-14);
+  EXPECT_NEAR(quarter.xi_d_ddot.head<2>().norm(), 4.0 * std::pow(0.04 * kPi, 2), 1e-15);
 }
 
 TEST(HelixTest, ParametersAndDerivatives) {
@@ -86,11 +86,11 @@ TEST(HelixTest, ParametersAndDerivatives) {
                                   {"center_m", {1.0, -2.0, 3.0}},
                                   {"attitude_rad", {0.1, -0.2, 1.5}},
                                   {"joints_rad", {0.3, -0.4}}});
-  const TrajectoryPoint p = helix.Evaluate(5.0);  // a quarter turn
-  EXPECT_NEAR(p.position[0], 1.0, 1e-14);
-  EXPECT_NEAR(p.position[1], 0.5, 1e-14);
-  EXPECT_NEAR(p.position[2], 2.5, 1e-14);
-  EXPECT_EQ(p.position.tail<5>(), Xi(0, 0, 0, 0.1, -0.2, 1.5, 0.3, -0.4).tail<5>());
+  const Reference p = helix.Evaluate(5.0);  // a quarter turn
+  EXPECT_NEAR(p.xi_d[0], 1.0, 1e-14);
+  EXPECT_NEAR(p.xi_d[1], 0.5, 1e-14);
+  EXPECT_NEAR(p.xi_d[2], 2.5, 1e-14);
+  EXPECT_EQ(p.xi_d.tail<5>(), Xi(0, 0, 0, 0.1, -0.2, 1.5, 0.3, -0.4).tail<5>());
   for (double t : {0.0, 1.3, 7.0, 42.0, 100.0}) ExpectDerivativesMatchFiniteDifferences(helix, t);
 }
 
@@ -100,12 +100,12 @@ TEST(SetpointTest, StepsAtTheStepTime) {
              {"step_time_s", 2.0},
              {"initial", {{"position_m", {1, 2, 3}}}},
              {"target", {{"attitude_rad", {0.1, 0.2, 0.3}}, {"joints_rad", {0.5, 0.6}}}}});
-  EXPECT_EQ(step.Evaluate(1.999).position, Xi(1, 2, 3, 0, 0, 0, 0, 0));
-  EXPECT_EQ(step.Evaluate(2.0).position, Xi(0, 0, 0, 0.1, 0.2, 0.3, 0.5, 0.6));
-  EXPECT_EQ(step.Evaluate(50.0).position, Xi(0, 0, 0, 0.1, 0.2, 0.3, 0.5, 0.6));
+  EXPECT_EQ(step.Evaluate(1.999).xi_d, Xi(1, 2, 3, 0, 0, 0, 0, 0));
+  EXPECT_EQ(step.Evaluate(2.0).xi_d, Xi(0, 0, 0, 0.1, 0.2, 0.3, 0.5, 0.6));
+  EXPECT_EQ(step.Evaluate(50.0).xi_d, Xi(0, 0, 0, 0.1, 0.2, 0.3, 0.5, 0.6));
   for (double t : {0.0, 1.0, 2.0, 3.0}) {
-    EXPECT_EQ(step.Evaluate(t).velocity, Vector8::Zero());
-    EXPECT_EQ(step.Evaluate(t).acceleration, Vector8::Zero());
+    EXPECT_EQ(step.Evaluate(t).xi_d_dot, Vector8::Zero());
+    EXPECT_EQ(step.Evaluate(t).xi_d_ddot, Vector8::Zero());
   }
 }
 
@@ -119,34 +119,34 @@ TEST(WaypointTest, PassesThroughWaypointsAtRest) {
   const auto& waypoints = std::get<WaypointTrajectory>(path.kind()).waypoints;
   ASSERT_EQ(waypoints.size(), 3u);
   for (const auto& w : waypoints) {
-    const TrajectoryPoint p = path.Evaluate(w.time_s);
-    EXPECT_LT((p.position - w.xi).norm(), 1e-14) << w.time_s;
-    EXPECT_LT(p.velocity.norm(), 1e-14) << w.time_s;
-    EXPECT_LT(p.acceleration.norm(), 1e-14) << w.time_s;
+    const Reference p = path.Evaluate(w.time_s);
+    EXPECT_LT((p.xi_d - w.xi).norm(), 1e-14) << w.time_s;
+    EXPECT_LT(p.xi_d_dot.norm(), 1e-14) << w.time_s;
+    EXPECT_LT(p.xi_d_ddot.norm(), 1e-14) << w.time_s;
     // Just before the waypoint, the segment that ends there arrives at rest too.
-    const TrajectoryPoint before = path.Evaluate(w.time_s - 1e-9);
-    EXPECT_LT((before.position - w.xi).norm(), 1e-12) << w.time_s;
-    EXPECT_LT(before.velocity.norm(), 1e-12) << w.time_s;
-    EXPECT_LT(before.acceleration.norm(), 1e-6) << w.time_s;
+    const Reference before = path.Evaluate(w.time_s - 1e-9);
+    EXPECT_LT((before.xi_d - w.xi).norm(), 1e-12) << w.time_s;
+    EXPECT_LT(before.xi_d_dot.norm(), 1e-12) << w.time_s;
+    EXPECT_LT(before.xi_d_ddot.norm(), 1e-6) << w.time_s;
   }
   // Rests at the ends.
-  EXPECT_EQ(path.Evaluate(0.0).position, waypoints.front().xi);
-  EXPECT_EQ(path.Evaluate(100.0).position, waypoints.back().xi);
+  EXPECT_EQ(path.Evaluate(0.0).xi_d, waypoints.front().xi);
+  EXPECT_EQ(path.Evaluate(100.0).xi_d, waypoints.back().xi);
   // Mid-segment, the minimum-jerk shape is at half way with its peak speed 15/8 d / T.
-  const TrajectoryPoint mid = path.Evaluate(3.0);
+  const Reference mid = path.Evaluate(3.0);
   const Vector8 delta = waypoints[1].xi - waypoints[0].xi;
-  EXPECT_LT((mid.position - (waypoints[0].xi + 0.5 * delta)).norm(), 1e-14);
-  EXPECT_LT((mid.velocity - 15.0 / 8.0 * delta / 4.0).norm(), 1e-14);
-  EXPECT_LT(mid.acceleration.norm(), 1e-14);
+  EXPECT_LT((mid.xi_d - (waypoints[0].xi + 0.5 * delta)).norm(), 1e-14);
+  EXPECT_LT((mid.xi_d_dot - 15.0 / 8.0 * delta / 4.0).norm(), 1e-14);
+  EXPECT_LT(mid.xi_d_ddot.norm(), 1e-14);
   for (double t : {1.2, 2.0, 3.3, 4.9, 5.4, 6.0}) ExpectDerivativesMatchFiniteDifferences(path, t);
 }
 
 TEST(WaypointTest, SingleWaypointIsConstant) {
   const Trajectory one =
       Parse({{"type", "waypoints"}, {"waypoints", {{{"time_s", 0}, {"position_m", {1, 1, 1}}}}}});
-  EXPECT_EQ(one.Evaluate(-1.0).position, Xi(1, 1, 1, 0, 0, 0, 0, 0));
-  EXPECT_EQ(one.Evaluate(3.0).position, Xi(1, 1, 1, 0, 0, 0, 0, 0));
-  EXPECT_EQ(one.Evaluate(3.0).velocity, Vector8::Zero());
+  EXPECT_EQ(one.Evaluate(-1.0).xi_d, Xi(1, 1, 1, 0, 0, 0, 0, 0));
+  EXPECT_EQ(one.Evaluate(3.0).xi_d, Xi(1, 1, 1, 0, 0, 0, 0, 0));
+  EXPECT_EQ(one.Evaluate(3.0).xi_d_dot, Vector8::Zero());
 }
 
 TEST(TrajectoryTest, EvaluateAllocatesNothing) {
@@ -160,8 +160,8 @@ TEST(TrajectoryTest, EvaluateAllocatesNothing) {
   double sink = 0.0;
   testing::NoAllocationScope scope;
   for (double t = 0.0; t < 4.0; t += 0.01) {
-    sink += helix.Evaluate(t).acceleration.sum() + path.Evaluate(t).velocity.sum() +
-            step.Evaluate(t).position.sum();
+    sink += helix.Evaluate(t).xi_d_ddot.sum() + path.Evaluate(t).xi_d_dot.sum() +
+            step.Evaluate(t).xi_d.sum();
   }
   EXPECT_EQ(scope.Allocations(), 0u);
   EXPECT_TRUE(std::isfinite(sink));
@@ -185,50 +185,56 @@ TEST(TrajectoryTest, JsonEchoFillsDefaultsAndRoundTrips) {
             (std::vector<std::string_view>{"helix", "setpoint", "waypoints"}));
 }
 
-// Every refusal names the file, the JSON path, the value and the bound.
-void ExpectRefused(const json& j, const std::string& path, const std::string& value,
-                   const std::string& expected) {
+// Every refusal is the one line "study.json: POINTER: VALUE: expected WHAT".
+void ExpectRefused(const json& j, const std::string& message) {
   try {
     Parse(j);
     ADD_FAILURE() << "accepted " << j.dump();
   } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("study.json: " + path + ": " + value + ": expected"), std::string::npos)
-        << message;
-    EXPECT_NE(message.find(expected), std::string::npos) << message;
+    EXPECT_EQ(std::string(e.what()), "study.json: " + message) << j.dump();
   }
 }
 
 TEST(TrajectoryTest, RefusesBadInput) {
-  ExpectRefused(json::array(), "/trajectory", "[]", "an object");
-  ExpectRefused({{"type", "spiral"}}, "/trajectory/type", "\"spiral\"",
-                "known: helix, setpoint, waypoints");
-  ExpectRefused({{"type", 3}}, "/trajectory/type", "3", "known: helix");
-  ExpectRefused({{"radius", 4}}, "/trajectory/radius", "4", "no such key (known: type, radius_m");
-  ExpectRefused({{"radius_m", -1}}, "/trajectory/radius_m", "-1", ">= 0 [m]");
-  ExpectRefused({{"period_s", 0}}, "/trajectory/period_s", "0", "> 0 [s]");
-  ExpectRefused({{"period_s", "50"}}, "/trajectory/period_s", "\"50\"", "a finite number");
-  ExpectRefused({{"descent_rate_mps", true}}, "/trajectory/descent_rate_mps", "true",
-                "a finite number [m/s]");
-  ExpectRefused({{"attitude_rad", {0, 1.6, 0}}}, "/trajectory/attitude_rad/1", "1.6",
-                "in (-1.5708, 1.5708) [rad]");
-  ExpectRefused({{"joints_rad", {0, 1, 2}}}, "/trajectory/joints_rad", "[0,1,2]",
-                "an array of 2 numbers");
-  ExpectRefused({{"type", "setpoint"}, {"step_time_s", -1}}, "/trajectory/step_time_s", "-1",
-                ">= 0 [s]");
+  ExpectRefused(json::array(), "/trajectory: []: expected an object");
+  ExpectRefused({{"type", "spiral"}},
+                "/trajectory/type: \"spiral\": expected one of: helix, setpoint, waypoints");
+  ExpectRefused({{"type", 3}}, "/trajectory/type: 3: expected one of: helix, setpoint, waypoints");
+  ExpectRefused({{"radius", 4}},
+                "/trajectory/radius: 4: expected one of the keys: type, radius_m, period_s, "
+                "descent_rate_mps, center_m, attitude_rad, joints_rad");
+  ExpectRefused({{"radius_m", -1}}, "/trajectory/radius_m: -1: expected a finite number >= 0 [m]");
+  ExpectRefused({{"period_s", 0}}, "/trajectory/period_s: 0: expected a finite number > 0 [s]");
+  ExpectRefused({{"period_s", "50"}},
+                "/trajectory/period_s: \"50\": expected a finite number > 0 [s]");
+  ExpectRefused({{"descent_rate_mps", true}},
+                "/trajectory/descent_rate_mps: true: expected a finite number [m/s]");
+  ExpectRefused({{"attitude_rad", {0, 1.6, 0}}},
+                "/trajectory/attitude_rad/1: 1.6: expected a finite number in "
+                "(-1.5707963267948966, 1.5707963267948966) [rad]");
+  ExpectRefused({{"joints_rad", {0, 1, 2}}},
+                "/trajectory/joints_rad: [0,1,2]: expected an array of 2 numbers, each a finite "
+                "number");
+  ExpectRefused({{"type", "setpoint"}, {"step_time_s", -1}},
+                "/trajectory/step_time_s: -1: expected a finite number >= 0 [s]");
   ExpectRefused({{"type", "setpoint"}, {"target", {{"position", {1, 2, 3}}}}},
-                "/trajectory/target/position", "[1,2,3]", "known: position_m");
-  ExpectRefused({{"type", "setpoint"}, {"radius_m", 1}}, "/trajectory/radius_m", "1",
-                "no such key");
-  ExpectRefused({{"type", "waypoints"}}, "/trajectory/waypoints", "missing", "required");
-  ExpectRefused({{"type", "waypoints"}, {"waypoints", json::array()}}, "/trajectory/waypoints",
-                "[]", "a non-empty array");
+                "/trajectory/target/position: [1,2,3]: expected one of the keys: position_m, "
+                "attitude_rad, joints_rad");
+  ExpectRefused({{"type", "setpoint"}, {"radius_m", 1}},
+                "/trajectory/radius_m: 1: expected one of the keys: type, step_time_s, initial, "
+                "target");
+  ExpectRefused({{"type", "waypoints"}},
+                "/trajectory/waypoints: missing: expected a value (the key is required)");
+  ExpectRefused({{"type", "waypoints"}, {"waypoints", json::array()}},
+                "/trajectory/waypoints: []: expected a non-empty array of waypoints");
   ExpectRefused({{"type", "waypoints"}, {"waypoints", {{{"position_m", {1, 2, 3}}}}}},
-                "/trajectory/waypoints/0/time_s", "missing", "required");
+                "/trajectory/waypoints/0/time_s: missing: expected a value (the key is required)");
   ExpectRefused({{"type", "waypoints"}, {"waypoints", {{{"time_s", 2}}, {{"time_s", 2}}}}},
-                "/trajectory/waypoints/1/time_s", "2", "> 2 [s]");
+                "/trajectory/waypoints/1/time_s: 2: expected a finite number > 2 [s]");
   ExpectRefused({{"type", "waypoints"}, {"waypoints", {{{"time_s", -0.5}}}}},
-                "/trajectory/waypoints/0/time_s", "-0.5", ">= 0 [s]");
+                "/trajectory/waypoints/0/time_s: -0.5: expected a finite number >= 0 [s]");
+  ExpectRefused({{"type", "waypoints"}, {"waypoints", {3}}},
+                "/trajectory/waypoints/0: 3: expected an object");
 }
 
 TEST(TrajectoryTest, ConstructorRefusesBadParameters) {

@@ -2,6 +2,8 @@
 // file accepts, the start as the first evaluation, the best kept, the budget, the seed, native
 // and penalty constraints, and NLopt's exits that are not failures.
 
+#include "studies/tuning/optimizer.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,8 +13,6 @@
 #include <string>
 #include <tuple>
 #include <vector>
-
-#include "studies/tuning/tuning.h"
 
 namespace uvms::tuning {
 namespace {

@@ -1,28 +1,27 @@
-// The search space (unit box <-> parameter values) and the tune file: every refusal happens at
-// parse time, before any trial, as an InputError naming the file and the JSON path.
+// The search space: unit box <-> parameter values, the baseline's proportions between DOFs,
+// and its refusals, each the one-line InputError at the tune file's parameter list.
+
+#include "studies/tuning/search_space.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controllers/registry.h"
 #include "plant/input_error.h"
-#include "studies/tuning/tuning.h"
+#include "tests/tuning/tuning_test_support.h"
 
 namespace uvms::tuning {
 namespace {
 
 using nlohmann::json;
 
-const std::string kSource = std::string(UVMS_SOURCE_DIR) + "/studies/tune_under_test.json";
-
-const ControllerRegistry& Registry() {
-  static const ControllerRegistry registry = ControllerRegistry::BuiltIn();
-  return registry;
-}
+using test_support::Registry;
+const std::string& kSource = test_support::kTuneSource;
 
 SearchSpace Space(const std::string& controller, std::vector<ParameterChoice> choices,
                   DofGrouping grouping = DofGrouping::kAll) {
@@ -86,173 +85,75 @@ TEST(SearchSpace, GroupsAndSingleDofs) {
   EXPECT_EQ(params["c"][1], 1.0);
 }
 
-TEST(SearchSpace, Refusals) {
-  EXPECT_THROW(Space("smc_eal", {}), InputError);                                  // empty set
-  EXPECT_THROW(Space("smc_eal", {{"gain", {}, {}}}), InputError);                  // unknown
-  EXPECT_THROW(Space("pid", {{"integral_limit", {}, {}}}), InputError);            // not tunable
-  EXPECT_THROW(Space("smc_eal", {{"eps", 1e-5, {}}}), InputError);                 // below registry
-  EXPECT_THROW(Space("smc_eal", {{"eps", {}, 1e3}}), InputError);                  // above registry
-  EXPECT_THROW(Space("smc_eal", {{"eps", 0.5, 0.1}}), InputError);                 // empty interval
-  EXPECT_THROW(Space("smc_eal", {{"eps", {}, {}}, {"eps", {}, {}}}), InputError);  // twice
+std::string Refusal(const std::string& controller, std::vector<ParameterChoice> choices,
+                    DofGrouping grouping = DofGrouping::kAll) {
   try {
-    Space("smc_eal", {{"eps", {}, 1e3}});
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("tune_under_test.json"), std::string::npos) << what;
-    EXPECT_NE(what.find("/parameters/0/upper"), std::string::npos) << what;
-    EXPECT_NE(what.find("registry's bounds [0.0001, 100]"), std::string::npos) << what;
-  }
-}
-
-// --- The tune file ----------------------------------------------------------------------------
-
-json ValidTune() {
-  return {{"schema", "uvmsbench.tune/1"},
-          {"study", "compare_current.json"},
-          {"study_overrides", {{"duration_s", 20}, {"metrics.transient_s", 5}}},
-          {"controller", "smc_eal"},
-          {"parameters", {"eps", "c", "k"}},
-          {"training_trials", {0, 8}},
-          {"validation_trials", {1000, 1016}},
-          {"algorithm", {{"global", "GN_DIRECT_L"}, {"local", "LN_SBPLX"}}}};
-}
-
-TuneSpec Parse(const json& document) { return ParseTuneFile(document, kSource, Registry()); }
-
-std::string Refusal(const json& document) {
-  try {
-    Parse(document);
+    Space(controller, std::move(choices), grouping);
   } catch (const InputError& e) {
     return e.what();
   }
-  return "";
+  return "accepted";
 }
 
-TEST(TuneFile, AValidFileParsesWithItsDefaults) {
-  const TuneSpec spec = Parse(ValidTune());
-  EXPECT_EQ(spec.controllers, std::vector<std::string>{"smc_eal"});
-  EXPECT_EQ(spec.parameters.at("smc_eal").size(), 3u);
-  EXPECT_EQ(spec.study_document["duration_s"], 20);
-  EXPECT_EQ(spec.training, (TrialRange{0, 8}));
-  EXPECT_EQ(spec.cost.weights.at("effort_N2_s"), 0.5);
-  EXPECT_EQ(spec.cost.failure_penalty, 1e3);
-  const json echoed = ToJson(spec);
-  EXPECT_EQ(echoed["algorithm"]["global"], "GN_DIRECT_L");
-  EXPECT_EQ(echoed["validation_trials"], json({1000, 1016}));
+TEST(SearchSpace, Refusals) {
+  const std::string at = kSource + ": /parameters";
+  EXPECT_EQ(Refusal("smc_eal", {}),
+            at + ": []: expected at least one tunable parameter of smc_eal: c, eps, k");
+  EXPECT_EQ(Refusal("smc_eal", {{"gain", {}, {}}}),
+            at + "/0: \"gain\": expected a tunable parameter of smc_eal: c, eps, k");
+  EXPECT_EQ(Refusal("pid", {{"integral_limit", {}, {}}}),
+            at + "/0: \"integral_limit\": expected a tunable parameter of pid (integral_limit is "
+                 "a switch or a safety limit): kp, ki, kd");
+  EXPECT_EQ(Refusal("smc_eal", {{"eps", 1e-5, {}}}),
+            at + "/0/lower: 1e-05: expected a finite number in [1e-04, 100] [m/s^2 | rad/s^2] "
+                 "(the registry's bounds of eps)");
+  EXPECT_EQ(Refusal("smc_eal", {{"eps", {}, 1e3}}),
+            at + "/0/upper: 1000: expected a finite number in [1e-04, 100] [m/s^2 | rad/s^2] "
+                 "(the registry's bounds of eps)");
+  EXPECT_EQ(Refusal("smc_eal", {{"eps", 0.5, 0.1}}),
+            at + "/0: {\"lower\":0.5,\"upper\":0.1}: expected lower < upper");
+  EXPECT_EQ(Refusal("smc_eal", {{"eps", {}, {}}, {"eps", {}, {}}}),
+            at + "/1: \"eps\": expected each parameter once");
+  // PID's default kp differs per DOF, so bounds that hold for surge need not leave room for
+  // the joints' kp in the same proportions.
+  EXPECT_EQ(Refusal("pid", {{"kp", 1000.0, 2000.0}}),
+            at + "/0: \"kp\": expected bounds that leave room for kp with the baseline's "
+                 "proportions between DOFs (or \"per_dof\": true)");
 }
 
-TEST(TuneFile, EveryTunableParameterWhenNoneAreNamed) {
-  json doc = ValidTune();
-  doc.erase("parameters");
-  doc["controller"] = "pid";
-  const TuneSpec spec = Parse(doc);
-  std::vector<std::string> names;
-  for (const ParameterChoice& c : spec.parameters.at("pid")) names.push_back(c.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"kp", "ki", "kd"}));
-}
-
-TEST(TuneFile, BoundsAndPerControllerLists) {
-  json doc = ValidTune();
-  doc.erase("controller");
-  doc["controllers"] = {"smc_eal", "smc_bl"};
-  doc["parameters"] = {{"smc_eal", {json{{"name", "eps"}, {"lower", 0.01}, {"upper", 1}}}},
-                       {"smc_bl", {"phi"}}};
-  doc["per_dof"] = "groups";
-  const TuneSpec spec = Parse(doc);
-  EXPECT_EQ(spec.parameters.at("smc_eal")[0].lower, 0.01);
-  EXPECT_EQ(spec.parameters.at("smc_bl")[0].name, "phi");
-  EXPECT_EQ(spec.grouping, DofGrouping::kGroups);
-}
-
-TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
-  struct Case {
-    const char* what;
-    std::function<void(json&)> change;
-    const char* path;  // expected in the message
-  };
-  const std::vector<Case> cases = {
-      {"unknown global algorithm", [](json& d) { d["algorithm"]["global"] = "GN_MAGIC"; },
-       "/algorithm/global"},
-      {"unknown local algorithm", [](json& d) { d["algorithm"]["local"] = "LN_NOPE"; },
-       "/algorithm/local"},
-      {"a local algorithm as global", [](json& d) { d["algorithm"]["global"] = "LN_SBPLX"; },
-       "/algorithm/global"},
-      {"nothing to run",
-       [](json& d) {
-         d["algorithm"] = {{"global", "none"}, {"local", "none"}};
-       },
-       "/algorithm"},
-      {"bounds outside the registry's",
-       [](json& d) {
-         d["parameters"] = {json{{"name", "eps"}, {"upper", 1e4}}};
-       },
-       "/parameters/0/upper"},
-      {"empty parameter set", [](json& d) { d["parameters"] = json::array(); }, "/parameters"},
-      {"unknown parameter",
-       [](json& d) {
-         d["parameters"] = {"eps", "gain"};
-       },
-       "/parameters/1"},
-      {"non-tunable parameter",
-       [](json& d) {
-         d["controller"] = "pid";
-         d["parameters"] = {"kp", "integral_limit"};
-       },
-       "/parameters/1"},
-      {"overlapping trial sets",
-       [](json& d) {
-         d["validation_trials"] = {4, 20};
-       },
-       "/validation_trials"},
-      {"a one-trial set",
-       [](json& d) {
-         d["training_trials"] = {0, 1};
-       },
-       "/training_trials"},
-      {"unknown controller", [](json& d) { d["controller"] = "lqr"; }, "/controller"},
-      {"unknown metric",
-       [](json& d) {
-         d["cost"] = {{"weights", {{"rms_error_m", 1}}}};
-       },
-       "/cost/weights/rms_error_m"},
-      {"no positive weight",
-       [](json& d) {
-         d["cost"] = {{"weights", {{"tv_tau_per_s", 0}}}};
-       },
-       "/cost/weights"},
-      {"a constraint without a bound",
-       [](json& d) {
-         d["cost"] = {{"constraints", {{{"metric", "tv_tau_per_s"}}}}};
-       },
-       "/cost/constraints/0/max"},
-      {"unknown key", [](json& d) { d["budget"] = 3; }, "/budget"},
-      {"wrong schema", [](json& d) { d["schema"] = "uvmsbench.study/1"; }, "/schema"},
-      {"bad study override",
-       [](json& d) {
-         d["study_overrides"] = {{"duration_s", -5}};
-       },
-       "duration_s"},
-      {"bad per_dof", [](json& d) { d["per_dof"] = "some"; }, "/per_dof"},
-      {"pareto with weights and bounds",
-       [](json& d) {
-         d["pareto"] = {{"weights", {1}}, {"bounds", {1}}};
-       },
-       "/pareto/bounds"},
-  };
-  for (const Case& c : cases) {
-    json doc = ValidTune();
-    c.change(doc);
-    const std::string message = Refusal(doc);
-    EXPECT_NE(message, "") << c.what << ": accepted";
-    EXPECT_NE(message.find(c.path), std::string::npos) << c.what << ": " << message;
+TEST(SearchSpace, AZeroBaselineOnADofNeedsBoundsThatIncludeZero) {
+  // ki = 0 on surge only: the variable scales the other DOFs and cannot move surge's 0.
+  json params = Registry().ResolveParameters("pid", json());
+  params["ki"][0] = 0.0;
+  const json baseline = Registry().ResolveParameters("pid", params);
+  try {
+    SearchSpace(Registry().Find("pid"), baseline, {{"ki", 1.0, {}}}, DofGrouping::kAll, kSource,
+                "/parameters");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              kSource +
+                  ": /parameters/0: \"ki\": expected bounds that include 0 for ki[x], "
+                  "whose baseline 0 the tuner scales but cannot move");
   }
+  const SearchSpace space(Registry().Find("pid"), baseline, {{"ki", {}, {}}}, DofGrouping::kAll,
+                          kSource, "/parameters");
+  EXPECT_EQ(space.Parameters({2.0 * space.BaselineValues()[0]})["ki"][0], 0.0);
 }
 
-TEST(TuneFile, ThePublishedTuneFilesParse) {
-  for (const char* name : {"tune_smc_eal.json", "tune_smc_bl.json", "tune_pid.json"}) {
-    const std::string path = std::string(UVMS_SOURCE_DIR) + "/studies/" + name;
-    EXPECT_NO_THROW(LoadTuneFile(path, Registry())) << path;
-  }
+TEST(SearchSpace, VariablesAreNamedByGroupAndByTheDofVocabulary) {
+  const auto names = [](const SearchSpace& space) {
+    std::vector<std::string> out;
+    for (const SearchVariable& v : space.variables()) out.push_back(v.name);
+    return out;
+  };
+  EXPECT_EQ(names(Space("smc_eal", {{"c", {}, {}}, {"k", {}, {}}})),
+            (std::vector<std::string>{"c", "k"}));
+  EXPECT_EQ(names(Space("smc_eal", {{"c", {}, {}}}, DofGrouping::kGroups)),
+            (std::vector<std::string>{"c[translation]", "c[rotation]", "c[joints]"}));
+  EXPECT_EQ(names(Space("smc_eal", {{"c", {}, {}}}, DofGrouping::kEach)),
+            (std::vector<std::string>{"c[x]", "c[y]", "c[z]", "c[phi]", "c[theta]", "c[psi]",
+                                      "c[q1]", "c[q2]"}));
 }
 
 }  // namespace

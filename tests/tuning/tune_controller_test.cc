@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -12,19 +13,21 @@
 
 #include "controllers/registry.h"
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/study.h"
-#include "studies/tuning/tuning.h"
+#include "studies/tuning/report.h"
+#include "studies/tuning/search_space.h"
+#include "studies/tuning/tune_file.h"
+#include "studies/tuning/tuner.h"
+#include "tests/tuning/tuning_test_support.h"
 
 namespace uvms::tuning {
 namespace {
 
 using nlohmann::json;
 
-const ControllerRegistry& Registry() {
-  static const ControllerRegistry registry = ControllerRegistry::BuiltIn();
-  return registry;
-}
+using test_support::Registry;
 
 // A stand-in for the plant: per trial t, with a trial-dependent factor (1 + 0.1 t) that the
 // normalisation and averaging must not move the optimum for,
@@ -238,6 +241,33 @@ TEST(TuneController, AMetricTheDefaultCannotProduceIsRefused) {
   EXPECT_THROW(TuneController(spec, space, nan_runner, false), InputError);
 }
 
+TEST(TrialOutcomeBytes, NumbersSurviveExactlyAndNaNComesBackAsNaN) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const TrialOutcome sent{.trial = 7,
+                          .ok = true,
+                          .failure_reason = "",
+                          .metrics = {0.1, 1.0 / 3.0, -0.0, 5e-324, 1.7976931348623157e308,
+                                      123456789.123456789, std::nan(""), inf, -inf}};
+  const TrialOutcome got = TrialOutcomeFromBytes(TrialOutcomeToBytes(sent), 7);
+  EXPECT_EQ(got.trial, 7);
+  EXPECT_TRUE(got.ok);
+  ASSERT_EQ(got.metrics.size(), sent.metrics.size());
+  for (std::size_t i = 0; i < 6; ++i) {
+    // Bit for bit: the same double, the sign of zero included.
+    EXPECT_EQ(std::signbit(got.metrics[i]), std::signbit(sent.metrics[i])) << i;
+    EXPECT_EQ(got.metrics[i], sent.metrics[i]) << i;
+  }
+  // JSON has no NaN or infinity: a metric that could not be computed travels as null.
+  for (std::size_t i = 6; i < sent.metrics.size(); ++i) EXPECT_TRUE(std::isnan(got.metrics[i]));
+
+  const TrialOutcome failed{
+      .trial = 3, .ok = false, .failure_reason = "diverged: |xi| > 1e3 \"q1\"", .metrics = {}};
+  const TrialOutcome back = TrialOutcomeFromBytes(TrialOutcomeToBytes(failed), 3);
+  EXPECT_FALSE(back.ok);
+  EXPECT_EQ(back.failure_reason, failed.failure_reason);
+  EXPECT_TRUE(back.metrics.empty());
+}
+
 // --- Through the plant ------------------------------------------------------------------------
 
 // smc_eal on the paper's helix without disturbances: sampled at T with zero-order hold, the
@@ -247,7 +277,7 @@ TEST(TuneController, AMetricTheDefaultCannotProduceIsRefused) {
 // about eps_min / eps_default of the default's.
 TEST(TuneControllerOnThePlant, ChatteringAloneDrivesEpsToItsLowerBound) {
   const ControllerRegistry& registry = Registry();
-  json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/paper_helix.json");
+  json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/paper_helix.json", "a study");
   doc["duration_s"] = 6.0;
   doc["metrics"]["transient_s"] = 3.0;
   const Study study =

@@ -1,0 +1,17 @@
+#include "studies/analysis/json_output.h"
+
+#include <cmath>
+
+namespace uvms {
+
+nlohmann::json FiniteOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+nlohmann::json ToJsonArray(const Vector8& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < kNumDof; ++i) out.push_back(v[i]);
+  return out;
+}
+
+}  // namespace uvms

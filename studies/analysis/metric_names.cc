@@ -1,0 +1,159 @@
+#include "studies/analysis/metric_names.h"
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "plant/dof_vocabulary.h"
+#include "studies/analysis/json_output.h"
+
+namespace uvms {
+namespace {
+
+using nlohmann::json;
+
+// The unit of DOF i's error in metric names: angles are reported in degrees (see metrics.h), so
+// their names say "deg" where xi itself is in rad.
+std::string_view ErrorUnit(int i) { return IsAngle(i) ? "deg" : kDofUnits[i]; }
+
+std::string Str(std::string_view v) { return std::string(v); }
+
+// Which of the optional s-based metrics are named: those present, or all (for MetricNames).
+struct SurfaceNames {
+  SurfaceNames(const TrialMetrics& m, bool with_surface)
+      : surface(with_surface || m.zero_crossing_rate_per_s.has_value()),
+        layer(with_surface || m.boundary_layer_fraction.has_value()),
+        band(with_surface || m.sliding_fraction.has_value()) {}
+  bool surface, layer, band;
+};
+
+// The window's and the groups' metrics, the transient's, the late window's and the batch
+// half-widths: the first part of ScalarMetrics' order.
+template <typename Sink>
+void VisitSummary(const TrialMetrics& m, const SurfaceNames& has, Sink& sink) {
+  auto group = [&](std::string_view name, std::string_view unit, const ErrorMetrics& e) {
+    sink("rms_" + Str(name) + "_error_" + Str(unit), e.rms);
+    sink("iae_" + Str(name) + "_error_" + Str(unit) + "_s", e.iae);
+    sink("itae_" + Str(name) + "_error_" + Str(unit) + "_s2", e.itae);
+    sink("max_" + Str(name) + "_error_" + Str(unit), e.max_abs);
+    sink("settling_time_" + Str(name) + "_s", e.settling_time_s);
+  };
+  const TransientMetrics& tr = m.transient;
+  sink("window_start_s", m.window_start_s);
+  sink("window_duration_s", m.window_duration_s);
+  group("position", "m", m.position_error);
+  group("attitude", "deg", m.attitude_error);
+  group("joint", "deg", m.joint_error);
+  sink("effort_N2_s", m.effort_total);
+  sink("effort_force_N2_s", m.effort_force);
+  sink("effort_moment_N2_m2_s", m.effort_moment);
+  sink("effort_joint_N2_m2_s", m.effort_joint);
+  sink("mean_square_input_N2", m.mean_square_input_N2);
+  sink("mechanical_energy_J", m.mechanical_energy_J);
+  sink("tv_tau_per_s", m.tv_total_per_s);
+  sink("tv_force_N_per_s", m.tv_force_per_s);
+  sink("tv_moment_N_m_per_s", m.tv_moment_per_s);
+  sink("tv_joint_N_m_per_s", m.tv_joint_per_s);
+  sink("tv_normalised_mean_per_s", m.tv_normalised_mean_per_s);
+  sink("hf_fraction_mean", m.hf_fraction_mean);
+  if (has.surface)
+    sink("s_zero_crossings_mean_per_s", m.zero_crossing_rate_mean_per_s.value_or(kMetricNaN));
+  if (has.layer)
+    sink("boundary_layer_fraction_mean", m.boundary_layer_fraction_mean.value_or(kMetricNaN));
+  if (has.band) sink("sliding_fraction_min", m.sliding_fraction_min.value_or(kMetricNaN));
+
+  sink("transient_iae_position_error_m_s", tr.iae_position);
+  sink("transient_iae_attitude_error_deg_s", tr.iae_attitude);
+  sink("transient_iae_joint_error_deg_s", tr.iae_joint);
+  sink("overshoot_position_m", tr.overshoot_position);
+  sink("overshoot_attitude_deg", tr.overshoot_attitude);
+  sink("overshoot_joint_deg", tr.overshoot_joint);
+  if (has.band) sink("reaching_time_s", tr.reaching_time_max_s.value_or(kMetricNaN));
+
+  sink("late_window_start_s", m.late.window_start_s);
+  for (const HeadlineField& f : kHeadlineFields) sink("late_" + Str(f.name), m.late.*f.member);
+  for (const HeadlineField& f : kHeadlineFields) {
+    if (f.in_batches) sink("batch_hw_" + Str(f.name), m.batch_half_width.*f.member);
+  }
+}
+
+// The per-DOF metrics, after the summary in ScalarMetrics' order.
+template <typename Sink>
+void VisitPerDof(const TrialMetrics& m, const SurfaceNames& has, Sink& sink) {
+  const TransientMetrics& tr = m.transient;
+  const Vector8 nan = Vector8::Constant(kMetricNaN);
+  for (int i = 0; i < kNumDof; ++i) {
+    const std::string d = Str(kDofNames[i]), u = Str(ErrorUnit(i));
+    const ErrorMetrics& e = m.error[i];
+    sink("rms_error_" + d + "_" + u, e.rms);
+    sink("iae_error_" + d + "_" + u + "_s", e.iae);
+    sink("itae_error_" + d + "_" + u + "_s2", e.itae);
+    sink("max_error_" + d + "_" + u, e.max_abs);
+    sink("settling_time_" + d + "_s", e.settling_time_s);
+    sink("overshoot_" + d + "_" + u, tr.overshoot[i]);
+  }
+  for (int i = 0; i < kNumDof; ++i) {
+    const std::string d = Str(kTauNames[i]), u = Str(kTauUnits[i]);
+    sink("effort_" + d + (i < 3 ? "_N2_s" : "_N2_m2_s"), m.effort[i]);
+    sink("tv_" + d + "_" + u + "_per_s", m.tv_per_s[i]);
+    sink("tv_normalised_" + d + "_per_s", m.tv_normalised_per_s[i]);
+    sink("hf_fraction_" + d, m.hf_fraction[i]);
+  }
+  for (int i = 0; i < kNumDof && has.surface; ++i) {
+    sink("s_zero_crossings_" + Str(kDofNames[i]) + "_per_s",
+         m.zero_crossing_rate_per_s.value_or(nan)[i]);
+  }
+  for (int i = 0; i < kNumDof && has.layer; ++i) {
+    sink("boundary_layer_fraction_" + Str(kDofNames[i]),
+         m.boundary_layer_fraction.value_or(nan)[i]);
+  }
+  for (int i = 0; i < kNumDof && has.band; ++i) {
+    sink("reaching_time_" + Str(kDofNames[i]) + "_s", tr.reaching_time_s.value_or(nan)[i]);
+    sink("sliding_fraction_" + Str(kDofNames[i]), m.sliding_fraction.value_or(nan)[i]);
+  }
+}
+
+// Calls sink(name, value) for every metric in ScalarMetrics' order; `with_surface` forces the
+// s-based names even where the metrics lack them (for MetricNames).
+template <typename Sink>
+void VisitMetrics(const TrialMetrics& m, bool with_surface, Sink&& sink) {
+  const SurfaceNames has(m, with_surface);
+  VisitSummary(m, has, sink);
+  VisitPerDof(m, has, sink);
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> ScalarMetrics(const TrialMetrics& metrics) {
+  std::vector<std::pair<std::string, double>> out;
+  out.reserve(160);
+  VisitMetrics(metrics, false,
+               [&](std::string name, double value) { out.emplace_back(std::move(name), value); });
+  return out;
+}
+
+std::vector<std::string> MetricNames() {
+  std::vector<std::string> out;
+  VisitMetrics(TrialMetrics{}, true,
+               [&](std::string name, double) { out.push_back(std::move(name)); });
+  return out;
+}
+
+double MetricValue(const TrialMetrics& metrics, std::string_view name) {
+  std::optional<double> found;
+  VisitMetrics(metrics, false, [&](const std::string& n, double value) {
+    if (n == name) found = value;
+  });
+  if (!found) throw std::out_of_range("no metric named '" + std::string(name) + "'");
+  return *found;
+}
+
+json ToJson(const TrialMetrics& metrics) {
+  json out = json::object();
+  // nlohmann writes NaN as null already; spelling it out keeps that true for any serializer.
+  VisitMetrics(metrics, false,
+               [&](const std::string& name, double value) { out[name] = FiniteOrNull(value); });
+  return out;
+}
+
+}  // namespace uvms

@@ -1,0 +1,30 @@
+#pragma once
+// The metrics of one trial by name: the names are the JSON keys of the result tables and how
+// Monte Carlo statistics and the tuner address a metric. The metrics themselves: metrics.h.
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "studies/analysis/metrics.h"
+
+namespace uvms {
+
+/// Every metric of `metrics` by name, in a fixed order: the names are JSON keys that carry their
+/// unit (factors joined by '_', e.g. effort_N2_s = N^2 s; "per" divides). The s-based metrics
+/// appear only when present. This is how Monte Carlo statistics and the tuner address a metric.
+std::vector<std::pair<std::string, double>> ScalarMetrics(const TrialMetrics& metrics);
+
+/// Every name ScalarMetrics can return (with the s-based ones), in its order.
+std::vector<std::string> MetricNames();
+
+/// The value of one named metric; throws std::out_of_range for a name that is not there.
+double MetricValue(const TrialMetrics& metrics, std::string_view name);
+
+/// A flat object {name: value} of ScalarMetrics; NaN is written as null. nlohmann::json keeps
+/// its keys sorted, so the order is stable (alphabetical, not ScalarMetrics').
+nlohmann::json ToJson(const TrialMetrics& metrics);
+
+}  // namespace uvms

@@ -1,0 +1,76 @@
+#include "studies/tuning/cost.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace uvms::tuning {
+
+double MeanOfFinite(const std::vector<TrialOutcome>& trials, std::size_t i) {
+  double sum = 0.0;
+  int n = 0;
+  for (const TrialOutcome& t : trials) {
+    if (t.ok && std::isfinite(t.metrics[i])) {
+      sum += t.metrics[i];
+      ++n;
+    }
+  }
+  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
+}
+
+CostModel::CostModel(CostSettings settings, std::vector<std::string> metrics,
+                     std::map<std::string, double> references)
+    : settings_(std::move(settings)),
+      metrics_(std::move(metrics)),
+      references_(std::move(references)) {
+  const auto index = [&](const std::string& name) {
+    const auto it = std::find(metrics_.begin(), metrics_.end(), name);
+    if (it == metrics_.end())
+      throw std::invalid_argument("CostModel: metric " + name + " not tracked");
+    return static_cast<std::size_t>(it - metrics_.begin());
+  };
+  for (const auto& [metric, w] : settings_.weights) {
+    if (w == 0.0) continue;
+    const auto ref = references_.find(metric);
+    if (ref == references_.end() || !(ref->second > 0.0) || !std::isfinite(ref->second)) {
+      throw std::invalid_argument("CostModel: no positive reference for " + metric);
+    }
+    weighted_.emplace_back(index(metric), w / ref->second);
+  }
+  for (const MetricConstraint& c : settings_.constraints) {
+    constrained_.emplace_back(index(c.metric), c.max);
+  }
+}
+
+double CostModel::TrialCost(const TrialOutcome& trial) const {
+  if (!trial.ok) return settings_.failure_penalty;
+  double j = 0.0;
+  for (const auto& [i, scale] : weighted_) {
+    const double m = trial.metrics[i];
+    // A metric the trial could not produce counts as a failure: the cost must stay finite.
+    if (!std::isfinite(m)) return settings_.failure_penalty;
+    j += scale * m;
+  }
+  return std::min(j, settings_.failure_penalty);
+}
+
+std::vector<double> CostModel::TrialCosts(const std::vector<TrialOutcome>& trials) const {
+  std::vector<double> out;
+  for (const TrialOutcome& t : trials) out.push_back(TrialCost(t));
+  return out;
+}
+
+PointValue CostModel::Value(const std::vector<TrialOutcome>& trials) const {
+  PointValue value;
+  for (const TrialOutcome& t : trials) value.cost += TrialCost(t);
+  value.cost /= static_cast<double>(std::max<std::size_t>(trials.size(), 1));
+  for (const auto& [i, max] : constrained_) {
+    const double mean = MeanOfFinite(trials, i);
+    // With no trial to measure, the constraint counts as violated by 100 %.
+    value.excess.push_back(std::isnan(mean) ? 1.0 : (mean - max) / max);
+  }
+  return value;
+}
+
+}  // namespace uvms::tuning

@@ -1,0 +1,35 @@
+#pragma once
+// The JSON of a tuning's result (studies/tuning/tuner.h has the overview; docs/results.md
+// describes the fields): everything but the wall times is a deterministic function of the tune
+// file, so two runs, or an MPI run and a serial one, write the same bytes outside `timing`.
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
+
+#include "studies/tuning/search_space.h"
+#include "studies/tuning/tune_file.h"
+#include "studies/tuning/tuner.h"
+
+namespace uvms::tuning {
+
+/// The indices of the non-dominated points of (x_i, y_i), both minimised: no other point is at
+/// least as good on both axes and better on one. Sorted by x ascending (x is strictly increasing
+/// and y strictly decreasing along the front). A point with a NaN or infinite coordinate is left
+/// out (a NaN compares false, so it dominates nothing); of equal points the first is kept.
+std::vector<std::size_t> ParetoFront(const std::vector<std::pair<double, double>>& points);
+
+/// The deterministic part of a tuning's output (no wall times): search space, references,
+/// every evaluation, the best parameters and the study entry, default against tuned on the
+/// training and validation sets with paired confidence intervals, and the Pareto sweep and
+/// front when `pareto`.
+nlohmann::json ToJson(const TuneSpec& spec, const SearchSpace& space,
+                      const ControllerTuning& tuning, bool pareto);
+/// Wall times of a tuning.
+nlohmann::json TimingJson(const ControllerTuning& tuning);
+
+/// The study-file controller entry {"name", "label", "params"} of the tuned parameters.
+nlohmann::json TunedControllerEntry(const SearchSpace& space, const ControllerTuning& tuning);
+
+}  // namespace uvms::tuning

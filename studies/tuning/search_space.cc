@@ -1,0 +1,231 @@
+#include "studies/tuning/search_space.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <utility>
+
+#include "plant/dof_vocabulary.h"
+#include "plant/input_error.h"
+#include "plant/json_reader.h"
+
+namespace uvms::tuning {
+namespace {
+
+using nlohmann::json;
+
+struct DofGroup {
+  std::string name;  // empty for the one group of every DOF
+  std::vector<int> dofs;
+};
+
+std::vector<DofGroup> Groups(DofGrouping grouping) {
+  std::vector<DofGroup> groups;
+  switch (grouping) {
+    case DofGrouping::kAll:
+      groups.push_back({"", {}});
+      for (int i = 0; i < kNumDof; ++i) groups.back().dofs.push_back(i);
+      break;
+    case DofGrouping::kGroups:
+      groups = {{"translation", {0, 1, 2}}, {"rotation", {3, 4, 5}}, {"joints", {6, 7}}};
+      break;
+    case DofGrouping::kEach:
+      for (int i = 0; i < kNumDof; ++i) groups.push_back({std::string(kDofNames[i]), {i}});
+      break;
+  }
+  return groups;
+}
+
+// The one-line refusal at `pointer` of the tune file.
+[[noreturn]] void Refuse(const std::string& source, const std::string& pointer, const json& value,
+                         const std::string& expected) {
+  throw InputError(FormatInputError(source, pointer, ShowJson(value), expected));
+}
+
+std::string TunableNames(const ControllerEntry& entry) {
+  std::string names;
+  for (const ParameterDescription& d : entry.parameters) {
+    if (d.tunable) names += (names.empty() ? "" : ", ") + d.name;
+  }
+  return names;
+}
+
+// The variable of a per-DOF parameter over one group: v on the lead DOF, the others in the
+// baseline's proportions, its interval the intersection of [lower / ratio_i, upper / ratio_i].
+// Refused (at `pointer`, showing the parameter's name) when a DOF's baseline is 0 but the bounds
+// exclude 0, or when the intersection is empty.
+SearchVariable GroupVariable(const ParameterDescription& d, const DofGroup& group,
+                             const json& baseline, double lower, double upper,
+                             const std::string& source, const std::string& pointer) {
+  std::string name = d.name;
+  if (!group.name.empty()) name.append("[").append(group.name).append("]");
+  SearchVariable v{.name = std::move(name),
+                   .parameter = d.name,
+                   .dofs = group.dofs,
+                   .ratio = Vector8::Ones(),
+                   .log_scale = d.log_scale};
+  Vector8 base = Vector8::Zero();
+  int lead = -1;
+  for (int i : group.dofs) {
+    base[i] = ResolvedValue(baseline, d.name, i);
+    if (lead < 0 && base[i] != 0.0) lead = i;
+  }
+  v.baseline = lead < 0 ? 0.0 : base[lead];
+  v.lower = -std::numeric_limits<double>::infinity();
+  v.upper = std::numeric_limits<double>::infinity();
+  for (int i : group.dofs) {
+    const double r = lead < 0 ? 1.0 : base[i] / base[lead];
+    v.ratio[i] = i == lead ? 1.0 : r;
+    if (v.ratio[i] > 0.0) {
+      v.lower = std::max(v.lower, lower / v.ratio[i]);
+      v.upper = std::min(v.upper, upper / v.ratio[i]);
+    } else if (v.ratio[i] < 0.0) {
+      v.lower = std::max(v.lower, upper / v.ratio[i]);
+      v.upper = std::min(v.upper, lower / v.ratio[i]);
+    } else if (lower > 0.0 || upper < 0.0) {
+      Refuse(source, pointer, d.name,
+             "bounds that include 0 for " + d.name + "[" + std::string(kDofNames[i]) +
+                 "], whose baseline 0 the tuner scales but cannot move");
+    }
+  }
+  if (!(v.lower < v.upper)) {
+    Refuse(source, pointer, d.name,
+           "bounds that leave room for " + v.name +
+               " with the baseline's proportions between DOFs (or \"per_dof\": true)");
+  }
+  return v;
+}
+
+}  // namespace
+
+SearchSpace::SearchSpace(const ControllerEntry& entry, const json& baseline,
+                         const std::vector<ParameterChoice>& choices, DofGrouping grouping,
+                         const std::string& source, const std::string& pointer)
+    : entry_(&entry), baseline_(baseline) {
+  const std::string tunable = TunableNames(entry);
+  if (choices.empty()) {
+    Refuse(source, pointer, json::array(),
+           "at least one tunable parameter of " + entry.name + ": " + tunable);
+  }
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < choices.size(); ++k) {
+    const ParameterChoice& choice = choices[k];
+    const std::string here = pointer + "/" + std::to_string(k);
+    const auto it =
+        std::find_if(entry.parameters.begin(), entry.parameters.end(),
+                     [&](const ParameterDescription& d) { return d.name == choice.name; });
+    if (it == entry.parameters.end()) {
+      Refuse(source, here, choice.name, "a tunable parameter of " + entry.name + ": " + tunable);
+    }
+    if (!it->tunable) {
+      Refuse(source, here, choice.name,
+             "a tunable parameter of " + entry.name + " (" + it->name +
+                 " is a switch or a safety limit): " + tunable);
+    }
+    if (!seen.insert(it->name).second) Refuse(source, here, choice.name, "each parameter once");
+    AddVariables(*it, choice, grouping, source, here);
+  }
+}
+
+void SearchSpace::AddVariables(const ParameterDescription& d, const ParameterChoice& choice,
+                               DofGrouping grouping, const std::string& source,
+                               const std::string& pointer) {
+  // The registry's bounds are hard; the tune file may only narrow them.
+  const std::string registry_bounds = Range::Closed(d.lower, d.upper, d.unit).Describe() +
+                                      " (the registry's bounds of " + d.name + ")";
+  const double lower = choice.lower.value_or(d.lower);
+  const double upper = choice.upper.value_or(d.upper);
+  if (lower < d.lower) Refuse(source, pointer + "/lower", lower, registry_bounds);
+  if (upper > d.upper) Refuse(source, pointer + "/upper", upper, registry_bounds);
+  if (!(lower < upper)) {
+    Refuse(source, pointer, json{{"lower", lower}, {"upper", upper}}, "lower < upper");
+  }
+  if (!d.per_dof) {
+    variables_.push_back({.name = d.name,
+                          .parameter = d.name,
+                          .dofs = {},
+                          .ratio = Vector8::Ones(),
+                          .log_scale = d.log_scale,
+                          .lower = lower,
+                          .upper = upper,
+                          .baseline = ResolvedValue(baseline_, d.name)});
+    return;
+  }
+  for (const DofGroup& group : Groups(grouping)) {
+    variables_.push_back(GroupVariable(d, group, baseline_, lower, upper, source, pointer));
+  }
+}
+
+std::vector<double> SearchSpace::BaselineValues() const {
+  std::vector<double> out;
+  for (const SearchVariable& v : variables_) out.push_back(v.baseline);
+  return out;
+}
+
+std::vector<double> SearchSpace::ToUnit(const std::vector<double>& values) const {
+  std::vector<double> u(variables_.size());
+  for (std::size_t j = 0; j < variables_.size(); ++j) {
+    const SearchVariable& v = variables_[j];
+    u[j] = v.log_scale ? std::log(values[j] / v.lower) / std::log(v.upper / v.lower)
+                       : (values[j] - v.lower) / (v.upper - v.lower);
+  }
+  return u;
+}
+
+std::vector<double> SearchSpace::FromUnit(const std::vector<double>& u) const {
+  std::vector<double> values(variables_.size());
+  for (std::size_t j = 0; j < variables_.size(); ++j) {
+    const SearchVariable& v = variables_[j];
+    const double t = std::clamp(u[j], 0.0, 1.0);
+    const double x = v.log_scale ? v.lower * std::exp(t * std::log(v.upper / v.lower))
+                                 : v.lower + t * (v.upper - v.lower);
+    values[j] = std::clamp(x, v.lower, v.upper);
+  }
+  return values;
+}
+
+json SearchSpace::Parameters(const std::vector<double>& values) const {
+  json params = baseline_;
+  for (std::size_t j = 0; j < variables_.size(); ++j) {
+    const SearchVariable& v = variables_[j];
+    const ParameterDescription& d =
+        *std::find_if(entry_->parameters.begin(), entry_->parameters.end(),
+                      [&](const ParameterDescription& p) { return p.name == v.parameter; });
+    // v ratio_i can miss the bound by a rounding error; the registry's bounds are hard.
+    const auto bounded = [&](double x) { return std::clamp(x, d.lower, d.upper); };
+    if (v.dofs.empty()) {
+      params[v.parameter] = bounded(values[j]);
+      continue;
+    }
+    json& array = params[v.parameter];
+    if (!array.is_array()) array = json(std::vector<double>(kNumDof, array.get<double>()));
+    for (int i : v.dofs) array[i] = bounded(values[j] * v.ratio[i]);
+  }
+  return params;
+}
+
+json SearchSpace::VariablesJson(const std::vector<double>& values) const {
+  json out = json::object();
+  for (std::size_t j = 0; j < variables_.size(); ++j) out[variables_[j].name] = values[j];
+  return out;
+}
+
+json SearchSpace::ToJson() const {
+  json out = json::array();
+  for (const SearchVariable& v : variables_) {
+    json entry = {
+        {"name", v.name},   {"parameter", v.parameter}, {"scale", v.log_scale ? "log" : "linear"},
+        {"lower", v.lower}, {"upper", v.upper},         {"baseline", v.baseline}};
+    if (!v.dofs.empty()) {
+      entry["dofs"] = v.dofs;
+      json ratio = json::array();
+      for (int i : v.dofs) ratio.push_back(v.ratio[i]);
+      entry["ratio"] = ratio;
+    }
+    out.push_back(entry);
+  }
+  return out;
+}
+
+}  // namespace uvms::tuning

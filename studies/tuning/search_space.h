@@ -1,0 +1,86 @@
+#pragma once
+// Layer 2 of the tuner (studies/tuning/tuner.h has the overview): the unit box the optimiser
+// searches <-> parameter values (log scale for positive gains), and a complete parameter object
+// the registry accepts.
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controllers/registry.h"
+#include "plant/types.h"
+
+namespace uvms::tuning {
+
+/// How a per-DOF parameter is searched.
+enum class DofGrouping {
+  kAll,     ///< one variable for all 8 DOFs (the default: fewest variables)
+  kGroups,  ///< one per group: translation (x y z), rotation (phi theta psi), joints (q1 q2)
+  kEach,    ///< one per DOF, named by plant/dof_vocabulary.h's kDofNames
+};
+
+/// One parameter to tune, with optional bounds tighter than the registry's [its unit].
+struct ParameterChoice {
+  std::string name;
+  std::optional<double> lower;
+  std::optional<double> upper;
+};
+
+/// One search variable: a scalar parameter, or a per-DOF parameter over a set of DOFs. Over its
+/// DOFs the value keeps the baseline's proportions, value_i = v ratio_i, with v the value on the
+/// lead DOF (the first with a non-zero baseline), so a "per_dof": false tuning of PID gains
+/// scales the default gains instead of flattening them; where the baseline is uniform v is
+/// simply the value.
+struct SearchVariable {
+  std::string name;       ///< "eps", "eps[translation]", "kp[x]"
+  std::string parameter;  ///< the registry's name
+  std::vector<int> dofs;  ///< empty for a scalar parameter
+  Vector8 ratio = Vector8::Ones();
+  bool log_scale = false;
+  double lower = 0.0;     ///< of v, so that every value_i is within the bounds [unit]
+  double upper = 0.0;     ///< [unit]
+  double baseline = 0.0;  ///< v of the baseline parameters [unit]
+};
+
+class SearchSpace {
+ public:
+  /// `baseline` is a resolved parameter object of `entry` (the study's or the registry's
+  /// defaults). Throws InputError at `pointer` in `source` (the tune file's parameter list) for
+  /// an unknown, non-tunable or repeated parameter, bounds outside the registry's or empty, or
+  /// an empty parameter set.
+  SearchSpace(const ControllerEntry& entry, const nlohmann::json& baseline,
+              const std::vector<ParameterChoice>& choices, DofGrouping grouping,
+              const std::string& source, const std::string& pointer);
+
+  const std::string& controller() const { return entry_->name; }
+  std::size_t dimension() const { return variables_.size(); }
+  const std::vector<SearchVariable>& variables() const { return variables_; }
+  const nlohmann::json& baseline() const { return baseline_; }
+
+  /// v of every variable at the baseline.
+  std::vector<double> BaselineValues() const;
+  /// v -> u in the unit box (log-spaced for a log-scale variable); outside [0, 1] when v is
+  /// outside the variable's bounds.
+  std::vector<double> ToUnit(const std::vector<double>& values) const;
+  /// u -> v, u clamped into [0, 1] first.
+  std::vector<double> FromUnit(const std::vector<double>& u) const;
+  /// The baseline with the variables set to `values`: a complete, resolved parameter object.
+  nlohmann::json Parameters(const std::vector<double>& values) const;
+  /// {variable name: v}.
+  nlohmann::json VariablesJson(const std::vector<double>& values) const;
+  /// The variables as the output describes them.
+  nlohmann::json ToJson() const;
+
+ private:
+  // Checks one choice against its description and appends its variables.
+  void AddVariables(const ParameterDescription& d, const ParameterChoice& choice,
+                    DofGrouping grouping, const std::string& source, const std::string& pointer);
+
+  const ControllerEntry* entry_;
+  nlohmann::json baseline_;
+  std::vector<SearchVariable> variables_;
+};
+
+}  // namespace uvms::tuning

@@ -1,0 +1,492 @@
+#include "studies/tuning/tune_file.h"
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <set>
+#include <string_view>
+#include <utility>
+
+#include "plant/input_error.h"
+#include "plant/json_reader.h"
+#include "studies/analysis/metric_names.h"
+
+namespace uvms::tuning {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kSchema = "uvmsbench.tune/1";
+
+constexpr std::array<std::string_view, 14> kTuneKeys{
+    "schema",      "name",       "description", "study", "study_overrides", "controller",
+    "controllers", "parameters", "per_dof",     "cost",  "training_trials", "validation_trials",
+    "algorithm",   "pareto"};
+constexpr std::array<std::string_view, 3> kChoiceKeys{"name", "lower", "upper"};
+constexpr std::array<std::string_view, 5> kCostKeys{"weights", "constraints", "failure_penalty",
+                                                    "constraint_penalty", "references"};
+constexpr std::array<std::string_view, 2> kConstraintKeys{"metric", "max"};
+constexpr std::array<std::string_view, 8> kAlgorithmKeys{
+    "global",   "local",    "global_evaluations", "local_evaluations",
+    "xtol_rel", "ftol_rel", "local_initial_step", "seed"};
+constexpr std::array<std::string_view, 5> kParetoKeys{"metric", "y_metric", "weights", "bounds",
+                                                      "local_evaluations"};
+
+// Objective calls of one phase, or of one sweep point's polishing [-].
+constexpr IntegerRange kEvaluations{.lower = 0, .upper = 100000};
+constexpr IntegerRange kSweepEvaluations{.lower = 1, .upper = 100000};
+// Trial indices stay below 2^40, far beyond any study and far from overflowing a seed.
+constexpr std::int64_t kTrialLimit = std::int64_t{1} << 40;
+
+const std::string kMetricExpected =
+    "a metric name, e.g. rms_position_error_m, rms_attitude_error_deg, tv_tau_per_s, "
+    "effort_N2_s (`uvmsbench simulate` prints them all)";
+
+// The one-line refusal at a pointer the reader cannot name by one key (an array's element).
+[[noreturn]] void FailAt(const JsonReader& r, const std::string& pointer, const json& value,
+                         const std::string& expected) {
+  throw InputError(FormatInputError(r.source(), pointer, ShowJson(value), expected));
+}
+
+const json& ValueOrMissing(const JsonReader& r, std::string_view key) {
+  static const json missing;
+  const json* value = r.Find(key);
+  return value == nullptr ? missing : *value;
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  return JoinNames(views);
+}
+
+// The object at `key`, whose keys are names the caller checks itself (metrics, study keys):
+// every key it holds is allowed.
+JsonReader OpenMap(const JsonReader& parent, std::string_view key, const std::string& expected) {
+  const json& node = parent.Required(key);
+  if (!node.is_object()) parent.Fail(key, node, expected);
+  std::vector<std::string_view> keys;
+  for (auto it = node.begin(); it != node.end(); ++it) keys.push_back(it.key());
+  return JsonReader(node, parent.source(), parent.PathOf(key), keys);
+}
+
+bool IsMetric(const std::string& name) {
+  static const std::vector<std::string> names = MetricNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string ReadMetric(const JsonReader& r, std::string_view key) {
+  const json& value = ValueOrMissing(r, key);
+  if (!value.is_string() || !IsMetric(value.get<std::string>())) {
+    r.Fail(key, value, kMetricExpected);
+  }
+  return value.get<std::string>();
+}
+
+std::string ReadMetric(const JsonReader& r, std::string_view key, const std::string& fallback) {
+  return r.Has(key) ? ReadMetric(r, key) : fallback;
+}
+
+// {metric: number in range}; every key a metric name.
+std::map<std::string, double> ReadMetricMap(const JsonReader& parent, std::string_view key,
+                                            const Range& range, bool non_empty) {
+  const std::string expected = std::string(non_empty ? "a non-empty object" : "an object") +
+                               " {metric: " + range.Describe() + "}";
+  const JsonReader map = OpenMap(parent, key, expected);
+  if (non_empty && map.node().empty()) map.FailHere(expected);
+  std::map<std::string, double> out;
+  for (auto it = map.node().begin(); it != map.node().end(); ++it) {
+    if (!IsMetric(it.key())) map.Fail(it.key(), it.key(), kMetricExpected);
+    out[it.key()] = map.Number(it.key(), range);
+  }
+  return out;
+}
+
+// A non-empty array of numbers, each in range.
+std::vector<double> ReadNumbers(const JsonReader& r, std::string_view key, const Range& range) {
+  const json& list = r.Required(key);
+  if (!list.is_array() || list.empty()) {
+    r.Fail(key, list, "a non-empty array of numbers, each " + range.Describe());
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const json& x = list[i];
+    if (!x.is_number() || !range.Contains(x.get<double>())) {
+      FailAt(r, r.PathOf(key) + "/" + std::to_string(i), x, range.Describe());
+    }
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+TrialRange ReadTrialRange(const JsonReader& r, std::string_view key, TrialRange fallback) {
+  const json& node = ValueOrMissing(r, key);
+  if (node.is_null()) return fallback;
+  // Two trials at least: a confidence interval needs a standard deviation.
+  const std::string expected =
+      "[begin, end): two integers, 0 <= begin, begin + 2 <= end <= " + std::to_string(kTrialLimit);
+  if (!node.is_array() || node.size() != 2 || !node[0].is_number_integer() ||
+      !node[1].is_number_integer()) {
+    r.Fail(key, node, expected);
+  }
+  const TrialRange range{node[0].get<std::int64_t>(), node[1].get<std::int64_t>()};
+  if (range.begin < 0 || range.end < range.begin + 2 || range.end > kTrialLimit) {
+    r.Fail(key, node, expected);
+  }
+  return range;
+}
+
+// The study the tune file names, resolved against the tune file's folder, with its overrides
+// applied; parsed now so that a bad study is refused before any trial.
+Study ReadStudy(const JsonReader& r, const ControllerRegistry& registry, TuneSpec* spec) {
+  const json& study = ValueOrMissing(r, "study");
+  if (!study.is_string() || study.get_ref<const std::string&>().empty()) {
+    r.Fail("study", study, "a study file path, relative to the tune file's folder");
+  }
+  const std::string path = study.get<std::string>();
+  const std::filesystem::path folder = std::filesystem::path(r.source()).parent_path();
+  spec->study_path = std::filesystem::path(path).is_absolute() ? path : (folder / path).string();
+  spec->study_document = ReadStudyDocument(spec->study_path);
+  if (r.Has("study_overrides")) {
+    const JsonReader overrides = OpenMap(r, "study_overrides", "an object {\"dotted.key\": value}");
+    for (auto it = overrides.node().begin(); it != overrides.node().end(); ++it) {
+      try {
+        ApplyOverride(&spec->study_document, it.key() + "=" + it.value().dump());
+      } catch (const InputError&) {
+        // The key is the tune file's, not the command line's that ApplyOverride names.
+        overrides.Fail(it.key(), it.value(),
+                       "a value at a dotted key of the study, e.g. \"metrics.transient_s\": "
+                       "keys inside objects, indices within arrays, no empty parts");
+      }
+    }
+  }
+  return ParseStudy(spec->study_document, spec->study_path, registry);
+}
+
+std::vector<std::string> ReadControllers(const JsonReader& r, const ControllerRegistry& registry) {
+  if (r.Has("controller") == r.Has("controllers")) {
+    r.Fail("controller", ValueOrMissing(r, "controller"),
+           "exactly one of \"controller\": NAME or \"controllers\": [NAME, ...]");
+  }
+  // Each name with the pointer it sits at.
+  std::vector<std::pair<std::string, json>> named;
+  if (r.Has("controller")) {
+    named.emplace_back(r.PathOf("controller"), r.String("controller"));
+  } else {
+    const json& list = r.Required("controllers");
+    if (!list.is_array() || list.empty()) {
+      r.Fail("controllers", list, "a non-empty array of controller names");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      named.emplace_back(r.PathOf("controllers") + "/" + std::to_string(i), list[i]);
+    }
+  }
+  std::vector<std::string> controllers;
+  for (const auto& [pointer, name] : named) {
+    if (!name.is_string() || !registry.Contains(name.get<std::string>())) {
+      FailAt(r, pointer, name, "a registered controller: " + Join(registry.Names()));
+    }
+    if (std::find(controllers.begin(), controllers.end(), name.get<std::string>()) !=
+        controllers.end()) {
+      FailAt(r, pointer, name, "each controller once");
+    }
+    controllers.push_back(name.get<std::string>());
+  }
+  return controllers;
+}
+
+// Every tunable parameter of a controller, for a tune file that names none.
+std::vector<ParameterChoice> AllTunable(const ControllerEntry& entry) {
+  std::vector<ParameterChoice> out;
+  for (const ParameterDescription& d : entry.parameters) {
+    if (d.tunable) out.push_back({d.name, std::nullopt, std::nullopt});
+  }
+  return out;
+}
+
+// One entry of a parameter list: a name, or {"name", "lower", "upper"} with bounds in the
+// parameter's unit (checked against the registry's by SearchSpace).
+ParameterChoice ReadChoice(const JsonReader& list, std::string_view key, std::size_t i,
+                           const ControllerEntry& entry) {
+  const json& node = list.Required(key)[i];
+  const std::string pointer = list.PathOf(key) + "/" + std::to_string(i);
+  if (node.is_string()) return {node.get<std::string>(), std::nullopt, std::nullopt};
+  if (!node.is_object()) {
+    FailAt(list, pointer, node, "a parameter name or {\"name\", \"lower\", \"upper\"}");
+  }
+  const JsonReader r = list.Element(key, i, kChoiceKeys);
+  const json& name = ValueOrMissing(r, "name");
+  if (!name.is_string() || name.get_ref<const std::string&>().empty()) {
+    r.Fail("name", name, "a parameter name of " + entry.name);
+  }
+  ParameterChoice choice{name.get<std::string>(), std::nullopt, std::nullopt};
+  std::string_view unit;
+  for (const ParameterDescription& d : entry.parameters) {
+    if (d.name == choice.name) unit = d.unit;
+  }
+  if (r.Has("lower")) choice.lower = r.Number("lower", Range::Any(unit));
+  if (r.Has("upper")) choice.upper = r.Number("upper", Range::Any(unit));
+  return choice;
+}
+
+std::vector<ParameterChoice> ReadParameterList(const JsonReader& r, std::string_view key,
+                                               const ControllerEntry& entry) {
+  const json& list = r.Required(key);
+  if (!list.is_array()) {
+    r.Fail(key, list, "an array of parameter names or {\"name\", \"lower\", \"upper\"} objects");
+  }
+  std::vector<ParameterChoice> out;
+  for (std::size_t i = 0; i < list.size(); ++i) out.push_back(ReadChoice(r, key, i, entry));
+  return out;
+}
+
+// "parameters": one list for every controller, or {controller: list}; a controller without a
+// list tunes every tunable parameter.
+void ReadParameters(const JsonReader& r, const ControllerRegistry& registry, TuneSpec* spec) {
+  const json& parameters = ValueOrMissing(r, "parameters");
+  if (!parameters.is_object()) {
+    for (const std::string& name : spec->controllers) {
+      const ControllerEntry& entry = registry.Find(name);
+      spec->parameters[name] =
+          parameters.is_null() ? AllTunable(entry) : ReadParameterList(r, "parameters", entry);
+    }
+    return;
+  }
+  const std::vector<std::string_view> tuned(spec->controllers.begin(), spec->controllers.end());
+  const JsonReader by_controller(parameters, r.source(), r.PathOf("parameters"), tuned);
+  for (const std::string& name : spec->controllers) {
+    const ControllerEntry& entry = registry.Find(name);
+    spec->parameters[name] =
+        by_controller.Has(name) ? ReadParameterList(by_controller, name, entry) : AllTunable(entry);
+  }
+}
+
+DofGrouping ReadGrouping(const JsonReader& r) {
+  const json* per_dof = r.Find("per_dof");
+  if (per_dof == nullptr || *per_dof == json(false)) return DofGrouping::kAll;
+  if (*per_dof == json(true)) return DofGrouping::kEach;
+  if (*per_dof == json("groups")) return DofGrouping::kGroups;
+  r.Fail("per_dof", *per_dof,
+         "false (one value for all DOFs), \"groups\" (translation, rotation, joints) or true "
+         "(each DOF)");
+}
+
+std::vector<MetricConstraint> ReadConstraints(const JsonReader& cost) {
+  const json& list = cost.Required("constraints");
+  if (!list.is_array()) cost.Fail("constraints", list, "an array of {\"metric\", \"max\"}");
+  std::vector<MetricConstraint> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonReader c = cost.Element("constraints", i, kConstraintKeys);
+    MetricConstraint constraint;
+    constraint.metric = ReadMetric(c, "metric");
+    constraint.max = c.Number("max", Range::Positive("the metric's unit"));
+    out.push_back(std::move(constraint));
+  }
+  return out;
+}
+
+CostSettings ReadCost(const JsonReader& r) {
+  CostSettings cost;
+  const std::optional<JsonReader> c = r.OptionalChild("cost", kCostKeys);
+  if (!c) return cost;
+  if (c->Has("weights")) {
+    cost.weights = ReadMetricMap(*c, "weights", Range::NonNegative(""), /*non_empty=*/true);
+  }
+  if (c->Has("constraints")) cost.constraints = ReadConstraints(*c);
+  cost.failure_penalty =
+      c->Number("failure_penalty", cost.failure_penalty, Range::Closed(1.0, 1e12, ""));
+  cost.constraint_penalty =
+      c->Number("constraint_penalty", cost.constraint_penalty, Range::Closed(0.0, 1e12, ""));
+  if (c->Has("references")) {
+    cost.references = ReadMetricMap(*c, "references", Range::Positive("the metric's unit"),
+                                    /*non_empty=*/false);
+  }
+  // The default weights are positive, so only a file's own weights can fail this.
+  bool any_weight = false;
+  for (const auto& [metric, w] : cost.weights) any_weight = any_weight || w > 0.0;
+  if (!any_weight) c->Fail("weights", c->Required("weights"), "at least one positive weight");
+  return cost;
+}
+
+// "global" or "local": one of `known`, or "none" (also written null) to skip the phase.
+std::string ReadAlgorithmName(const JsonReader& a, std::string_view key,
+                              const std::string& fallback, const std::vector<std::string>& known) {
+  const json* value = a.Find(key);
+  if (value == nullptr) return fallback;
+  if (value->is_null()) return "none";
+  if (value->is_string() &&
+      (*value == "none" || std::find(known.begin(), known.end(), *value) != known.end())) {
+    return value->get<std::string>();
+  }
+  a.Fail(key, *value, "one of: " + Join(known) + ", none");
+}
+
+AlgorithmSettings ReadAlgorithm(const JsonReader& r) {
+  AlgorithmSettings s;
+  const std::optional<JsonReader> a = r.OptionalChild("algorithm", kAlgorithmKeys);
+  if (!a) return s;
+  s.global = ReadAlgorithmName(*a, "global", s.global, GlobalAlgorithms());
+  s.local = ReadAlgorithmName(*a, "local", s.local, LocalAlgorithms());
+  s.global_evaluations =
+      static_cast<int>(a->Integer("global_evaluations", s.global_evaluations, kEvaluations));
+  s.local_evaluations =
+      static_cast<int>(a->Integer("local_evaluations", s.local_evaluations, kEvaluations));
+  s.xtol_rel = a->Number("xtol_rel", s.xtol_rel, Range::Closed(0.0, 1.0, ""));
+  s.ftol_rel = a->Number("ftol_rel", s.ftol_rel, Range::Closed(0.0, 1.0, ""));
+  s.local_initial_step =
+      a->Number("local_initial_step", s.local_initial_step, Range::Closed(1e-6, 1.0, ""));
+  s.seed = static_cast<std::uint64_t>(
+      a->Integer("seed", static_cast<std::int64_t>(s.seed), IntegerRange{.lower = 0}));
+  const bool has_global = s.global != "none" && s.global_evaluations > 0;
+  const bool has_local = s.local != "none" && s.local_evaluations > 0;
+  if (!has_global && !has_local) {
+    a->FailHere("a global or a local algorithm with a positive budget");
+  }
+  return s;
+}
+
+ParetoSettings ReadPareto(const JsonReader& r) {
+  ParetoSettings s;
+  const std::optional<JsonReader> p = r.OptionalChild("pareto", kParetoKeys);
+  if (!p) return s;
+  s.metric = ReadMetric(*p, "metric", s.metric);
+  s.y_metric = ReadMetric(*p, "y_metric", s.y_metric);
+  if (p->Has("weights") && p->Has("bounds")) {
+    p->Fail("bounds", p->Required("bounds"), "either weights or bounds, not both");
+  }
+  if (p->Has("weights")) s.weights = ReadNumbers(*p, "weights", Range::NonNegative(""));
+  if (p->Has("bounds")) {
+    s.bounds = ReadNumbers(*p, "bounds", Range::Positive("the metric's unit"));
+    s.weights.clear();
+  }
+  s.local_evaluations =
+      static_cast<int>(p->Integer("local_evaluations", s.local_evaluations, kSweepEvaluations));
+  return s;
+}
+
+// Where a controller's parameter list sits in the tune file.
+std::string ParametersPointer(const TuneSpec& spec, const std::string& controller) {
+  const json parameters = spec.document.value("parameters", json());
+  return parameters.is_object() && parameters.contains(controller) ? "/parameters/" + controller
+                                                                   : "/parameters";
+}
+
+}  // namespace
+
+TuneSpec ParseTuneFile(const json& document, const std::string& source,
+                       const ControllerRegistry& registry) {
+  const JsonReader r(document, source, "", kTuneKeys);
+  if (ValueOrMissing(r, "schema") != kSchema) {
+    r.Fail("schema", ValueOrMissing(r, "schema"), std::string("\"") + kSchema + "\"");
+  }
+  TuneSpec spec;
+  spec.source = source;
+  spec.document = document;
+  const Study study = ReadStudy(r, registry, &spec);
+  spec.controllers = ReadControllers(r, registry);
+  ReadParameters(r, registry, &spec);
+  spec.grouping = ReadGrouping(r);
+  spec.cost = ReadCost(r);
+  spec.training = ReadTrialRange(r, "training_trials", spec.training);
+  spec.validation = ReadTrialRange(r, "validation_trials", spec.validation);
+  if (spec.training.Overlaps(spec.validation)) {
+    r.Fail("validation_trials", ValueOrMissing(r, "validation_trials"),
+           "a range disjoint from training_trials [" + std::to_string(spec.training.begin) + ", " +
+               std::to_string(spec.training.end) + "): held-out trials");
+  }
+  spec.algorithm = ReadAlgorithm(r);
+  spec.pareto = ReadPareto(r);
+  // The search spaces, built now so that every parameter problem is refused before any trial.
+  for (const std::string& name : spec.controllers) {
+    (void)SearchSpaceFor(spec, study, registry, name);
+  }
+  return spec;
+}
+
+TuneSpec LoadTuneFile(const std::string& path, const ControllerRegistry& registry) {
+  return ParseTuneFile(ReadJsonFile(path, "a tune file (uvmsbench.tune/1)"), path, registry);
+}
+
+json BaselineParameters(const Study& study, const ControllerRegistry& registry,
+                        const std::string& controller) {
+  for (const ControllerSpec& c : study.controllers) {
+    if (c.label == controller) return registry.ResolveParameters(c.name, c.params);
+  }
+  for (const ControllerSpec& c : study.controllers) {
+    if (c.name == controller) return registry.ResolveParameters(c.name, c.params);
+  }
+  return registry.ResolveParameters(controller, json());
+}
+
+SearchSpace SearchSpaceFor(const TuneSpec& spec, const Study& study,
+                           const ControllerRegistry& registry, const std::string& controller) {
+  return SearchSpace(registry.Find(controller), BaselineParameters(study, registry, controller),
+                     spec.parameters.at(controller), spec.grouping, spec.source,
+                     ParametersPointer(spec, controller));
+}
+
+json ToJson(const TuneSpec& spec) {
+  json parameters = json::object();
+  for (const auto& [controller, choices] : spec.parameters) {
+    json list = json::array();
+    for (const ParameterChoice& c : choices) {
+      json entry = {{"name", c.name}};
+      if (c.lower) entry["lower"] = *c.lower;
+      if (c.upper) entry["upper"] = *c.upper;
+      list.push_back(entry);
+    }
+    parameters[controller] = list;
+  }
+  json constraints = json::array();
+  for (const MetricConstraint& c : spec.cost.constraints) {
+    constraints.push_back({{"metric", c.metric}, {"max", c.max}});
+  }
+  const AlgorithmSettings& a = spec.algorithm;
+  json pareto = {{"metric", spec.pareto.metric},
+                 {"y_metric", spec.pareto.y_metric},
+                 {"local_evaluations", spec.pareto.local_evaluations}};
+  if (spec.pareto.bounds.empty()) {
+    pareto["weights"] = spec.pareto.weights;
+  } else {
+    pareto["bounds"] = spec.pareto.bounds;
+  }
+  return {
+      {"study", spec.study_path},
+      {"controllers", spec.controllers},
+      {"parameters", parameters},
+      {"per_dof", spec.grouping == DofGrouping::kAll
+                      ? json(false)
+                      : (spec.grouping == DofGrouping::kEach ? json(true) : json("groups"))},
+      {"cost",
+       {{"weights", spec.cost.weights},
+        {"constraints", constraints},
+        {"failure_penalty", spec.cost.failure_penalty},
+        {"constraint_penalty", spec.cost.constraint_penalty},
+        {"references", spec.cost.references}}},
+      {"training_trials", {spec.training.begin, spec.training.end}},
+      {"validation_trials", {spec.validation.begin, spec.validation.end}},
+      {"algorithm",
+       {{"global", a.global},
+        {"local", a.local},
+        {"global_evaluations", a.global_evaluations},
+        {"local_evaluations", a.local_evaluations},
+        {"xtol_rel", a.xtol_rel},
+        {"ftol_rel", a.ftol_rel},
+        {"local_initial_step", a.local_initial_step},
+        {"seed", a.seed}}},
+      {"pareto", pareto},
+  };
+}
+
+std::vector<std::string> TrackedMetrics(const TuneSpec& spec) {
+  std::set<std::string> names = {"rms_position_error_m", "rms_attitude_error_deg",
+                                 "rms_joint_error_deg", "tv_tau_per_s", "effort_N2_s"};
+  for (const auto& [metric, w] : spec.cost.weights) names.insert(metric);
+  for (const MetricConstraint& c : spec.cost.constraints) names.insert(c.metric);
+  names.insert(spec.pareto.metric);
+  names.insert(spec.pareto.y_metric);
+  return {names.begin(), names.end()};
+}
+
+}  // namespace uvms::tuning

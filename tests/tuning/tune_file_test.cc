@@ -1,0 +1,322 @@
+// The tune file: what it accepts with its defaults, and every refusal, made at parse time before
+// any trial as the one-line InputError "FILE: /json/pointer: VALUE: expected WHAT".
+
+#include "studies/tuning/tune_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "controllers/registry.h"
+#include "plant/input_error.h"
+#include "tests/tuning/tuning_test_support.h"
+
+namespace uvms::tuning {
+namespace {
+
+using nlohmann::json;
+
+using test_support::Registry;
+const std::string& kSource = test_support::kTuneSource;
+
+json ValidTune() {
+  return {{"schema", "uvmsbench.tune/1"},
+          {"study", "compare_current.json"},
+          {"study_overrides", {{"duration_s", 20}, {"metrics.transient_s", 5}}},
+          {"controller", "smc_eal"},
+          {"parameters", {"eps", "c", "k"}},
+          {"training_trials", {0, 8}},
+          {"validation_trials", {1000, 1016}},
+          {"algorithm", {{"global", "GN_DIRECT_L"}, {"local", "LN_SBPLX"}}}};
+}
+
+TuneSpec Parse(const json& document) { return ParseTuneFile(document, kSource, Registry()); }
+
+std::string Refusal(const json& document) {
+  try {
+    Parse(document);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(TuneFile, AValidFileParsesWithItsDefaults) {
+  const TuneSpec spec = Parse(ValidTune());
+  EXPECT_EQ(spec.controllers, std::vector<std::string>{"smc_eal"});
+  EXPECT_EQ(spec.parameters.at("smc_eal").size(), 3u);
+  EXPECT_EQ(spec.study_path, std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json");
+  EXPECT_EQ(spec.study_document["duration_s"], 20);
+  EXPECT_EQ(spec.study_document["metrics"]["transient_s"], 5);
+  EXPECT_EQ(spec.grouping, DofGrouping::kAll);
+  EXPECT_EQ(spec.training, (TrialRange{0, 8}));
+  EXPECT_EQ(spec.cost.weights.at("effort_N2_s"), 0.5);
+  EXPECT_EQ(spec.cost.failure_penalty, 1e3);
+  EXPECT_EQ(spec.cost.constraint_penalty, 1e2);
+  EXPECT_EQ(spec.algorithm, AlgorithmSettings{});
+  EXPECT_EQ(spec.pareto.weights, (std::vector<double>{0.1, 0.3, 1.0, 3.0, 10.0}));
+  const json echoed = ToJson(spec);
+  EXPECT_EQ(echoed["algorithm"]["global"], "GN_DIRECT_L");
+  EXPECT_EQ(echoed["validation_trials"], json({1000, 1016}));
+  EXPECT_EQ(echoed["per_dof"], false);
+}
+
+TEST(TuneFile, EveryTunableParameterWhenNoneAreNamed) {
+  json doc = ValidTune();
+  doc.erase("parameters");
+  doc["controller"] = "pid";
+  const TuneSpec spec = Parse(doc);
+  std::vector<std::string> names;
+  for (const ParameterChoice& c : spec.parameters.at("pid")) names.push_back(c.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"kp", "ki", "kd"}));
+}
+
+TEST(TuneFile, BoundsAndPerControllerLists) {
+  json doc = ValidTune();
+  doc.erase("controller");
+  doc["controllers"] = {"smc_eal", "smc_bl"};
+  doc["parameters"] = {{"smc_eal", {json{{"name", "eps"}, {"lower", 0.01}, {"upper", 1}}}},
+                       {"smc_bl", {"phi"}}};
+  doc["per_dof"] = "groups";
+  const TuneSpec spec = Parse(doc);
+  EXPECT_EQ(spec.parameters.at("smc_eal")[0].lower, 0.01);
+  EXPECT_EQ(spec.parameters.at("smc_eal")[0].upper, 1.0);
+  EXPECT_EQ(spec.parameters.at("smc_bl")[0].name, "phi");
+  EXPECT_EQ(spec.grouping, DofGrouping::kGroups);
+}
+
+TEST(TuneFile, EveryKeyItAccepts) {
+  json doc = ValidTune();
+  doc["name"] = "all keys";
+  doc["description"] = "every key once";
+  doc["per_dof"] = true;
+  doc["cost"] = {{"weights", {{"rms_position_error_m", 2}, {"tv_tau_per_s", 0}}},
+                 {"constraints", {{{"metric", "settling_time_position_s"}, {"max", 15}}}},
+                 {"failure_penalty", 500},
+                 {"constraint_penalty", 0},
+                 {"references", {{"rms_position_error_m", 1e-3}}}};
+  // A null algorithm is "none".
+  doc["algorithm"] = {
+      {"global", nullptr},          {"local", "LN_COBYLA"}, {"global_evaluations", 0},
+      {"local_evaluations", 7},     {"xtol_rel", 0},        {"ftol_rel", 1},
+      {"local_initial_step", 1e-6}, {"seed", 2026}};
+  doc["pareto"] = {{"metric", "effort_N2_s"},
+                   {"y_metric", "rms_attitude_error_deg"},
+                   {"bounds", {1, 2.5}},
+                   {"local_evaluations", 1}};
+  const TuneSpec spec = Parse(doc);
+  EXPECT_EQ(spec.grouping, DofGrouping::kEach);
+  EXPECT_EQ(spec.cost.weights,
+            (std::map<std::string, double>{{"rms_position_error_m", 2}, {"tv_tau_per_s", 0}}));
+  ASSERT_EQ(spec.cost.constraints.size(), 1u);
+  EXPECT_EQ(spec.cost.constraints[0].metric, "settling_time_position_s");
+  EXPECT_EQ(spec.cost.constraints[0].max, 15.0);
+  EXPECT_EQ(spec.cost.failure_penalty, 500.0);
+  EXPECT_EQ(spec.cost.constraint_penalty, 0.0);
+  EXPECT_EQ(spec.cost.references.at("rms_position_error_m"), 1e-3);
+  EXPECT_EQ(spec.algorithm.global, "none");
+  EXPECT_EQ(spec.algorithm.local, "LN_COBYLA");
+  EXPECT_EQ(spec.algorithm.local_evaluations, 7);
+  EXPECT_EQ(spec.algorithm.local_initial_step, 1e-6);
+  EXPECT_EQ(spec.algorithm.seed, 2026u);
+  EXPECT_EQ(spec.pareto.metric, "effort_N2_s");
+  EXPECT_EQ(spec.pareto.bounds, (std::vector<double>{1, 2.5}));
+  EXPECT_TRUE(spec.pareto.weights.empty());
+  EXPECT_EQ(spec.pareto.local_evaluations, 1);
+  // Tracked: the headline metrics, the cost's, the constraint's and both Pareto axes.
+  EXPECT_EQ(TrackedMetrics(spec),
+            (std::vector<std::string>{"effort_N2_s", "rms_attitude_error_deg",
+                                      "rms_joint_error_deg", "rms_position_error_m",
+                                      "settling_time_position_s", "tv_tau_per_s"}));
+}
+
+TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
+  struct Case {
+    const char* what;
+    std::function<void(json&)> change;
+    std::string message;  // after "FILE: "
+  };
+  const std::string globals =
+      "one of: GN_DIRECT, GN_DIRECT_L, GN_DIRECT_L_RAND, GN_CRS2_LM, GN_ISRES, GN_ESCH, none";
+  const std::string metric =
+      "a metric name, e.g. rms_position_error_m, rms_attitude_error_deg, tv_tau_per_s, "
+      "effort_N2_s (`uvmsbench simulate` prints them all)";
+  const std::vector<Case> cases = {
+      {"unknown global algorithm", [](json& d) { d["algorithm"]["global"] = "GN_MAGIC"; },
+       "/algorithm/global: \"GN_MAGIC\": expected " + globals},
+      {"unknown local algorithm", [](json& d) { d["algorithm"]["local"] = "LN_NOPE"; },
+       "/algorithm/local: \"LN_NOPE\": expected one of: LN_SBPLX, LN_BOBYQA, LN_COBYLA, "
+       "LN_NELDERMEAD, LN_PRAXIS, none"},
+      {"a local algorithm as global", [](json& d) { d["algorithm"]["global"] = "LN_SBPLX"; },
+       "/algorithm/global: \"LN_SBPLX\": expected " + globals},
+      {"nothing to run",
+       [](json& d) {
+         d["algorithm"] = {{"global", "none"}, {"local", "none"}};
+       },
+       "/algorithm: {\"global\":\"none\",\"local\":\"none\"}: expected a global or a local "
+       "algorithm with a positive budget"},
+      {"a fractional budget", [](json& d) { d["algorithm"]["global_evaluations"] = 1.5; },
+       "/algorithm/global_evaluations: 1.5: expected an integer in [0, 100000]"},
+      {"a negative seed", [](json& d) { d["algorithm"]["seed"] = -1; },
+       "/algorithm/seed: -1: expected an integer >= 0"},
+      {"bounds outside the registry's",
+       [](json& d) {
+         d["parameters"] = {json{{"name", "eps"}, {"upper", 1e4}}};
+       },
+       "/parameters/0/upper: 10000: expected a finite number in [1e-04, 100] [m/s^2 | rad/s^2] "
+       "(the registry's bounds of eps)"},
+      {"a bound that is not a number",
+       [](json& d) {
+         d["parameters"] = {json{{"name", "eps"}, {"upper", "big"}}};
+       },
+       "/parameters/0/upper: \"big\": expected a finite number [m/s^2 | rad/s^2]"},
+      {"an unknown key in a parameter",
+       [](json& d) {
+         d["parameters"] = {json{{"name", "eps"}, {"step", 2}}};
+       },
+       "/parameters/0/step: 2: expected one of the keys: name, lower, upper"},
+      {"a parameter without a name",
+       [](json& d) {
+         d["parameters"] = {json{{"lower", 1}}};
+       },
+       "/parameters/0/name: missing: expected a parameter name of smc_eal"},
+      {"empty parameter set", [](json& d) { d["parameters"] = json::array(); },
+       "/parameters: []: expected at least one tunable parameter of smc_eal: c, eps, k"},
+      {"unknown parameter",
+       [](json& d) {
+         d["parameters"] = {"eps", "gain"};
+       },
+       "/parameters/1: \"gain\": expected a tunable parameter of smc_eal: c, eps, k"},
+      {"non-tunable parameter",
+       [](json& d) {
+         d["controller"] = "pid";
+         d["parameters"] = {"kp", "integral_limit"};
+       },
+       "/parameters/1: \"integral_limit\": expected a tunable parameter of pid (integral_limit "
+       "is a switch or a safety limit): kp, ki, kd"},
+      {"a list for a controller the file does not tune",
+       [](json& d) {
+         d["parameters"] = {{"smc_bl", {"eps"}}};
+       },
+       "/parameters/smc_bl: [\"eps\"]: expected one of the keys: smc_eal"},
+      {"overlapping trial sets",
+       [](json& d) {
+         d["validation_trials"] = {4, 20};
+       },
+       "/validation_trials: [4,20]: expected a range disjoint from training_trials [0, 8): "
+       "held-out trials"},
+      {"a one-trial set",
+       [](json& d) {
+         d["training_trials"] = {0, 1};
+       },
+       "/training_trials: [0,1]: expected [begin, end): two integers, 0 <= begin, begin + 2 <= "
+       "end <= 1099511627776"},
+      {"unknown controller", [](json& d) { d["controller"] = "lqr"; },
+       "/controller: \"lqr\": expected a registered controller: ctc, pid, smc_bl, smc_cr, "
+       "smc_eal, smc_pr, smc_sta"},
+      {"both controller keys", [](json& d) { d["controllers"] = {"smc_eal"}; },
+       "/controller: \"smc_eal\": expected exactly one of \"controller\": NAME or "
+       "\"controllers\": [NAME, ...]"},
+      {"a controller twice",
+       [](json& d) {
+         d.erase("controller");
+         d["controllers"] = {"smc_eal", "smc_eal"};
+       },
+       "/controllers/1: \"smc_eal\": expected each controller once"},
+      {"unknown metric",
+       [](json& d) {
+         d["cost"] = {{"weights", {{"rms_error_m", 1}}}};
+       },
+       "/cost/weights/rms_error_m: \"rms_error_m\": expected " + metric},
+      {"no positive weight",
+       [](json& d) {
+         d["cost"] = {{"weights", {{"tv_tau_per_s", 0}}}};
+       },
+       "/cost/weights: {\"tv_tau_per_s\":0}: expected at least one positive weight"},
+      {"a negative weight",
+       [](json& d) {
+         d["cost"] = {{"weights", {{"tv_tau_per_s", -1}}}};
+       },
+       "/cost/weights/tv_tau_per_s: -1: expected a finite number >= 0"},
+      {"a constraint without a bound",
+       [](json& d) {
+         d["cost"] = {{"constraints", {{{"metric", "tv_tau_per_s"}}}}};
+       },
+       "/cost/constraints/0/max: missing: expected a value (the key is required)"},
+      {"a failure penalty below 1",
+       [](json& d) {
+         d["cost"] = {{"failure_penalty", 0.5}};
+       },
+       "/cost/failure_penalty: 0.5: expected a finite number in [1, 1e+12]"},
+      {"a negative reference",
+       [](json& d) {
+         d["cost"] = {{"references", {{"tv_tau_per_s", -1}}}};
+       },
+       "/cost/references/tv_tau_per_s: -1: expected a finite number > 0 [the metric's unit]"},
+      {"unknown key", [](json& d) { d["budget"] = 3; },
+       "/budget: 3: expected one of the keys: schema, name, description, study, "
+       "study_overrides, controller, controllers, parameters, per_dof, cost, training_trials, "
+       "validation_trials, algorithm, pareto"},
+      {"wrong schema", [](json& d) { d["schema"] = "uvmsbench.study/1"; },
+       "/schema: \"uvmsbench.study/1\": expected \"uvmsbench.tune/1\""},
+      {"no study", [](json& d) { d.erase("study"); },
+       "/study: missing: expected a study file path, relative to the tune file's folder"},
+      {"a study override at an empty key",
+       [](json& d) {
+         d["study_overrides"] = {{"metrics..transient_s", 5}};
+       },
+       "/study_overrides/metrics..transient_s: 5: expected a value at a dotted key of the "
+       "study, e.g. \"metrics.transient_s\": keys inside objects, indices within arrays, no "
+       "empty parts"},
+      {"bad per_dof", [](json& d) { d["per_dof"] = "some"; },
+       "/per_dof: \"some\": expected false (one value for all DOFs), \"groups\" (translation, "
+       "rotation, joints) or true (each DOF)"},
+      {"pareto with weights and bounds",
+       [](json& d) {
+         d["pareto"] = {{"weights", {1}}, {"bounds", {1}}};
+       },
+       "/pareto/bounds: [1]: expected either weights or bounds, not both"},
+      {"a negative pareto weight",
+       [](json& d) {
+         d["pareto"] = {{"weights", {1, -1}}};
+       },
+       "/pareto/weights/1: -1: expected a finite number >= 0"},
+      {"an unknown pareto axis",
+       [](json& d) {
+         d["pareto"] = {{"y_metric", "speed"}};
+       },
+       "/pareto/y_metric: \"speed\": expected " + metric},
+  };
+  for (const Case& c : cases) {
+    json doc = ValidTune();
+    c.change(doc);
+    EXPECT_EQ(Refusal(doc), kSource + ": " + c.message) << c.what;
+  }
+}
+
+TEST(TuneFile, ABadStudyOverrideIsRefusedByTheStudyItLandsIn) {
+  json doc = ValidTune();
+  doc["study_overrides"] = {{"duration_s", -5}};
+  const std::string study = std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json";
+  // The study's own reader words the bound; the place and the value are the tune file's.
+  EXPECT_EQ(Refusal(doc).rfind(study + ": /duration_s: -5: expected ", 0), 0u) << Refusal(doc);
+}
+
+TEST(TuneFile, ThePublishedTuneFilesParse) {
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(UVMS_SOURCE_DIR) + "/studies")) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with("tune_") || entry.path().extension() != ".json") continue;
+    ++files;
+    EXPECT_NO_THROW(LoadTuneFile(entry.path().string(), Registry())) << name;
+  }
+  EXPECT_EQ(files, 7);  // one per built-in law
+}
+
+}  // namespace
+}  // namespace uvms::tuning
