@@ -85,15 +85,6 @@ void Arguments::ExpectNoneLeft(const std::string& command) const {
   }
 }
 
-nlohmann::json ParseJsonArgument(const std::string& option, const std::string& text) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    std::string shown = text.size() > 60 ? text.substr(0, 57) + "..." : text;
-    throw InputError(FormatInputError("command line", option, "'" + shown + "'", "valid JSON"));
-  }
-}
-
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   const std::string temporary = path + ".tmp." + std::to_string(getpid());
   {

@@ -38,9 +38,6 @@ class Arguments {
   std::vector<std::string> args_;
 };
 
-/// Parses a JSON text given on the command line; errors name the option.
-nlohmann::json ParseJsonArgument(const std::string& option, const std::string& text);
-
 /// Writes text to `path` through a temporary file renamed into place, so that a crash never
 /// leaves a truncated file. Throws std::runtime_error on failure.
 void WriteFileAtomically(const std::string& path, const std::string& text);
