@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 
 namespace uvms {
 namespace {
@@ -14,6 +15,11 @@ std::string DlError() {
   const char* message = dlerror();
   return message ? message : "no message";
 }
+
+// What every refusal ends with: the one line "SOURCE: PROBLEM: expected WHAT" that every refused
+// input takes (plant/input_error.h), the plugin's path as its source.
+constexpr const char* kExpectedPlugin =
+    ": expected a shared library defined with UVMS_CONTROLLER_PLUGIN (controllers/plugin.h)";
 
 }  // namespace
 
@@ -24,25 +30,27 @@ std::vector<std::string> LoadControllerPlugin(const std::string& path,
   // RTLD_LOCAL: the plugin's own symbols stay out of the global namespace, so two plugins cannot
   // collide; RTLD_NOW: a missing symbol fails here, not at the first Step().
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (handle == nullptr) throw InputError(source + ": dlopen failed: " + DlError());
+  if (handle == nullptr) {
+    throw InputError(source + ": dlopen failed: " + DlError() + kExpectedPlugin);
+  }
 
   dlerror();
   const auto version = reinterpret_cast<UvmsControllerPluginAbiVersionFunction>(
       dlsym(handle, kPluginAbiVersionSymbol));
   if (version == nullptr) {
-    throw InputError(source + ": no symbol " + kPluginAbiVersionSymbol + " (" + DlError() +
-                     "); define the plugin with UVMS_CONTROLLER_PLUGIN");
+    throw InputError(source + ": no symbol " + kPluginAbiVersionSymbol + " (" + DlError() + ")" +
+                     kExpectedPlugin);
   }
-  if (version() != kControllerPluginAbiVersion) {
-    throw InputError(source + ": built for plugin ABI version " + std::to_string(version()) +
-                     ", this program has version " + std::to_string(kControllerPluginAbiVersion) +
-                     "; rebuild the plugin against these headers");
+  if (const int built_for = version(); built_for != kControllerPluginAbiVersion) {
+    throw InputError(source + ": built for plugin ABI version " + std::to_string(built_for) +
+                     ": expected version " + std::to_string(kControllerPluginAbiVersion) +
+                     ", this program's (rebuild the plugin against these headers)");
   }
   const auto register_controllers =
       reinterpret_cast<UvmsRegisterControllersFunction>(dlsym(handle, kPluginRegisterSymbol));
   if (register_controllers == nullptr) {
-    throw InputError(source + ": no symbol " + kPluginRegisterSymbol + " (" + DlError() +
-                     "); define the plugin with UVMS_CONTROLLER_PLUGIN");
+    throw InputError(source + ": no symbol " + kPluginRegisterSymbol + " (" + DlError() + ")" +
+                     kExpectedPlugin);
   }
 
   ControllerRegistry staged;
@@ -50,15 +58,21 @@ std::vector<std::string> LoadControllerPlugin(const std::string& path,
   try {
     status = register_controllers(&staged);
   } catch (const std::exception& e) {
-    throw InputError(source + ": registration failed: " + e.what());
+    throw InputError(source + ": registration failed: " + e.what() +
+                     ": expected a registration that adds valid controller entries");
   }
   if (status != 0) {
-    throw InputError(source + ": registration failed with status " + std::to_string(status));
+    throw InputError(source + ": registration failed with status " + std::to_string(status) +
+                     ": expected status 0");
   }
   std::vector<std::string> names = staged.Names();
+  const std::vector<std::string> registered = registry->Names();
+  const std::vector<std::string_view> taken(registered.begin(), registered.end());
   for (const std::string& name : names) {
     if (registry->Contains(name)) {
-      throw InputError(source + ": controller '" + name + "' is already registered");
+      throw InputError(source + ": controller '" + name +
+                       "' is already registered: expected a name not yet taken (taken: " +
+                       JoinNames(taken) + ")");
     }
   }
   for (const ControllerEntry& entry : staged.entries()) registry->Add(entry);

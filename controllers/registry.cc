@@ -7,6 +7,7 @@
 #include "controllers/computed_torque.h"
 #include "controllers/pid.h"
 #include "controllers/sliding_mode.h"
+#include "plant/json_reader.h"
 
 namespace uvms {
 namespace {
@@ -92,8 +93,10 @@ const ControllerEntry& ControllerRegistry::Find(std::string_view name) const {
   for (const ControllerEntry& entry : entries_) {
     if (entry.name == name) return entry;
   }
+  const std::vector<std::string> names = Names();
+  const std::vector<std::string_view> known(names.begin(), names.end());
   throw InputError(FormatInputError("controller registry", "", "\"" + std::string(name) + "\"",
-                                    "one of: " + Joined(Names())));
+                                    "one of: " + Joined(names) + DidYouMean(name, known)));
 }
 
 std::vector<std::string> ControllerRegistry::Names() const {

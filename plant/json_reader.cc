@@ -1,12 +1,17 @@
 #include "plant/json_reader.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <ios>
-#include <iterator>
+#include <cstdio>
+#include <cstring>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace uvms {
 namespace {
@@ -135,13 +140,67 @@ std::string JoinNames(Keys names) {
 }
 
 std::string ShowJson(const json& value) {
-  if (value.is_null()) return "missing";
   // An integer keeps its exact decimal text (a double would round it past 2^53 and write
   // 1000000 as "1e+06"); a float is shown as the reader compares it.
   if (value.is_number_float()) return FormatNumber(value.get<double>());
   std::string shown = value.dump();
   if (shown.size() > kShownLength) shown = shown.substr(0, kShownLength - 3) + "...";
   return shown;
+}
+
+std::string ShowJson(const json* value) { return value == nullptr ? "missing" : ShowJson(*value); }
+
+namespace {
+
+// Edit distance with adjacent swaps (optimal string alignment), so that "druation" is one edit
+// from "duration" as a typist sees it.
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitution = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + substitution});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+bool EqualIgnoringCase(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+}  // namespace
+
+std::string NearMiss(std::string_view wrong, Keys names) {
+  // Two edits at most, and at most a third of the word: "rk5" -> "rk4", never "x" -> "a"; a word
+  // of one or two letters is only matched ignoring case.
+  const std::size_t allowed = std::min<std::size_t>(2, wrong.size() / 3);
+  std::string_view best;
+  std::size_t best_distance = allowed + 1;
+  for (const std::string_view name : names) {
+    if (name == wrong) continue;
+    const std::size_t distance = EqualIgnoringCase(name, wrong) ? 0 : EditDistance(wrong, name);
+    if (distance < best_distance) {
+      best = name;
+      best_distance = distance;
+    }
+  }
+  return std::string(best);
+}
+
+std::string DidYouMean(std::string_view wrong, Keys names) {
+  // With one name to choose from, the list already is the suggestion.
+  if (names.size() < 2) return "";
+  const std::string near = NearMiss(wrong, names);
+  return near.empty() ? "" : "; did you mean \"" + near + "\"?";
 }
 
 bool Range::Contains(double x) const {
@@ -186,7 +245,9 @@ JsonReader::JsonReader(const json& node, std::string source, std::string pointer
   for (auto it = node.begin(); it != node.end(); ++it) {
     if (std::find(allowed.begin(), allowed.end(), it.key()) == allowed.end()) {
       Fail(it.key(), it.value(),
-           allowed.empty() ? "no keys" : "one of the keys: " + JoinNames(allowed));
+           allowed.empty()
+               ? "no keys"
+               : "one of the keys: " + JoinNames(allowed) + DidYouMean(it.key(), allowed));
     }
   }
 }
@@ -203,6 +264,10 @@ void JsonReader::FailHere(const std::string& expected) const {
   throw InputError(FormatInputError(source_, pointer_, ShowJson(*node_), expected));
 }
 
+void JsonReader::Refuse(std::string_view key, const std::string& expected) const {
+  throw InputError(FormatInputError(source_, PathOf(key), ShowJson(Find(key)), expected));
+}
+
 bool JsonReader::Has(std::string_view key) const { return Find(key) != nullptr; }
 
 const json* JsonReader::Find(std::string_view key) const {
@@ -212,7 +277,7 @@ const json* JsonReader::Find(std::string_view key) const {
 
 const json& JsonReader::Required(std::string_view key) const {
   const json* value = Find(key);
-  if (value == nullptr) Fail(key, json(), "a value (the key is required)");
+  if (value == nullptr) Refuse(key, "a value (the key is required)");
   return *value;
 }
 
@@ -299,9 +364,10 @@ std::string JsonReader::String(std::string_view key, const std::string& fallback
 
 std::string JsonReader::Enum(std::string_view key, Keys choices) const {
   const json& value = Required(key);
-  if (!value.is_string() || std::find(choices.begin(), choices.end(),
-                                      value.get_ref<const std::string&>()) == choices.end()) {
-    Fail(key, value, "one of: " + JoinNames(choices));
+  if (!value.is_string()) Fail(key, value, "one of: " + JoinNames(choices));
+  const std::string& name = value.get_ref<const std::string&>();
+  if (std::find(choices.begin(), choices.end(), name) == choices.end()) {
+    Fail(key, value, "one of: " + JoinNames(choices) + DidYouMean(name, choices));
   }
   return value.get<std::string>();
 }
@@ -360,20 +426,22 @@ DofVector JsonReader::OneOrN(std::string_view key, int n, const Range& range,
 }
 
 json ReadJsonFile(const std::string& path, std::string_view what) {
-  const auto unreadable = [&] {
-    return InputError(FormatInputError(path, "", "unreadable", std::string(what)));
+  const auto unreadable = [&](int error) {
+    return InputError(FormatInputError(
+        path, "", "unreadable (" + std::string(std::strerror(error)) + ")", std::string(what)));
   };
-  std::ifstream file(path, std::ios::binary);
-  if (!file.is_open()) throw unreadable();
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                             &std::fclose);
+  if (!file) throw unreadable(errno);
+  // A directory opens on Linux and fails only at its first read; naming it is clearer.
+  struct stat status {};
+  if (fstat(fileno(file.get()), &status) == 0 && S_ISDIR(status.st_mode)) throw unreadable(EISDIR);
   std::string text;
-  try {
-    text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  } catch (const std::ios_base::failure&) {
-    // A directory opens on Linux and then fails its first read, which libstdc++'s filebuf
-    // reports by throwing rather than by setting badbit.
-    throw unreadable();
+  std::array<char, 65536> buffer;
+  while (const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), file.get())) {
+    text.append(buffer.data(), n);
   }
-  if (file.bad()) throw unreadable();
+  if (std::ferror(file.get())) throw unreadable(errno);
   return Parse(text, path, /*with_line=*/true);
 }
 

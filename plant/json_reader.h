@@ -36,9 +36,21 @@ std::string FormatNumber(double value);
 /// "a, b, c".
 std::string JoinNames(Keys names);
 
-/// A JSON value as a message shows it: "missing" for null, numbers by FormatNumber, anything
-/// else dumped and cut to 80 characters.
+/// A JSON value as a message shows it: numbers by FormatNumber, anything else (null included)
+/// dumped and cut to 80 characters.
 std::string ShowJson(const nlohmann::json& value);
+/// ShowJson(*value), or "missing" for a key that is not there (nullptr): an explicit null in
+/// the file reads "null", so that the message says which of the two the file holds.
+std::string ShowJson(const nlohmann::json* value);
+
+/// The name among `names` that `wrong` is a near miss of: equal but for case, or at most 2
+/// edits away (insertions, deletions, substitutions, swaps of neighbours), and no more than a
+/// third of its length, so that a short word is not "corrected" into an unrelated one. The
+/// nearest wins, the earlier of equally near ones; empty when none is near.
+std::string NearMiss(std::string_view wrong, Keys names);
+/// "; did you mean \"NAME\"?" for NearMiss's answer among two names or more, else "": the tail
+/// of an "expected one of ..." message.
+std::string DidYouMean(std::string_view wrong, Keys names);
 
 /// An interval a number must lie in, with the unit it is read in. The unit is shown in brackets
 /// after the bound, e.g. "a finite number >= 0 [s]"; an empty unit shows no brackets.
@@ -78,7 +90,8 @@ struct IntegerRange {
 
 class JsonReader {
  public:
-  /// Throws unless `node` is an object whose keys are all in `allowed`.
+  /// Throws unless `node` is an object whose keys are all in `allowed` ("expected one of the
+  /// keys: ...", with DidYouMean for a near miss).
   JsonReader(const nlohmann::json& node, std::string source, std::string pointer, Keys allowed);
 
   const nlohmann::json& node() const { return *node_; }
@@ -91,6 +104,8 @@ class JsonReader {
   [[noreturn]] void Fail(std::string_view key, const nlohmann::json& value,
                          const std::string& expected) const;
   [[noreturn]] void FailHere(const std::string& expected) const;
+  /// Fail(key, ...) showing what the file holds at key: its value, "null", or "missing".
+  [[noreturn]] void Refuse(std::string_view key, const std::string& expected) const;
 
   bool Has(std::string_view key) const;
   /// The raw value at key, or nullptr.
@@ -117,7 +132,7 @@ class JsonReader {
   bool Boolean(std::string_view key, bool fallback) const;
   std::string String(std::string_view key) const;
   std::string String(std::string_view key, const std::string& fallback) const;
-  /// A string among `choices` ("expected one of: a, b").
+  /// A string among `choices` ("expected one of: a, b", with DidYouMean for a near miss).
   std::string Enum(std::string_view key, Keys choices) const;
   std::string Enum(std::string_view key, const std::string& fallback, Keys choices) const;
 
@@ -194,8 +209,9 @@ class JsonReader {
   std::string pointer_;
 };
 
-/// Reads and parses one JSON file. Refuses an unreadable file ("FILE: /: unreadable: expected
-/// `what`") and malformed JSON with its line and column ("FILE: /: not JSON at line L, column
+/// Reads and parses one JSON file. Refuses an unreadable file ("FILE: /: unreadable (REASON):
+/// expected `what`", REASON the system's, e.g. "No such file or directory", "Is a directory")
+/// and malformed JSON with its line and column ("FILE: /: not JSON at line L, column
 /// C: expected valid JSON (REASON)", columns in bytes), numbers out of double range included
 /// (placed at their first character).
 nlohmann::json ReadJsonFile(const std::string& path, std::string_view what);

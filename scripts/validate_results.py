@@ -39,7 +39,7 @@ SUPPORTED_KEYWORDS = {
     # structure
     "$defs", "$ref",
     # any instance
-    "type", "enum", "const", "anyOf", "oneOf", "allOf", "not",
+    "type", "enum", "const", "anyOf", "oneOf", "allOf", "not", "if", "then", "else",
     # objects
     "properties", "required", "additionalProperties", "patternProperties", "propertyNames",
     "minProperties",
@@ -144,7 +144,7 @@ class Validator:
                 if key == "patternProperties":
                     self.regex(name)
                 self.check_schema(sub, path + (key, name), doc)
-        for key in ("additionalProperties", "items", "propertyNames", "not"):
+        for key in ("additionalProperties", "items", "propertyNames", "not", "if", "then", "else"):
             if key in schema:
                 self.check_schema(schema[key], path + (key,), doc)
         for key in ("anyOf", "oneOf", "allOf", "prefixItems"):
@@ -230,6 +230,10 @@ class Validator:
                 out.append((path, f"matches {matched} alternatives of oneOf, exactly one expected"))
         if "not" in schema and not self.errors(value, schema["not"], path, doc):
             out.append((path, "matches a schema it must not match"))
+        if "if" in schema:
+            branch = "then" if not self.errors(value, schema["if"], path, doc) else "else"
+            if branch in schema:
+                self._validate(value, schema[branch], doc, path, out)
 
         if isinstance(value, dict):
             self._object(value, schema, doc, path, out)
@@ -308,8 +312,36 @@ class Validator:
 
 # --- consistency checks the schema cannot express ------------------------------------------------
 
+def check_incomplete_result(doc):
+    """An interrupted run's table: its rows are distinct (controller, trial) pairs of the study, in
+    table order, as many as its progress says."""
+    out = []
+    study = doc["study"]
+    labels = [c["label"] for c in study["controllers"]]
+    first, trials = study.get("first_trial", 0), study["trials"]
+    keys = []
+    for i, row in enumerate(doc["trials"]):
+        if row["controller"] not in labels or not first <= row["trial"] < first + trials:
+            out.append((("trials", i), f"({row['controller']!r}, trial {row['trial']}) is not a "
+                        "trial of the study"))
+            return out
+        keys.append((labels.index(row["controller"]), row["trial"]))
+    if keys != sorted(set(keys)):
+        out.append((("trials",), "rows repeat or are not in controller, then trial order"))
+    progress = doc["progress"]
+    if progress["trials_finished"] != len(keys):
+        out.append((("progress", "trials_finished"),
+                    f"{progress['trials_finished']}, but the table has {len(keys)} rows"))
+    if progress["trials_total"] != len(labels) * trials:
+        out.append((("progress", "trials_total"), f"{progress['trials_total']}, the study has "
+                    f"{len(labels)} controllers x {trials} trials"))
+    return out
+
+
 def check_result_consistency(doc):
     """Cross-checks of a uvmsbench.result/1 table; (path, message) pairs."""
+    if doc.get("complete") is False:
+        return check_incomplete_result(doc)
     out = []
     study = doc["study"]
     labels = [c["label"] for c in doc["controllers"]]
@@ -394,7 +426,11 @@ def check_tune_consistency(doc):
     out = []
     tunings = doc["controllers"]
     names = [t["controller"] for t in tunings]
-    if names != doc["settings"]["controllers"]:
+    expected = doc["settings"]["controllers"]
+    if doc.get("complete") is False:
+        # An interrupted tuning holds the controllers it tuned to the end, in the settings' order.
+        expected = expected[: len(names)]
+    if names != expected:
         out.append((("controllers",), f"tunes {names}, the settings name {doc['settings']['controllers']}"))
     total = 0
     for c, tuning in enumerate(tunings):
@@ -423,9 +459,11 @@ def check_tune_consistency(doc):
         if 0 <= best < len(evaluations) and evaluations[best]["cost"] > evaluations[0]["cost"] \
                 and evaluations[best]["feasible"] == evaluations[0]["feasible"]:
             out.append((here + ("best",), "the best evaluation costs more than the default"))
-        if c < len(doc["study_controllers"]) and doc["study_controllers"][c] != tuning["tuned_controller"]:
+        entries = doc.get("study_controllers", [])
+        if c < len(entries) and entries[c] != tuning["tuned_controller"]:
             out.append((("study_controllers", c), "differs from controllers/%d/tuned_controller" % c))
-    if len(doc["study_controllers"]) != len(tunings):
+    # An interrupted tuning has no study entries yet (the schema requires them otherwise).
+    if "study_controllers" in doc and len(doc["study_controllers"]) != len(tunings):
         out.append((("study_controllers",), f"{len(doc['study_controllers'])} entries for {len(tunings)} tunings"))
     if doc["evaluations_used"] != total:
         out.append((("evaluations_used",), f"{doc['evaluations_used']}, but the tunings list {total} evaluations"))

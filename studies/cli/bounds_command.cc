@@ -6,8 +6,8 @@
 #include <stdexcept>
 
 #include "plant/input_error.h"
-#include "studies/scaleout/bounds.h"
 #include "studies/cli/commands.h"
+#include "studies/scaleout/bounds.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/study.h"
 
@@ -29,6 +29,7 @@ int RunBoundsCommand(Arguments& args, const ControllerRegistry& registry) {
   nlohmann::json document = ReadStudyDocument(*study_path);
   for (const std::string& o : overrides) ApplyOverride(&document, o);
   const Study study = ParseStudy(document, *study_path, registry);
+  if (out) CheckWritable(*out);
 
   DisturbanceBounds bounds;
   try {

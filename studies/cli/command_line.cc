@@ -1,10 +1,15 @@
 #include "studies/cli/command_line.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include "plant/input_error.h"
@@ -42,8 +47,7 @@ std::optional<std::string> Arguments::Option(const std::string& name) {
   return std::nullopt;
 }
 
-std::optional<std::int64_t> Arguments::Integer(const std::string& name,
-                                               const IntegerRange& range) {
+std::optional<std::int64_t> Arguments::Integer(const std::string& name, const IntegerRange& range) {
   const std::optional<std::string> text = Option(name);
   if (!text) return std::nullopt;
   std::int64_t value = 0;
@@ -85,8 +89,36 @@ void Arguments::ExpectNoneLeft(const std::string& command) const {
   }
 }
 
+namespace {
+
+std::string TemporaryPath(const std::string& path) {
+  return path + ".tmp." + std::to_string(getpid());
+}
+
+}  // namespace
+
+void CheckWritable(const std::string& path) {
+  const auto refuse = [&](const std::string& reason) {
+    throw InputError(FormatInputError(path, "/", "not writable (" + reason + ")",
+                                      "a path in an existing, writable directory"));
+  };
+  if (path.empty()) refuse("empty path");
+  if (std::filesystem::is_directory(path)) refuse("a directory");
+  const std::string temporary = TemporaryPath(path);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) refuse(std::strerror(errno));
+  ::close(fd);
+  ::unlink(temporary.c_str());
+}
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp." + std::to_string(getpid());
+  const std::string temporary = TemporaryPath(path);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + temporary);

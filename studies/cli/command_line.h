@@ -42,4 +42,12 @@ class Arguments {
 /// leaves a truncated file. Throws std::runtime_error on failure.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 
+/// Refuses (InputError, before any work) an output path WriteFileAtomically could not write:
+/// "PATH: /: not writable (REASON): expected a path in an existing, writable directory". It
+/// creates and removes the temporary file the write would use.
+void CheckWritable(const std::string& path);
+
+/// The bytes of a file; std::runtime_error when it cannot be read.
+std::string ReadTextFile(const std::string& path);
+
 }  // namespace uvms::cli

@@ -2,10 +2,20 @@
 // The subcommands of `uvmsbench`. Each returns the process exit code and throws InputError for
 // bad input (exit code 2, one line on stderr).
 
+#include <string>
+#include <vector>
+
 #include "controllers/registry.h"
 #include "studies/cli/command_line.h"
 
 namespace uvms::cli {
+
+/// What every command may need from the program: the registry, with the plugins loaded into it
+/// (their files are part of a checkpoint's identity).
+struct Program {
+  const ControllerRegistry& registry;
+  std::vector<std::string> plugins;
+};
 
 /// `uvmsbench model [--model FILE] [--rigid] (--state JSON | --urdf)`
 int RunModelCommand(Arguments& args);
@@ -17,15 +27,17 @@ int RunListCommand(Arguments& args, const ControllerRegistry& registry);
 ///  [--trace FILE.csv]`: one trial, its trace as CSV, a JSON summary on stdout.
 int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry);
 
-/// `uvmsbench run STUDY.json --out FILE.json [--threads N] [--set key=value ...]`: every
-/// controller on trials 0..N-1, statistics, the result table.
-int RunRunCommand(Arguments& args, const ControllerRegistry& registry);
+/// `uvmsbench run STUDY.json --out FILE.json [--threads N] [--set key=value ...] [--resume]
+///  [--checkpoint FILE]`: every controller on trials 0..N-1, statistics, the result table; a
+/// checkpoint of finished trials (FILE.json.checkpoint.jsonl) until the table is complete.
+int RunRunCommand(Arguments& args, const Program& program);
 
 /// `uvmsbench bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value
 ///  ...]`: the matched-disturbance bound |d| and the noise level of s along the reference.
 int RunBoundsCommand(Arguments& args, const ControllerRegistry& registry);
 
-/// `uvmsbench tune TUNE.json --out FILE.json [--threads N] [--pareto]`: NLopt gain tuning.
-int RunTuneCommand(Arguments& args, const ControllerRegistry& registry);
+/// `uvmsbench tune TUNE.json --out FILE.json [--threads N] [--pareto] [--resume]
+///  [--checkpoint FILE]`: NLopt gain tuning, with a checkpoint of finished evaluations.
+int RunTuneCommand(Arguments& args, const Program& program);
 
 }  // namespace uvms::cli

@@ -12,6 +12,7 @@
 #include "plant/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/scaleout/parallel.h"
+#include "studies/simulation/interrupt.h"
 
 namespace {
 
@@ -26,13 +27,16 @@ constexpr const char* kUsage =
     "        every controller with its parameters (name, unit, default, bounds)\n"
     "  simulate STUDY.json [--controller NAME] [--set key=value ...] [--trial I] [--trace F.csv]\n"
     "        one trial; its trace as CSV, a JSON summary of metrics and solver statistics\n"
-    "  run STUDY.json --out FILE.json [--threads N] [--set key=value ...]\n"
+    "  run STUDY.json --out FILE.json [--threads N] [--set key=value ...] [--resume]\n"
+    "      [--checkpoint FILE]\n"
     "        every controller on every trial (Monte Carlo); the result table. Under mpirun the\n"
-    "        trials are spread over the ranks and the table is the same\n"
+    "        trials are spread over the ranks and the table is the same. Finished trials go to\n"
+    "        a checkpoint (FILE.json.checkpoint.jsonl) until the table is written; after an\n"
+    "        interruption (Ctrl-C, SIGTERM, a crash) --resume continues from it\n"
     "  bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value ...]\n"
     "        the matched disturbance d = J Mhat^-1 (tau_true - tau_nominal) along the reference\n"
     "        (p50, p99, max of |d| per DOF) and the noise level of s: eps and phi design\n"
-    "  tune TUNE.json --out FILE.json [--threads N] [--pareto]\n"
+    "  tune TUNE.json --out FILE.json [--threads N] [--pareto] [--resume] [--checkpoint FILE]\n"
     "        NLopt gain tuning over the registry's bounds\n";
 
 }  // namespace
@@ -47,19 +51,26 @@ int main(int argc, char** argv) {
       return args.empty() ? 2 : 0;
     }
     uvms::ControllerRegistry registry = uvms::ControllerRegistry::BuiltIn();
-    for (const std::string& plugin : arguments.Repeated("--plugin")) {
-      uvms::LoadControllerPlugin(plugin, &registry);
-    }
+    const std::vector<std::string> plugins = arguments.Repeated("--plugin");
+    for (const std::string& plugin : plugins) uvms::LoadControllerPlugin(plugin, &registry);
+    const uvms::cli::Program program{.registry = registry, .plugins = plugins};
+    uvms::InstallInterruptHandlers();
     const std::optional<std::string> command = arguments.Positional();
     if (command == "model") return uvms::cli::RunModelCommand(arguments);
     if (command == "list") return uvms::cli::RunListCommand(arguments, registry);
     if (command == "simulate") return uvms::cli::RunSimulateCommand(arguments, registry);
-    if (command == "run") return uvms::cli::RunRunCommand(arguments, registry);
+    if (command == "run") return uvms::cli::RunRunCommand(arguments, program);
     if (command == "bounds") return uvms::cli::RunBoundsCommand(arguments, registry);
-    if (command == "tune") return uvms::cli::RunTuneCommand(arguments, registry);
+    if (command == "tune") return uvms::cli::RunTuneCommand(arguments, program);
     throw uvms::InputError(
         uvms::FormatInputError("command line", "command", command.value_or(""),
                                "one of: model, list, simulate, run, bounds, tune"));
+  } catch (const uvms::Interrupted& e) {
+    // A stopped campaign: 128 + the signal, as a shell reports a process the signal ended.
+    const int code = 128 + e.signal();
+    if (mpi.size() > 1) uvms::parallel::AbortAllRanks(code, e.what());
+    std::cerr << "uvmsbench: " << e.what() << "\n";
+    return code;
   } catch (const uvms::InputError& e) {
     if (mpi.rank() == 0) std::cerr << "uvmsbench: " << e.what() << "\n";
     return 2;

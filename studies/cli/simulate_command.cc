@@ -21,18 +21,10 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
                                       "uvmsbench simulate STUDY.json"));
   }
   nlohmann::json document = ReadStudyDocument(*study_path);
-  if (controller) {
-    // A controller not in the study runs with its registry defaults.
-    bool listed = false;
-    for (const nlohmann::json& c : document.value("controllers", nlohmann::json::array())) {
-      const std::string name = c.is_string() ? c.get<std::string>() : c.value("name", "");
-      const std::string label = c.is_object() ? c.value("label", name) : name;
-      listed = listed || name == *controller || label == *controller;
-    }
-    if (!listed) document["controllers"] = nlohmann::json::array({*controller});
-  }
+  if (controller) SelectController(&document, *controller);
   for (const std::string& o : overrides) ApplyOverride(&document, o);
   const Study study = ParseStudy(document, *study_path, registry);
+  if (trace_path) CheckWritable(*trace_path);
   const std::size_t index = controller ? study.ControllerIndex(*controller) : 0;
   const TrialRunner runner(study, registry);
   TrialRecording recording;

@@ -11,8 +11,10 @@
 
 #include "plant/input_error.h"
 #include "studies/cli/commands.h"
-#include "studies/scaleout/parallel.h"
 #include "studies/cli/provenance.h"
+#include "studies/scaleout/checkpoint.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/simulation/interrupt.h"
 #include "studies/simulation/study.h"
 #include "studies/tuning/report.h"
 #include "studies/tuning/tune_file.h"
@@ -22,17 +24,6 @@ namespace uvms::cli {
 namespace {
 
 using nlohmann::json;
-
-int ParseThreads(const std::optional<std::string>& text) {
-  if (!text) return parallel::DefaultThreads();
-  try {
-    std::size_t used = 0;
-    const int n = std::stoi(*text, &used);
-    if (used == text->size() && n >= 1 && n <= 1024) return n;
-  } catch (const std::exception&) {
-  }
-  throw InputError(FormatInputError("command line", "--threads", *text, "an integer in [1, 1024]"));
-}
 
 bool AllScalars(const json& array) {
   for (const json& x : array) {
@@ -94,11 +85,14 @@ std::string Interval(const json& comparison) {
 
 }  // namespace
 
-int RunTuneCommand(Arguments& args, const ControllerRegistry& registry) {
+int RunTuneCommand(Arguments& args, const Program& program) {
+  const ControllerRegistry& registry = program.registry;
   const std::optional<std::string> out_path = args.Option("--out");
-  const int threads = ParseThreads(args.Option("--threads"));
+  const int threads = args.Threads();
   const bool pareto = args.Flag("--pareto");
   const bool quiet = args.Flag("--quiet");
+  const bool resume = args.Flag("--resume");
+  const std::optional<std::string> checkpoint_option = args.Option("--checkpoint");
   const std::optional<std::string> tune_path = args.Positional();
   args.ExpectNoneLeft("tune");
   if (!tune_path) {
@@ -109,64 +103,102 @@ int RunTuneCommand(Arguments& args, const ControllerRegistry& registry) {
     throw InputError(
         FormatInputError("command line", "--out", "missing", "--out FILE.json for the result"));
   }
-  // Refused now rather than after minutes of simulation.
-  const std::filesystem::path folder = std::filesystem::path(*out_path).parent_path();
-  if (!folder.empty() && !std::filesystem::is_directory(folder)) {
-    throw InputError(
-        FormatInputError("command line", "--out", *out_path, "a file in an existing folder"));
-  }
 
   const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   const tuning::TuneSpec spec = tuning::LoadTuneFile(*tune_path, registry);
   const Study study = ParseStudy(spec.study_document, spec.study_path, registry);
   const std::vector<std::string> metrics = tuning::TrackedMetrics(spec);
+  // Refused now rather than after minutes of simulation.
+  CheckWritable(*out_path);
+  const std::string checkpoint_path = checkpoint_option.value_or(*out_path + ".checkpoint.jsonl");
+  const std::unique_ptr<Checkpoint> checkpoint = Checkpoint::Open(
+      checkpoint_path,
+      CheckpointIdentity{
+          .command = "tune",
+          .name = std::filesystem::path(spec.source).stem().string(),
+          .input = HashText(spec.document.dump() + "\n" + ToJson(study).dump() + "\n" +
+                            ReadTextFile(study.resolved_model_path) + (pareto ? "\npareto" : "")),
+          .code = CodeHash(program.plugins)},
+      resume);
   const bool talk = !quiet && parallel::Rank() == 0;
+  if (checkpoint->resumed_items() > 0 && talk) {
+    std::cerr << "resuming from " << checkpoint_path << ": " << checkpoint->resumed_items()
+              << " trials of earlier evaluations done\n";
+  }
 
   json controllers = json::array(), entries = json::array(), timings = json::array();
   std::size_t evaluations = 0;
-  for (const std::string& name : spec.controllers) {
-    const tuning::SearchSpace space = tuning::SearchSpaceFor(spec, study, registry, name);
-    const tuning::TrialSetRunner runner =
-        tuning::SimulationRunner(study, registry, name, metrics, threads);
-    const tuning::EvaluationObserver observer = [&](const tuning::Evaluation& e,
-                                                    const tuning::Evaluation& best) {
-      if (talk) {
-        std::cerr << "tune " << name << ": evaluation " << e.index << " cost " << e.value.cost
-                  << (e.value.Feasible() ? "" : " (infeasible)") << ", best " << best.value.cost
-                  << " (" << std::fixed << std::setprecision(1) << e.wall_time_s << " s)"
-                  << std::defaultfloat << std::setprecision(6) << "\n";
-      }
-    };
-    const tuning::ControllerTuning t =
-        tuning::TuneController(spec, space, runner, pareto, observer);
-    json result = tuning::ToJson(spec, space, t, pareto);
-    if (talk) {
-      std::cerr << "tune " << name << ": " << t.evaluations.size() << " evaluations, "
-                << "best " << t.best << "; held-out cost "
-                << Interval(result["comparison"]["validation"]["cost"]) << "\n";
+  json unfinished = json::array();  // the controller being tuned: its evaluations so far
+  const auto parts = [&](bool complete) {
+    std::vector<std::pair<std::string, json>> out = {{"schema", "uvmsbench.tune/1"}};
+    if (!complete) {
+      out.emplace_back("complete", false);
+      out.emplace_back("checkpoint", checkpoint_path);
     }
-    controllers.push_back(std::move(result));
-    entries.push_back(tuning::TunedControllerEntry(space, t));
-    timings.push_back(tuning::TimingJson(t));
-    evaluations += t.evaluations.size();
+    out.insert(out.end(), {{"tune", spec.document},
+                           {"settings", tuning::ToJson(spec)},
+                           {"pareto_sweep", pareto},
+                           {"study", ToJson(study)},
+                           {"evaluations_used", evaluations}});
+    if (complete) out.emplace_back("study_controllers", entries);
+    out.emplace_back("controllers", controllers);
+    if (!complete) out.emplace_back("unfinished", unfinished);
+    out.emplace_back("timing", json{{"wall_time_s", seconds()},
+                                    {"threads", threads},
+                                    {"ranks", parallel::Ranks()},
+                                    {"controllers", timings}});
+    out.emplace_back("provenance", BuildProvenance());
+    return out;
+  };
+  try {
+    for (const std::string& name : spec.controllers) {
+      const tuning::SearchSpace space = tuning::SearchSpaceFor(spec, study, registry, name);
+      const tuning::TrialSetRunner runner =
+          tuning::SimulationRunner(study, registry, name, metrics, threads, checkpoint.get());
+      unfinished = json::array();
+      const tuning::EvaluationObserver observer = [&](const tuning::Evaluation& e,
+                                                      const tuning::Evaluation& best) {
+        unfinished.push_back({{"controller", name},
+                              {"index", e.index},
+                              {"values", e.values},
+                              {"cost", e.value.cost},
+                              {"feasible", e.value.Feasible()}});
+        if (talk) {
+          std::cerr << "tune " << name << ": evaluation " << e.index << " cost " << e.value.cost
+                    << (e.value.Feasible() ? "" : " (infeasible)") << ", best " << best.value.cost
+                    << " (" << std::fixed << std::setprecision(1) << e.wall_time_s << " s)"
+                    << std::defaultfloat << std::setprecision(6) << "\n";
+        }
+      };
+      const tuning::ControllerTuning t =
+          tuning::TuneController(spec, space, runner, pareto, observer);
+      json result = tuning::ToJson(spec, space, t, pareto);
+      if (talk) {
+        std::cerr << "tune " << name << ": " << t.evaluations.size() << " evaluations, "
+                  << "best " << t.best << "; held-out cost "
+                  << Interval(result["comparison"]["validation"]["cost"]) << "\n";
+      }
+      controllers.push_back(std::move(result));
+      entries.push_back(tuning::TunedControllerEntry(space, t));
+      timings.push_back(tuning::TimingJson(t));
+      evaluations += t.evaluations.size();
+    }
+  } catch (const Interrupted&) {
+    // What is finished is in the checkpoint; the table says how far the tuning came.
+    if (parallel::Rank() == 0) {
+      WriteFileAtomically(*out_path, FormatTuneResult(parts(false)));
+      std::cerr << "\ninterrupted: wrote " << *out_path << " (" << controllers.size() << " of "
+                << spec.controllers.size() << " controllers tuned, incomplete); continue with "
+                << "--resume\n";
+    }
+    throw;
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (parallel::Rank() == 0) {
-    WriteFileAtomically(*out_path, FormatTuneResult({{"schema", "uvmsbench.tune/1"},
-                                                     {"tune", spec.document},
-                                                     {"settings", tuning::ToJson(spec)},
-                                                     {"pareto_sweep", pareto},
-                                                     {"study", ToJson(study)},
-                                                     {"evaluations_used", evaluations},
-                                                     {"study_controllers", entries},
-                                                     {"controllers", controllers},
-                                                     {"timing",
-                                                      {{"wall_time_s", wall},
-                                                       {"threads", threads},
-                                                       {"ranks", parallel::Ranks()},
-                                                       {"controllers", timings}}},
-                                                     {"provenance", BuildProvenance()}}));
+    WriteFileAtomically(*out_path, FormatTuneResult(parts(true)));
+    checkpoint->Remove();
   }
   return 0;
 }

@@ -104,7 +104,7 @@ nlohmann::json TrialRow(const Study& study, const DofVocabulary& dofs, const Tri
 }
 
 std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry& registry,
-                                   int threads, bool show_progress) {
+                                   int threads, bool show_progress, Checkpoint* checkpoint) {
   const TrialRunner runner(study, registry);
   const std::int64_t trials = study.trials;
   const std::int64_t total = static_cast<std::int64_t>(study.controllers.size()) * trials;
@@ -125,10 +125,19 @@ std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry&
         return TrialResultToBytes(runner.Run(static_cast<std::size_t>(w / trials),
                                              study.first_trial + w % trials, nullptr));
       },
-      show_progress ? std::function<void(std::int64_t, std::int64_t)>(progress) : nullptr);
+      show_progress ? std::function<void(std::int64_t, std::int64_t)>(progress) : nullptr,
+      checkpoint, "trials");
   std::vector<TrialResult> results;
   results.reserve(bytes.size());
   for (const std::string& b : bytes) results.push_back(TrialResultFromBytes(b));
+  return results;
+}
+
+std::vector<TrialResult> FinishedTrials(const Checkpoint& checkpoint) {
+  std::vector<TrialResult> results;
+  for (const auto& [item, bytes] : checkpoint.ReadMap(0)) {
+    results.push_back(TrialResultFromBytes(bytes));
+  }
   return results;
 }
 

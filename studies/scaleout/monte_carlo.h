@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "studies/scaleout/checkpoint.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
 
@@ -26,9 +27,14 @@ nlohmann::json TrialRow(const Study& study, const DofVocabulary& dofs, const Tri
 
 /// Runs every (controller, trial) of the study; results ordered by controller, then trial, the
 /// same on every rank. They stay typed until the table is written; only the gather between MPI
-/// ranks carries them as bytes.
+/// ranks and the checkpoint carry them as bytes. With a checkpoint, the trials it holds are
+/// taken back and every finished one is recorded (the run is its map 0).
 std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry& registry,
-                                   int threads, bool show_progress);
+                                   int threads, bool show_progress,
+                                   Checkpoint* checkpoint = nullptr);
+
+/// The trials of an interrupted run that its checkpoint holds (every rank's), in table order.
+std::vector<TrialResult> FinishedTrials(const Checkpoint& checkpoint);
 
 /// Statistics of every metric for each controller, and paired differences between
 /// controllers on the headline metrics.
@@ -38,7 +44,10 @@ nlohmann::json PairedDifferences(const Study& study, const std::vector<TrialResu
 /// The metrics the README table and the paired comparisons report.
 const std::vector<std::string>& HeadlineMetrics();
 
-/// The complete table as text: one TrialRow per line, so the file diffs well.
+/// The table as text: `head`'s keys, then one TrialRow per line (so the file diffs well), timing
+/// and provenance. A complete table's head holds schema, study, controllers and
+/// paired_differences; an interrupted run's holds schema, "complete": false, its progress and
+/// the study, with the rows it finished.
 std::string FormatResultTable(const nlohmann::json& head, const Study& study,
                               const std::vector<TrialResult>& results, const nlohmann::json& timing,
                               const nlohmann::json& provenance);

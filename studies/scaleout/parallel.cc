@@ -4,10 +4,15 @@
 #include <atomic>
 #include <cstdlib>
 #include <exception>
+#include <iostream>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+
+#include "plant/input_error.h"
+#include "studies/scaleout/checkpoint.h"
+#include "studies/simulation/interrupt.h"
 
 #ifdef UVMS_WITH_MPI
 // The C API only: Open MPI's deprecated C++ bindings would need libmpi_cxx.
@@ -51,6 +56,21 @@ MpiSession::~MpiSession() {
 #endif
 }
 
+void Barrier() {
+#ifdef UVMS_WITH_MPI
+  if (g_ranks > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
+void AbortAllRanks(int exit_code, const std::string& reason) {
+  std::cerr << "uvmsbench: " << (exit_code == 1 ? "error: " : "") << "rank " << g_rank << ": "
+            << reason << std::endl;
+#ifdef UVMS_WITH_MPI
+  if (g_ranks > 1) MPI_Abort(MPI_COMM_WORLD, exit_code);
+#endif
+  std::_Exit(exit_code);
+}
+
 int Rank() { return g_rank; }
 int Ranks() { return g_ranks; }
 
@@ -61,29 +81,44 @@ int DefaultThreads() {
 
 namespace {
 
-// Runs work(mine[k]) for every k on `threads` threads; the first exception stops the others and
-// is rethrown. progress(done * ranks, n) on rank 0 estimates the global count.
+// Runs work(mine[k]) for every k on `threads` threads, except the items `checkpoint` already
+// holds; the first exception stops the others and is rethrown, and a stop request ends the call
+// with Interrupted. progress(done * ranks, n) on rank 0 estimates the global count.
 std::vector<std::string> RunLocally(const std::vector<std::int64_t>& mine, std::int64_t n,
                                     int threads,
                                     const std::function<std::string(std::int64_t)>& work,
-                                    const std::function<void(std::int64_t, std::int64_t)>& progress) {
+                                    const std::function<void(std::int64_t, std::int64_t)>& progress,
+                                    Checkpoint* checkpoint, std::int64_t map) {
   const int rank = Rank(), ranks = Ranks();
   std::vector<std::string> local(mine.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const std::string* recorded = checkpoint ? checkpoint->Find(map, mine[k]) : nullptr;
+    if (recorded != nullptr) {
+      local[k] = *recorded;
+    } else {
+      todo.push_back(k);
+    }
+  }
   std::atomic<std::size_t> next{0};
-  std::atomic<std::int64_t> done{0};
+  std::atomic<std::int64_t> done{static_cast<std::int64_t>(mine.size() - todo.size())};
   std::mutex progress_mutex;
   std::exception_ptr error;
   std::mutex error_mutex;
   const auto worker = [&]() {
-    while (true) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= mine.size()) return;
+    while (!InterruptRequested()) {
+      const std::size_t j = next.fetch_add(1);
+      if (j >= todo.size()) return;
+      const std::size_t k = todo[j];
       try {
         local[k] = work(mine[k]);
+        if (checkpoint) checkpoint->Record(map, mine[k], local[k]);
+      } catch (const Interrupted&) {
+        return;
       } catch (...) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
-        next.store(mine.size());
+        next.store(todo.size());
         return;
       }
       const std::int64_t finished = done.fetch_add(1) + 1;
@@ -93,12 +128,13 @@ std::vector<std::string> RunLocally(const std::vector<std::int64_t>& mine, std::
       }
     }
   };
-  const int count = std::max(1, std::min<int>(threads, static_cast<int>(mine.size())));
+  const int count = std::max(1, std::min<int>(threads, static_cast<int>(todo.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < count; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  ThrowIfInterrupted();
   return local;
 }
 
@@ -156,11 +192,22 @@ std::vector<std::string> GatherAll(const std::vector<std::string>& local, std::i
 
 std::vector<std::string> DistributedMap(
     std::int64_t n, int threads, const std::function<std::string(std::int64_t)>& work,
-    const std::function<void(std::int64_t, std::int64_t)>& progress) {
+    const std::function<void(std::int64_t, std::int64_t)>& progress, Checkpoint* checkpoint,
+    std::string_view tag) {
+  const std::int64_t map = checkpoint ? checkpoint->BeginMap(tag) : -1;
   std::vector<std::int64_t> mine;
   for (std::int64_t i = Rank(); i < n; i += Ranks()) mine.push_back(i);
-  std::vector<std::string> local = RunLocally(mine, n, threads, work, progress);
-  if (Ranks() == 1) return local;
+  if (Ranks() == 1) return RunLocally(mine, n, threads, work, progress, checkpoint, map);
+  std::vector<std::string> local;
+  try {
+    local = RunLocally(mine, n, threads, work, progress, checkpoint, map);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const InputError& e) {
+    AbortAllRanks(2, e.what());
+  } catch (const std::exception& e) {
+    AbortAllRanks(1, e.what());
+  }
 #ifdef UVMS_WITH_MPI
   return GatherAll(local, n);
 #else

@@ -6,7 +6,12 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
+
+namespace uvms {
+class Checkpoint;
+}
 
 namespace uvms::parallel {
 
@@ -33,11 +38,24 @@ int Ranks();
 /// std::thread::hardware_concurrency(), at least 1.
 int DefaultThreads();
 
+/// Waits for every rank (nothing without MPI).
+void Barrier();
+/// Ends every rank now, the reason printed by this one: MPI_Abort under MPI, exit otherwise.
+[[noreturn]] void AbortAllRanks(int exit_code, const std::string& reason);
+
 /// Computes work(i) for every i in [0, n): rank r takes the items with i % ranks == r and runs
 /// them on `threads` threads; the results are then gathered on every rank, ordered by i.
 /// `progress(done, total)` is called on rank 0 from its worker threads, serialised.
+///
+/// With a checkpoint, the call is its next map (`tag` names what it computes): items found there
+/// are taken back instead of computed, and every computed item is recorded as it finishes.
+/// A stop request (studies/simulation/interrupt.h) ends the call with Interrupted once the items
+/// in progress are abandoned; the finished ones are in the checkpoint. A work item that throws
+/// anything else ends the call with that exception on one rank, and ends every rank at once
+/// (AbortAllRanks, the reason on stderr) under MPI, where the others would wait for it forever.
 std::vector<std::string> DistributedMap(
     std::int64_t n, int threads, const std::function<std::string(std::int64_t)>& work,
-    const std::function<void(std::int64_t, std::int64_t)>& progress = {});
+    const std::function<void(std::int64_t, std::int64_t)>& progress = {},
+    Checkpoint* checkpoint = nullptr, std::string_view tag = "");
 
 }  // namespace uvms::parallel

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -31,6 +32,41 @@ constexpr std::array<std::string_view, 2> kMismatchKeys{"enabled", "spread"};
 constexpr std::array<std::string_view, 3> kSanityKeys{"max_position_error_m", "max_speed_mps",
                                                       "max_angular_rate_radps"};
 constexpr std::array<std::string_view, 3> kControllerKeys{"name", "label", "params"};
+
+// The model of a study without "model", inside the data directory (the source tree).
+constexpr std::string_view kDefaultModel = "plant/models/paper_uvms.json";
+
+// Limits on what a study may ask for, each refused before any trial with the keys that raise it.
+// A trial keeps every sample of its trace in memory, about 0.75 kB each at n = 8 joints, so
+// 1,000,000 samples (1000 s at 1 kHz, or 10,000 s at 100 Hz) are 0.75 GB per thread.
+constexpr std::int64_t kMaxSamples = 1'000'000;
+// Rows of a result table, trials x controllers: each row holds every metric of a trial.
+constexpr std::int64_t kMaxRows = 1'000'000;
+// The current's grid keeps 72 bytes per node: 10,000,000 nodes are 0.72 GB per thread.
+constexpr double kMaxCurrentNodes = 1e7;
+// Integration steps per trial forced by a step limit (RK4's substep, CVODE's max_step_s): beyond
+// this a trial runs for hours.
+constexpr double kMaxForcedSteps = 1e8;
+
+// "1,000,000": limits read better with separators.
+std::string WithThousands(std::int64_t n) {
+  const std::string digits = std::to_string(n);
+  // Built by appending: inserting into `digits` trips GCC 12's false -Wrestrict.
+  std::string out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+// The object at key for a reader built elsewhere (trajectory, integrator, current, metrics),
+// or an empty one when the key is missing: that reader refuses any other type.
+const json& ObjectOrEmpty(const JsonReader& in, std::string_view key) {
+  static const json empty = json::object();
+  const json* value = in.Find(key);
+  return value == nullptr ? empty : *value;
+}
 
 // A per-DOF vector (one number for all 6 + n, or 6 + n ordered like xi or tau) holds translations
 // and rotations alike, so one unit names both.
@@ -105,7 +141,8 @@ std::vector<ControllerSpec> ParseControllers(const JsonReader& study,
                                              const DofVocabulary& dofs) {
   const json& list = study.Required("controllers");
   if (!list.is_array() || list.empty()) {
-    study.Fail("controllers", list, "a non-empty array of {name, label, params}");
+    study.Fail("controllers", list,
+               "a non-empty array of controller names or objects {name, label, params}");
   }
   const std::vector<std::string> names = registry.Names();
   const std::vector<std::string_view> known(names.begin(), names.end());
@@ -113,6 +150,10 @@ std::vector<ControllerSpec> ParseControllers(const JsonReader& study,
   std::set<std::string> labels;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = study.PathOf("controllers") + "/" + std::to_string(i);
+    if (!list[i].is_string() && !list[i].is_object()) {
+      throw InputError(FormatInputError(study.source(), path, ShowJson(list[i]),
+                                        "a controller name or an object {name, label, params}"));
+    }
     // A bare name reads as {"name": ...}, so that both forms are refused alike.
     const json bare = list[i].is_string() ? json{{"name", list[i]}} : json();
     const JsonReader in = list[i].is_string()
@@ -152,6 +193,49 @@ std::string ResolveModelPath(const std::string& model, const std::string& source
   return (fs::path(source).parent_path() / path).lexically_normal().string();
 }
 
+// The limits above that span several keys, checked once the study is read.
+void CheckSizes(const Study& study, const JsonReader& in) {
+  const std::string& source = study.source;
+  // The product the message names; the trace holds one sample more, at t = 0.
+  const double samples = std::round(study.duration_s * study.control_rate_hz);
+  if (samples > static_cast<double>(kMaxSamples)) {
+    throw InputError(
+        FormatInputError(source, "/duration_s", FormatNumber(study.duration_s),
+                         "at most " + WithThousands(kMaxSamples) +
+                             " samples per trial, duration_s * control_rate_hz (here " +
+                             FormatNumber(samples) + " at " + FormatNumber(study.control_rate_hz) +
+                             " Hz): a trial keeps every sample of its trace in memory"));
+  }
+  const std::int64_t rows = study.trials * static_cast<std::int64_t>(study.controllers.size());
+  if (rows > kMaxRows) {
+    in.Refuse("trials", "at most " + WithThousands(kMaxRows) +
+                            " rows of the result table, trials x controllers (here " +
+                            std::to_string(study.trials) + " x " +
+                            std::to_string(study.controllers.size()) + ")");
+  }
+  if (study.current.enabled) {
+    const double nodes = std::ceil(study.duration_s / study.current.grid_step_s);
+    if (nodes > kMaxCurrentNodes) {
+      throw InputError(
+          FormatInputError(source, "/current/grid_step_s", FormatNumber(study.current.grid_step_s),
+                           "at most " + WithThousands(static_cast<std::int64_t>(kMaxCurrentNodes)) +
+                               " grid nodes of the current, duration_s / grid_step_s (here " +
+                               FormatNumber(nodes) + ")"));
+    }
+  }
+  const bool rk4 = study.integrator.kind == IntegratorKind::kRk4;
+  const double step_s =
+      rk4 ? study.integrator.rk4.max_substep_s : study.integrator.cvode.max_step_s;
+  if (step_s > 0.0 && study.duration_s / step_s > kMaxForcedSteps) {
+    throw InputError(FormatInputError(
+        source, rk4 ? "/integrator/rk4/max_substep_s" : "/integrator/cvode/max_step_s",
+        FormatNumber(step_s),
+        "at most " + WithThousands(static_cast<std::int64_t>(kMaxForcedSteps)) +
+            " integration steps per trial, duration_s / " + (rk4 ? "max_substep_s" : "max_step_s") +
+            " (here " + FormatNumber(std::ceil(study.duration_s / step_s)) + ")"));
+  }
+}
+
 }  // namespace
 
 RealismOptions RealismOptions::ForModel(int num_dof, const std::string& source) const {
@@ -188,8 +272,11 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
   in.Enum("schema", "uvmsbench.study/1", kSchemas);
   study.name = in.String("name", std::filesystem::path(source).stem().string());
   study.description = in.String("description", "");
-  study.model_path = in.String("model", "../plant/models/paper_uvms.json");
-  study.resolved_model_path = ResolveModelPath(study.model_path, source);
+  // An explicit model is relative to the study's folder; the default is found wherever the
+  // study is.
+  study.model_path = in.String("model", std::string(kDefaultModel));
+  study.resolved_model_path =
+      in.Has("model") ? ResolveModelPath(study.model_path, source) : FindDefaultModel(source);
   // The model file's own refusal names that file and the place in it.
   study.plant = LoadModelParameters(study.resolved_model_path);
   study.duration_s = in.Number("duration_s", study.duration_s, Range::Closed(1e-3, 1e5, "s"));
@@ -197,16 +284,13 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
       in.Number("control_rate_hz", study.control_rate_hz, Range::Closed(0.1, 1e5, "Hz"));
   const DofVocabulary dofs = DofVocabulary::Of(study.plant);
   study.initial_state = ParseInitialState(in, dofs);
-  study.trajectory = Trajectory::FromJson(document.value("trajectory", json::object()),
-                                          study.plant.num_joints(), source, "/trajectory");
-  study.integrator =
-      ParseIntegratorOptions(document.value("integrator", json::object()), source, "/integrator");
-  study.current =
-      ParseOceanCurrentParameters(document.value("current", json::object()), source, "/current");
+  study.trajectory = Trajectory::FromJson(ObjectOrEmpty(in, "trajectory"), study.plant.num_joints(),
+                                          source, "/trajectory");
+  study.integrator = ParseIntegratorOptions(ObjectOrEmpty(in, "integrator"), source, "/integrator");
+  study.current = ParseOceanCurrentParameters(ObjectOrEmpty(in, "current"), source, "/current");
   study.realism = ParseRealism(in, dofs);
   study.sanity = ParseSanity(in);
-  study.metrics =
-      MetricsOptionsFromJson(document.value("metrics", json::object()), source, "/metrics");
+  study.metrics = MetricsOptionsFromJson(ObjectOrEmpty(in, "metrics"), source, "/metrics");
   // The transient phase must end before the trial does, or the tracking window is empty.
   CheckNumber(study.metrics.transient_s,
               Range{.lower = 0.0, .upper = study.duration_s, .upper_open = true, .unit = "s"},
@@ -217,7 +301,29 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
       in.Integer("first_trial", study.first_trial, {.lower = 0, .upper = 1000000000000LL});
   study.seed = static_cast<std::uint64_t>(
       in.Integer("seed", static_cast<std::int64_t>(study.seed), {.lower = 0}));
+  CheckSizes(study, in);
   return study;
+}
+
+std::string FindDefaultModel(const std::string& study_source, const std::string& source_tree) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> tried;
+  const char* data_dir = std::getenv("UVMS_DATA_DIR");
+  if (data_dir != nullptr && *data_dir != '\0') {
+    tried.push_back((fs::path(data_dir) / kDefaultModel).string());
+  }
+  tried.push_back((fs::path(source_tree) / kDefaultModel).string());
+  for (const std::string& path : tried) {
+    std::error_code error;
+    if (fs::is_regular_file(path, error)) return path;
+  }
+  std::string places;
+  for (const std::string& path : tried) places += (places.empty() ? "" : ", ") + path;
+  throw InputError(FormatInputError(study_source, "/model", "missing",
+                                    "a model file (the default " + std::string(kDefaultModel) +
+                                        " is not at " + places +
+                                        "); set /model to a model file, or UVMS_DATA_DIR to the "
+                                        "directory holding plant/models/"));
 }
 
 nlohmann::json ReadStudyDocument(const std::string& path) {
@@ -228,6 +334,20 @@ Study LoadStudy(const std::string& path, const ControllerRegistry& registry) {
   return ParseStudy(ReadStudyDocument(path), path, registry);
 }
 
+namespace {
+
+// Text that can only have been meant as JSON: an array, an object, a quoted string, or a number
+// (digits with signs, '.' and exponent only), so that `--set duration_s=1e999` or `--set xi=[1,2` is refused
+// where it is malformed instead of reaching the study as a string.
+bool LooksLikeJson(const std::string& text) {
+  if (text.empty()) return false;
+  if (text.front() == '[' || text.front() == '{' || text.front() == '"') return true;
+  return text.find_first_of("0123456789") != std::string::npos &&
+         text.find_first_not_of("0123456789+-.eE") == std::string::npos;
+}
+
+}  // namespace
+
 void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -236,14 +356,17 @@ void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  const std::string source = "--set " + key;
   // A value that is not JSON is taken as a string, so that `--set name=run1` needs no quotes.
   json value;
   try {
-    value = ParseJsonText(text, "--set " + key);
+    value = ParseJsonText(text, source);
   } catch (const InputError&) {
+    if (LooksLikeJson(text)) throw;
     value = text;
   }
   nlohmann::json* node = document;
+  std::string pointer;  // where `node` sits in the document, for messages
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = key.find('.', start);
@@ -252,24 +375,29 @@ void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
       throw InputError(FormatInputError("command line", "--set", "'" + key + "'",
                                         "a dotted key without empty parts"));
     }
-    const bool index = node->is_array() && !part.empty() &&
-                       part.find_first_not_of("0123456789") == std::string::npos;
+    const bool index =
+        node->is_array() && part.find_first_not_of("0123456789") == std::string::npos;
     nlohmann::json* child = nullptr;
     if (index) {
-      const std::size_t i = std::stoul(part);
+      const std::size_t i = part.size() > 9 ? node->size() : std::stoul(part);
       if (i >= node->size()) {
-        throw InputError(FormatInputError("command line", "--set " + key, part,
-                                          "an index below " + std::to_string(node->size())));
+        throw InputError(FormatInputError(
+            source, pointer, part,
+            "an index below " + std::to_string(node->size()) + " (the array's length)"));
       }
       child = &(*node)[i];
     } else {
       if (node->is_null()) *node = nlohmann::json::object();
       if (!node->is_object()) {
-        throw InputError(
-            FormatInputError("command line", "--set " + key, part, "a key inside an object"));
+        throw InputError(FormatInputError(
+            source, pointer, ShowJson(*node),
+            node->is_array() ? "an index into this array where \"" + part + "\" stands"
+                             : "an object holding \"" + part +
+                                   "\" (the dotted key descends only into objects and arrays)"));
       }
       child = &(*node)[part];
     }
+    pointer += "/" + part;
     if (dot == std::string::npos) {
       *child = value;
       return;
@@ -277,6 +405,27 @@ void ApplyOverride(nlohmann::json* document, const std::string& assignment) {
     node = child;
     start = dot + 1;
   }
+}
+
+void SelectController(nlohmann::json* document, const std::string& controller) {
+  if (!document->is_object()) return;
+  const auto list = document->find("controllers");
+  if (list != document->end() && !list->is_array()) return;
+  if (list != document->end()) {
+    for (const json& entry : *list) {
+      // A bad entry is refused by ParseStudy, not hidden by the replacement.
+      if (!entry.is_string() && !entry.is_object()) return;
+      const auto text_at = [&](const char* key) {
+        const auto it = entry.find(key);
+        return it != entry.end() && it->is_string() && *it == controller;
+      };
+      if ((entry.is_string() && entry == controller) ||
+          (entry.is_object() && (text_at("name") || text_at("label")))) {
+        return;
+      }
+    }
+  }
+  (*document)["controllers"] = json::array({controller});
 }
 
 nlohmann::json ToJson(const Study& study) {

@@ -66,7 +66,9 @@ struct Study {
   std::string source;  ///< the file, for messages
   std::string name;
   std::string description;
-  std::string model_path;  ///< as written in the file
+  /// As written in the file, or "plant/models/paper_uvms.json" when the file names none.
+  std::string model_path;
+  /// The file read: model_path against the study's folder, or FindDefaultModel's answer.
   std::string resolved_model_path;
   ModelParameters plant;
   double duration_s = 100.0;       ///< [s]
@@ -93,9 +95,16 @@ struct Study {
 };
 
 /// Parses a study document; `source` is its file (relative model paths are resolved against
-/// its folder). Validates everything, controllers' parameters included, before any trial runs.
+/// its folder). Validates everything, controllers' parameters included, before any trial runs,
+/// and refuses sizes beyond the limits of docs/study_files.md (samples per trial, rows of the
+/// result table, the current's grid, forced integration steps) with the keys that raise them.
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry);
+/// The model of a study that names none, plant/models/paper_uvms.json, wherever the study is:
+/// under $UVMS_DATA_DIR if it holds it, else under `source_tree`, the tree uvmsbench was built
+/// from. Throws InputError at `study_source`'s /model, saying what to set, when neither does.
+std::string FindDefaultModel(const std::string& study_source,
+                             const std::string& source_tree = UVMS_SOURCE_DIR);
 /// Reads (plant/json_reader.h's ReadJsonFile) and parses a study file.
 Study LoadStudy(const std::string& path, const ControllerRegistry& registry);
 /// A study file's JSON as written, before `--set` overrides and parsing: plant/json_reader.h's
@@ -103,8 +112,15 @@ Study LoadStudy(const std::string& path, const ControllerRegistry& registry);
 nlohmann::json ReadStudyDocument(const std::string& path);
 /// Applies `--set key=value` overrides to a study document before parsing: key is a dotted
 /// path ("duration_s", "integrator.kind", "controllers.0.params.eps"); value is parsed as JSON,
-/// or taken as a string if it is not JSON.
+/// or taken as a string if it is not JSON and does not look like it (a value starting with
+/// '[', '{' or '"', or digits with only signs, '.' and 'e' besides, must be valid JSON).
 void ApplyOverride(nlohmann::json* document, const std::string& assignment);
+
+/// `simulate --controller NAME` on a study document before parsing: keeps the controllers when
+/// one of them has NAME as its label or name, else sets them to [NAME] (the registry's
+/// defaults). A document, a "controllers" or an entry of the wrong type is left as it is, for
+/// ParseStudy to refuse.
+void SelectController(nlohmann::json* document, const std::string& controller);
 
 /// The study with every default filled in, as results echo it.
 nlohmann::json ToJson(const Study& study);

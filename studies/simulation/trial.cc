@@ -10,6 +10,7 @@
 #include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
+#include "studies/simulation/interrupt.h"
 
 namespace uvms {
 namespace {
@@ -133,6 +134,8 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
   };
 
   for (std::int64_t k = 0; k < n && result.ok; ++k) {
+    // A stop request abandons the trial (it is not a result): one relaxed load per sample.
+    ThrowIfInterrupted();
     const double t = static_cast<double>(k) / study_.control_rate_hz;
     const Reference reference = study_.trajectory.Evaluate(t);
     if (const std::optional<std::string> reason = SanityFailure(study_, state, reference)) {
@@ -148,6 +151,10 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
       tau = controller->Step(t, seen, reference);
     } catch (const std::exception& e) {
       fail(t, std::string("controller: ") + e.what());
+      break;
+    } catch (...) {
+      // A plugin may throw anything; it is still the controller's failure, not the campaign's.
+      fail(t, "controller: an exception that is not a std::exception");
       break;
     }
     previous_measurement = measurement;

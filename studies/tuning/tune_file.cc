@@ -39,6 +39,9 @@ constexpr IntegerRange kEvaluations{.lower = 0, .upper = 100000};
 constexpr IntegerRange kSweepEvaluations{.lower = 1, .upper = 100000};
 // Trial indices stay below 2^40, far beyond any study and far from overflowing a seed.
 constexpr std::int64_t kTrialLimit = std::int64_t{1} << 40;
+// Trials of one range, each run under every tuned controller at every evaluation: a study's own
+// limit on trials (the message spells it "1,000,000").
+constexpr std::int64_t kMaxRangeTrials = 1'000'000;
 
 const std::string kMetricExpected =
     "a metric name, e.g. rms_position_error_m, rms_attitude_error_deg, tv_tau_per_s, "
@@ -50,6 +53,8 @@ const std::string kMetricExpected =
   throw InputError(FormatInputError(r.source(), pointer, ShowJson(value), expected));
 }
 
+// The value at key for a check, null when missing; a refusal goes through JsonReader::Refuse,
+// which tells a missing key from an explicit null.
 const json& ValueOrMissing(const JsonReader& r, std::string_view key) {
   static const json missing;
   const json* value = r.Find(key);
@@ -79,7 +84,7 @@ bool IsMetric(const std::string& name, const DofVocabulary& dofs) {
 std::string ReadMetric(const JsonReader& r, std::string_view key, const DofVocabulary& dofs) {
   const json& value = ValueOrMissing(r, key);
   if (!value.is_string() || !IsMetric(value.get<std::string>(), dofs)) {
-    r.Fail(key, value, kMetricExpected);
+    r.Refuse(key, kMetricExpected);
   }
   return value.get<std::string>();
 }
@@ -136,6 +141,10 @@ TrialRange ReadTrialRange(const JsonReader& r, std::string_view key, TrialRange 
   if (range.begin < 0 || range.end < range.begin + 2 || range.end > kTrialLimit) {
     r.Fail(key, node, expected);
   }
+  if (range.size() > kMaxRangeTrials) {
+    r.Fail(key, node,
+           "at most 1,000,000 trials, end - begin (here " + std::to_string(range.size()) + ")");
+  }
   return range;
 }
 
@@ -144,7 +153,7 @@ TrialRange ReadTrialRange(const JsonReader& r, std::string_view key, TrialRange 
 Study ReadStudy(const JsonReader& r, const ControllerRegistry& registry, TuneSpec* spec) {
   const json& study = ValueOrMissing(r, "study");
   if (!study.is_string() || study.get_ref<const std::string&>().empty()) {
-    r.Fail("study", study, "a study file path, relative to the tune file's folder");
+    r.Refuse("study", "a study file path, relative to the tune file's folder");
   }
   const std::string path = study.get<std::string>();
   const std::filesystem::path folder = std::filesystem::path(r.source()).parent_path();
@@ -163,13 +172,18 @@ Study ReadStudy(const JsonReader& r, const ControllerRegistry& registry, TuneSpe
       }
     }
   }
-  return ParseStudy(spec->study_document, spec->study_path, registry);
+  try {
+    return ParseStudy(spec->study_document, spec->study_path, registry);
+  } catch (const InputError& e) {
+    // The study's reader names the study file, yet the value may be an override of this one.
+    if (!r.Has("study_overrides")) throw;
+    throw InputError(std::string(e.what()) + " (with the study_overrides of " + r.source() + ")");
+  }
 }
 
 std::vector<std::string> ReadControllers(const JsonReader& r, const ControllerRegistry& registry) {
   if (r.Has("controller") == r.Has("controllers")) {
-    r.Fail("controller", ValueOrMissing(r, "controller"),
-           "exactly one of \"controller\": NAME or \"controllers\": [NAME, ...]");
+    r.Refuse("controller", "exactly one of \"controller\": NAME or \"controllers\": [NAME, ...]");
   }
   // Each name with the pointer it sits at.
   std::vector<std::pair<std::string, json>> named;
@@ -184,10 +198,14 @@ std::vector<std::string> ReadControllers(const JsonReader& r, const ControllerRe
       named.emplace_back(r.PathOf("controllers") + "/" + std::to_string(i), list[i]);
     }
   }
+  const std::vector<std::string> registered = registry.Names();
+  const std::vector<std::string_view> known(registered.begin(), registered.end());
   std::vector<std::string> controllers;
   for (const auto& [pointer, name] : named) {
     if (!name.is_string() || !registry.Contains(name.get<std::string>())) {
-      FailAt(r, pointer, name, "a registered controller: " + Join(registry.Names()));
+      FailAt(r, pointer, name,
+             "a registered controller: " + Join(registered) +
+                 (name.is_string() ? DidYouMean(name.get<std::string>(), known) : ""));
     }
     if (std::find(controllers.begin(), controllers.end(), name.get<std::string>()) !=
         controllers.end()) {
@@ -220,7 +238,7 @@ ParameterChoice ReadChoice(const JsonReader& list, std::string_view key, std::si
   const JsonReader r = list.Element(key, i, kChoiceKeys);
   const json& name = ValueOrMissing(r, "name");
   if (!name.is_string() || name.get_ref<const std::string&>().empty()) {
-    r.Fail("name", name, "a parameter name of " + entry.name);
+    r.Refuse("name", "a parameter name of " + entry.name);
   }
   ParameterChoice choice{name.get<std::string>(), std::nullopt, std::nullopt};
   std::string_view unit;
@@ -321,7 +339,11 @@ std::string ReadAlgorithmName(const JsonReader& a, std::string_view key,
       (*value == "none" || std::find(known.begin(), known.end(), *value) != known.end())) {
     return value->get<std::string>();
   }
-  a.Fail(key, *value, "one of: " + Join(known) + ", none");
+  std::vector<std::string_view> choices(known.begin(), known.end());
+  choices.push_back("none");
+  a.Fail(key, *value,
+         "one of: " + JoinNames(choices) +
+             (value->is_string() ? DidYouMean(value->get<std::string>(), choices) : ""));
 }
 
 AlgorithmSettings ReadAlgorithm(const JsonReader& r) {
@@ -380,7 +402,7 @@ TuneSpec ParseTuneFile(const json& document, const std::string& source,
                        const ControllerRegistry& registry) {
   const JsonReader r(document, source, "", kTuneKeys);
   if (ValueOrMissing(r, "schema") != kSchema) {
-    r.Fail("schema", ValueOrMissing(r, "schema"), std::string("\"") + kSchema + "\"");
+    r.Refuse("schema", std::string("\"") + kSchema + "\"");
   }
   TuneSpec spec;
   spec.source = source;
@@ -394,9 +416,9 @@ TuneSpec ParseTuneFile(const json& document, const std::string& source,
   spec.training = ReadTrialRange(r, "training_trials", spec.training);
   spec.validation = ReadTrialRange(r, "validation_trials", spec.validation);
   if (spec.training.Overlaps(spec.validation)) {
-    r.Fail("validation_trials", ValueOrMissing(r, "validation_trials"),
-           "a range disjoint from training_trials [" + std::to_string(spec.training.begin) + ", " +
-               std::to_string(spec.training.end) + "): held-out trials");
+    r.Refuse("validation_trials", "a range disjoint from training_trials [" +
+                                      std::to_string(spec.training.begin) + ", " +
+                                      std::to_string(spec.training.end) + "): held-out trials");
   }
   spec.algorithm = ReadAlgorithm(r);
   spec.pareto = ReadPareto(r, dofs);

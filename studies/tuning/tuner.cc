@@ -46,9 +46,10 @@ TrialOutcome TrialOutcomeFromBytes(const std::string& bytes, std::int64_t trial)
 
 TrialSetRunner SimulationRunner(const Study& study, const ControllerRegistry& registry,
                                 const std::string& controller,
-                                const std::vector<std::string>& metrics, int threads) {
-  return [&study, &registry, controller, metrics, threads](const json& params,
-                                                           const TrialRange& range) {
+                                const std::vector<std::string>& metrics, int threads,
+                                Checkpoint* checkpoint) {
+  return [&study, &registry, controller, metrics, threads, checkpoint](const json& params,
+                                                                       const TrialRange& range) {
     Study one = study;
     const DofVocabulary dofs = DofVocabulary::Of(study.plant);
     one.controllers = {
@@ -58,8 +59,9 @@ TrialSetRunner SimulationRunner(const Study& study, const ControllerRegistry& re
     const TrialRunner runner(one, registry);
     // Every outcome crosses DistributedMap as bytes, on one rank as across ranks, so that every
     // rank forms the cost from the same numbers and drives NLopt identically.
-    const std::vector<std::string> bytes =
-        parallel::DistributedMap(range.size(), threads, [&](std::int64_t k) {
+    const std::vector<std::string> bytes = parallel::DistributedMap(
+        range.size(), threads,
+        [&](std::int64_t k) {
           const TrialResult r = runner.Run(0, range.begin + k);
           TrialOutcome outcome{.trial = range.begin + k,
                                .ok = r.ok,
@@ -69,7 +71,10 @@ TrialSetRunner SimulationRunner(const Study& study, const ControllerRegistry& re
             outcome.metrics.push_back(r.ok ? MetricValue(r.metrics, dofs, m) : kNaN);
           }
           return TrialOutcomeToBytes(outcome);
-        });
+        },
+        {}, checkpoint,
+        HashText(controller + "\n" + params.dump() + "\n" + std::to_string(range.begin) + ":" +
+                 std::to_string(range.end)));
     std::vector<TrialOutcome> out;
     for (std::int64_t k = 0; k < range.size(); ++k) {
       out.push_back(TrialOutcomeFromBytes(bytes[static_cast<std::size_t>(k)], range.begin + k));

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "controllers/registry.h"
+#include "studies/scaleout/checkpoint.h"
 #include "studies/simulation/study.h"
 #include "studies/tuning/cost.h"
 #include "studies/tuning/optimizer.h"
@@ -48,10 +49,13 @@ using TrialSetRunner = std::function<std::vector<TrialOutcome>(const nlohmann::j
 
 /// The simulation: `controller` with the given parameters in `study` (only the controller list
 /// is replaced), its trials spread over `threads` threads and the MPI ranks, the results
-/// gathered on every rank. `study` and `registry` must outlive the runner.
+/// gathered on every rank. With a checkpoint, each call is one of its maps, tagged with the
+/// parameters and the trial range, so that a resumed tuning takes back the trials it finished.
+/// `study`, `registry` and `checkpoint` must outlive the runner.
 TrialSetRunner SimulationRunner(const Study& study, const ControllerRegistry& registry,
                                 const std::string& controller,
-                                const std::vector<std::string>& metrics, int threads);
+                                const std::vector<std::string>& metrics, int threads,
+                                Checkpoint* checkpoint = nullptr);
 
 /// The one place a trial outcome leaves its type: the bytes parallel::DistributedMap carries
 /// between ranks, so that every rank forms the cost from the same bytes. JSON text, because

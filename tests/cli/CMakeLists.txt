@@ -21,3 +21,26 @@ if(UVMS_WITH_MPI)
       --source ${UVMS_SOURCE_ROOT} --case tune_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
   set_tests_properties(cli.tune_mpi_two_ranks PROPERTIES TIMEOUT 300)
 endif()
+
+# Interruption, resume and faults of long campaigns (tests/cli/resume_test.py, issue 11).
+add_library(uvms_rank_failure_plugin MODULE rank_failure_plugin.cc)
+target_link_libraries(uvms_rank_failure_plugin PRIVATE uvms_controllers)
+target_include_directories(uvms_rank_failure_plugin PRIVATE ${UVMS_SOURCE_ROOT})
+set_target_properties(uvms_rank_failure_plugin PROPERTIES
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(uvms_rank_failure_plugin PRIVATE "LINKER:--exclude-libs,ALL")
+set(UVMS_RESUME_TEST ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.py)
+set(UVMS_RESUME_CASES interrupt_threads kill_threads identity tune output_path)
+if(UVMS_WITH_MPI)
+  list(APPEND UVMS_RESUME_CASES kill_mpi interrupt_mpi mpi_failed_item)
+endif()
+foreach(case ${UVMS_RESUME_CASES})
+  add_test(NAME cli.resume.${case}
+    COMMAND ${UVMS_PYTHON} ${UVMS_RESUME_TEST} --binary $<TARGET_FILE:uvmsbench>
+      --source ${UVMS_SOURCE_ROOT} --case ${case} --mpiexec "${MPIEXEC_EXECUTABLE}"
+      --plugin $<$<TARGET_EXISTS:uvms_example_controller_plugin>:$<TARGET_FILE:uvms_example_controller_plugin>>
+      --failing-plugin $<TARGET_FILE:uvms_rank_failure_plugin>)
+  # Each case runs several short campaigns on both cores: never beside another of them.
+  set_tests_properties(cli.resume.${case} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()

@@ -158,7 +158,8 @@ TEST(TrialTest, UnknownKeysAndBadValuesAreRefusedWithThePath) {
     return out;
   }();
   EXPECT_EQ(ParseError(doc, registry),
-            source + ": /controllers/0/name: \"smc_eel\": expected one of: " + names);
+            source + ": /controllers/0/name: \"smc_eel\": expected one of: " + names +
+                "; did you mean \"smc_eal\"?");
   doc = BaseStudy();
   doc["initial_state"] = {{"xi", {0, 0, 0, 0, 1.5707963267948966, 0, 0, 0}}};
   EXPECT_EQ(ParseError(doc, registry),
@@ -168,7 +169,9 @@ TEST(TrialTest, UnknownKeysAndBadValuesAreRefusedWithThePath) {
   doc = BaseStudy();
   doc["model"] = source + ".missing";
   EXPECT_EQ(ParseError(doc, registry),
-            source + ".missing: /: unreadable: expected a readable model file");
+            source +
+                ".missing: /: unreadable (No such file or directory): expected a readable "
+                "model file");
   // A null "realism" is all off, as it always was, with the defaults expanded to the model's
   // 8 DOFs; other objects must be objects.
   doc = BaseStudy();
@@ -181,7 +184,9 @@ TEST(TrialTest, OverridesParseJsonOrTakeAString) {
   ApplyOverride(&doc, "duration_s=2.5");
   ApplyOverride(&doc, "name=run1");
   ApplyOverride(&doc, "metrics={\"transient_s\": 0.5}");
-  ApplyOverride(&doc, "description={\"a\":");  // not JSON: kept as the text
+  // Text that starts like JSON must be JSON; a quoted string may hold anything.
+  EXPECT_THROW(ApplyOverride(&doc, "description={\"a\":"), InputError);
+  ApplyOverride(&doc, "description=\"{\\\"a\\\":\"");
   EXPECT_EQ(doc["duration_s"], 2.5);
   EXPECT_EQ(doc["name"], "run1");
   EXPECT_EQ(doc["metrics"], nlohmann::json({{"transient_s", 0.5}}));

@@ -69,7 +69,11 @@ TEST(JoinNamesTest, CommaSeparated) {
 }
 
 TEST(ShowJsonTest, ScalarsAsTheReaderSeesThem) {
-  EXPECT_EQ(ShowJson(json()), "missing");
+  // An explicit null is "null"; only a key that is not there is "missing".
+  EXPECT_EQ(ShowJson(json()), "null");
+  EXPECT_EQ(ShowJson(static_cast<const json*>(nullptr)), "missing");
+  const json three = 3;
+  EXPECT_EQ(ShowJson(&three), "3");
   EXPECT_EQ(ShowJson(json(3)), "3");
   EXPECT_EQ(ShowJson(json(-3)), "-3");
   EXPECT_EQ(ShowJson(json(2.5)), "2.5");
@@ -149,6 +153,49 @@ TEST(JsonReaderTest, RefusesAnUnknownKeyWithTheKnownOnes) {
   EXPECT_EQ(ErrorOf([&] { Reader(doc, Keys{}); }), "f.json: /a: 1: expected no keys");
   const json empty = json::object();
   EXPECT_EQ(ErrorOf([&] { Reader(empty, Keys{}); }), "no error");
+}
+
+TEST(JsonReaderTest, UnknownKeyNearAKnownOneGetsASuggestion) {
+  constexpr std::array<std::string_view, 3> kKeys = {"duration_s", "control_rate_hz", "seed"};
+  const auto error_for = [&](const char* text) {
+    const json doc = json::parse(text);
+    return ErrorOf([&] { Reader(doc, kKeys); });
+  };
+  const std::string keys = "expected one of the keys: duration_s, control_rate_hz, seed";
+  EXPECT_EQ(error_for(R"({"duraton_s": 1})"),
+            "f.json: /duraton_s: 1: " + keys + "; did you mean \"duration_s\"?");
+  EXPECT_EQ(error_for(R"({"Duration_S": 1})"),
+            "f.json: /Duration_S: 1: " + keys + "; did you mean \"duration_s\"?");
+  // Five edits away: no suggestion (tests/cli pins this message).
+  EXPECT_EQ(error_for(R"({"duration_s_typo": 1})"), "f.json: /duration_s_typo: 1: " + keys);
+}
+
+TEST(NearMissTest, CaseEditsAndShortWords) {
+  constexpr std::array<std::string_view, 4> kNames = {"rk4", "cvode", "helix", "smc_eal"};
+  EXPECT_EQ(NearMiss("rk5", kNames), "rk4");
+  EXPECT_EQ(NearMiss("CVODE", kNames), "cvode");
+  EXPECT_EQ(NearMiss("hleix", kNames), "helix");  // a swap of neighbours is one edit
+  EXPECT_EQ(NearMiss("smc_eall", kNames), "smc_eal");
+  EXPECT_EQ(NearMiss("smc_e", kNames), "");  // two edits, more than a third of 5 letters
+  EXPECT_EQ(NearMiss("xy", kNames), "");
+  EXPECT_EQ(NearMiss("x", kAbc), "");  // one letter is matched only ignoring case
+  EXPECT_EQ(NearMiss("B", kAbc), "b");
+  EXPECT_EQ(NearMiss("euler", kNames), "");
+  EXPECT_EQ(NearMiss("rk4", kNames), "");  // a known name is no miss
+  EXPECT_EQ(DidYouMean("rk5", kNames), "; did you mean \"rk4\"?");
+  EXPECT_EQ(DidYouMean("euler", kNames), "");
+  // One name to choose from: the list itself is the suggestion.
+  constexpr std::array<std::string_view, 1> kOne = {"uvmsbench.study/1"};
+  EXPECT_EQ(DidYouMean("uvmsbench.study/2", kOne), "");
+}
+
+TEST(JsonReaderTest, RefuseTellsMissingFromNull) {
+  const json doc = json::parse(R"({"a": null, "b": [1]})");
+  const JsonReader r = Reader(doc, kAbc);
+  EXPECT_EQ(ErrorOf([&] { r.Refuse("a", "a string"); }), "f.json: /a: null: expected a string");
+  EXPECT_EQ(ErrorOf([&] { r.Refuse("b", "a string"); }), "f.json: /b: [1]: expected a string");
+  EXPECT_EQ(ErrorOf([&] { r.Refuse("c", "a string"); }), "f.json: /c: missing: expected a string");
+  EXPECT_EQ(ErrorOf([&] { r.String("a"); }), "f.json: /a: null: expected a string");
 }
 
 TEST(JsonReaderTest, PointerEscapesTildeAndSlash) {
@@ -254,6 +301,12 @@ TEST(JsonReaderTest, Enum) {
             "f.json: /b: \"euler\": expected one of: rk4, cvode");
   EXPECT_EQ(ErrorOf([&] { r.Enum("c", "rk4", kMethods); }),
             "f.json: /c: 4: expected one of: rk4, cvode");
+  const json near = json::parse(R"({"a": "rk5", "b": "CVode"})");
+  const JsonReader n = Reader(near, kAbc);
+  EXPECT_EQ(ErrorOf([&] { n.Enum("a", kMethods); }),
+            "f.json: /a: \"rk5\": expected one of: rk4, cvode; did you mean \"rk4\"?");
+  EXPECT_EQ(ErrorOf([&] { n.Enum("b", kMethods); }),
+            "f.json: /b: \"CVode\": expected one of: rk4, cvode; did you mean \"cvode\"?");
 }
 
 TEST(JsonReaderTest, NestedChildAndElementPointers) {
@@ -372,10 +425,10 @@ TEST(ReadJsonFileTest, ReadsAValidFile) {
 TEST(ReadJsonFileTest, RefusesAMissingFileOrADirectory) {
   const std::string missing = ::testing::TempDir() + "/no_such_file.json";
   EXPECT_EQ(ErrorOf([&] { ReadJsonFile(missing, "a model file"); }),
-            missing + ": /: unreadable: expected a model file");
+            missing + ": /: unreadable (No such file or directory): expected a model file");
   const std::string directory = ::testing::TempDir();
   EXPECT_EQ(ErrorOf([&] { ReadJsonFile(directory, "a study file"); }),
-            directory + ": /: unreadable: expected a study file");
+            directory + ": /: unreadable (Is a directory): expected a study file");
 }
 
 TEST(ReadJsonFileTest, MalformedJsonNamesLineAndColumn) {

@@ -260,7 +260,7 @@ std::vector<BadInput> BadInputs() {
        "one of the keys: mass, inertia, buoyancy_fraction, center_of_buoyancy, added_mass, "
        "quadratic_drag"},
       {"UnknownQuantityKey", set("/links/0/mass/valeu", 2.6), "/links/0/mass/valeu",
-       "one of the keys: value, unit, source, note"},
+       "one of the keys: value, unit, source, note; did you mean \"value\"?"},
       {"WrongSchema", set("/schema", "uvmsbench.model/2"), "/schema", "one of: uvmsbench.model/1"},
       {"NameNotAString", set("/name", 7), "/name", "a string"},
       {"RigidNotABoolean", set("/rigid", 1), "/rigid", "true or false"},
@@ -345,7 +345,8 @@ std::string LoadError(const std::string& path) {
 
 TEST(ModelParametersTest, UnreadableFileNamesTheFile) {
   EXPECT_EQ(LoadError("/nonexistent/model.json"),
-            "/nonexistent/model.json: /: unreadable: expected a readable model file");
+            "/nonexistent/model.json: /: unreadable (No such file or directory): expected a "
+            "readable model file");
 }
 
 // The same refusal read from a file: the message names the file by its path.

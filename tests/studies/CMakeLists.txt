@@ -7,3 +7,4 @@ uvms_add_test(studies_statistics_test SOURCES statistics_test.cc LIBS uvms_analy
 uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_cli)
 uvms_add_test(studies_designed_gains_test SOURCES designed_gains_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_study_test SOURCES study_test.cc LIBS uvms_simulation)
+uvms_add_test(studies_checkpoint_test SOURCES checkpoint_test.cc LIBS uvms_scaleout)

@@ -8,14 +8,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "controllers/registry.h"
 #include "plant/dof_vocabulary.h"
 #include "plant/input_error.h"
+#include "plant/model_parameters.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/simulation/trial.h"
 
@@ -227,6 +230,185 @@ TEST_F(FourJointStudyTest, ATrialRunsAndItsMetricsNameTheJoints) {
     EXPECT_TRUE(metrics.at(name).is_number()) << name;
   }
   EXPECT_FALSE(metrics.contains("rms_error_q5_deg"));
+}
+
+// A study written anywhere (issue 11: one outside the repository could not find its default
+// model), and the refusals of inputs that exited 1 or ran before: controller entries of the
+// wrong type, absurd sizes, malformed --set values.
+class StudyAnywhereTest : public FourJointStudyTest {
+ protected:
+  void SetUp() override {
+    FourJointStudyTest::SetUp();
+    const char* data_dir = std::getenv("UVMS_DATA_DIR");
+    if (data_dir != nullptr) saved_data_dir_ = data_dir;
+    ::unsetenv("UVMS_DATA_DIR");
+  }
+  void TearDown() override {
+    if (saved_data_dir_) {
+      ::setenv("UVMS_DATA_DIR", saved_data_dir_->c_str(), 1);
+    } else {
+      ::unsetenv("UVMS_DATA_DIR");
+    }
+    FourJointStudyTest::TearDown();
+  }
+  std::string Source() const { return (folder_ / "study.json").string(); }
+  // The refusal of `document` with `override` applied, or "accepted".
+  std::string OverrideRefusal(json document, const std::string& assignment) const {
+    try {
+      ApplyOverride(&document, assignment);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  }
+
+  std::optional<std::string> saved_data_dir_;
+};
+
+TEST_F(StudyAnywhereTest, TheDefaultModelIsFoundWhereverTheStudyIs) {
+  const Study study = Load({{"controllers", {"smc_eal"}}});
+  EXPECT_EQ(study.resolved_model_path, DefaultModelPath());
+  EXPECT_EQ(study.plant, LoadModelParameters(DefaultModelPath()));
+  // The echo names the default as the data directory holds it, on every machine alike.
+  EXPECT_EQ(study.model_path, "plant/models/paper_uvms.json");
+  EXPECT_EQ(ToJson(study).at("model"), "plant/models/paper_uvms.json");
+}
+
+TEST_F(StudyAnywhereTest, UvmsDataDirComesBeforeTheSourceTree) {
+  json model = ReadJsonFile(DefaultModelPath(), "the paper model");
+  model["name"] = "from_the_data_dir";
+  std::filesystem::create_directories(folder_ / "data/plant/models");
+  std::ofstream((folder_ / "data/plant/models/paper_uvms.json").string()) << model.dump();
+  ::setenv("UVMS_DATA_DIR", (folder_ / "data").c_str(), 1);
+  const Study study = Load({{"controllers", {"smc_eal"}}});
+  EXPECT_EQ(study.plant.name, "from_the_data_dir");
+  EXPECT_EQ(study.resolved_model_path, (folder_ / "data/plant/models/paper_uvms.json").string());
+}
+
+TEST_F(StudyAnywhereTest, AMissingDefaultModelSaysWhatToSet) {
+  ::setenv("UVMS_DATA_DIR", (folder_ / "empty").c_str(), 1);
+  const std::string message = [&] {
+    try {
+      FindDefaultModel("s.json", "/nonexistent/tree");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("found");
+  }();
+  EXPECT_EQ(message,
+            "s.json: /model: missing: expected a model file (the default "
+            "plant/models/paper_uvms.json is not at " +
+                (folder_ / "empty").string() +
+                "/plant/models/paper_uvms.json, "
+                "/nonexistent/tree/plant/models/paper_uvms.json); set /model to a model "
+                "file, or UVMS_DATA_DIR to the directory holding plant/models/");
+}
+
+TEST_F(StudyAnywhereTest, AnExplicitRelativeModelStaysRelativeToTheStudy) {
+  std::filesystem::copy_file(kModelPath, folder_ / "arm.json");
+  const Study study = Load({{"model", "arm.json"}, {"controllers", {"smc_eal"}}});
+  EXPECT_EQ(study.resolved_model_path, (folder_ / "arm.json").string());
+  EXPECT_EQ(study.model_path, "arm.json");
+  EXPECT_EQ(Refusal({{"model", "nope.json"}, {"controllers", {"smc_eal"}}}),
+            (folder_ / "nope.json").string() +
+                ": /: unreadable (No such file or directory): expected a readable model file");
+}
+
+TEST_F(StudyAnywhereTest, AControllerEntryIsANameOrAnObject) {
+  const std::string expected = ": expected a controller name or an object {name, label, params}";
+  for (const json& entry : {json(3), json(), json(true), json::array({"smc_eal"})}) {
+    EXPECT_EQ(Refusal({{"controllers", {"pid", entry}}}),
+              Source() + ": /controllers/1: " + ShowJson(entry) + expected);
+  }
+  EXPECT_EQ(Refusal({{"controllers", {"pid", json()}}}),
+            Source() + ": /controllers/1: null" + expected);
+  EXPECT_EQ(Refusal({{"controllers", "pid"}}),
+            Source() +
+                ": /controllers: \"pid\": expected a non-empty array of controller names "
+                "or objects {name, label, params}");
+  EXPECT_EQ(Refusal({{"controllers", {"smc_eall"}}}),
+            Source() +
+                ": /controllers/0/name: \"smc_eall\": expected one of: ctc, pid, smc_bl, "
+                "smc_cr, smc_eal, smc_pr, smc_sta; did you mean \"smc_eal\"?");
+}
+
+TEST_F(StudyAnywhereTest, SizesBeyondTheLimitsAreRefusedWithTheirKeys) {
+  const json one = {"smc_eal"};
+  EXPECT_EQ(Refusal({{"duration_s", 10001}, {"controllers", one}}),
+            Source() +
+                ": /duration_s: 10001: expected at most 1,000,000 samples per trial, "
+                "duration_s * control_rate_hz (here 1000100 at 100 Hz): a trial keeps "
+                "every sample of its trace in memory");
+  EXPECT_EQ(Load({{"duration_s", 10000}, {"controllers", one}}).num_samples(), 1000001);
+  EXPECT_EQ(Refusal({{"trials", 500001}, {"controllers", {"pid", "ctc"}}}),
+            Source() +
+                ": /trials: 500001: expected at most 1,000,000 rows of the result table, "
+                "trials x controllers (here 500001 x 2)");
+  EXPECT_EQ(
+      Refusal({{"current", {{"enabled", true}, {"grid_step_s", 1e-6}}}, {"controllers", one}}),
+      Source() +
+          ": /current/grid_step_s: 1e-06: expected at most 10,000,000 grid nodes of "
+          "the current, duration_s / grid_step_s (here 1e+08)");
+  // Off, the current's grid is never built.
+  EXPECT_EQ(
+      Refusal({{"current", {{"enabled", false}, {"grid_step_s", 1e-6}}}, {"controllers", one}}),
+      "accepted");
+  EXPECT_EQ(Refusal({{"integrator", {{"kind", "rk4"}, {"rk4", {{"max_substep_s", 1e-7}}}}},
+                     {"controllers", one}}),
+            Source() +
+                ": /integrator/rk4/max_substep_s: 1e-07: expected at most 100,000,000 "
+                "integration steps per trial, duration_s / max_substep_s (here 1e+09)");
+  EXPECT_EQ(Refusal({{"integrator", {{"cvode", {{"max_step_s", 1e-7}}}}}, {"controllers", one}}),
+            Source() +
+                ": /integrator/cvode/max_step_s: 1e-07: expected at most 100,000,000 "
+                "integration steps per trial, duration_s / max_step_s (here 1e+09)");
+}
+
+TEST_F(StudyAnywhereTest, SelectControllerKeepsAListedOneAndLeavesBadEntriesToTheReader) {
+  json listed = {{"controllers", {"pid", {{"name", "smc_eal"}, {"label", "fast"}}}}};
+  for (const char* name : {"pid", "smc_eal", "fast"}) {
+    json doc = listed;
+    SelectController(&doc, name);
+    EXPECT_EQ(doc, listed) << name;
+  }
+  json other = listed;
+  SelectController(&other, "ctc");
+  EXPECT_EQ(other.at("controllers"), json::array({"ctc"}));
+  json none = json::object();
+  SelectController(&none, "ctc");
+  EXPECT_EQ(none.at("controllers"), json::array({"ctc"}));
+  // Wrong types stay, for ParseStudy's one-line refusal.
+  for (json bad : {json::array({1, 2}), json{{"controllers", "pid"}}, json{{"controllers", {3}}},
+                   json{{"controllers", {"pid", nullptr}}}}) {
+    const json before = bad;
+    SelectController(&bad, "ctc");
+    EXPECT_EQ(bad, before) << before.dump();
+  }
+}
+
+TEST_F(StudyAnywhereTest, SetValuesThatLookLikeJsonMustBeJson) {
+  const json doc = {{"duration_s", 20}, {"controllers", {"smc_eal"}}};
+  EXPECT_EQ(OverrideRefusal(doc, "duration_s=1e999"),
+            "--set duration_s: /: not JSON at column 1: expected valid JSON (number overflow "
+            "parsing '1e999')");
+  EXPECT_EQ(OverrideRefusal(doc, "initial_state.xi=[1,2"),
+            "--set initial_state.xi: /: not JSON at column 5: expected valid JSON (syntax error "
+            "while parsing array - unexpected end of input; expected ']')");
+  EXPECT_EQ(OverrideRefusal(doc, "duration_s.x=1"),
+            "--set duration_s.x: /duration_s: 20: expected an object holding \"x\" (the dotted "
+            "key descends only into objects and arrays)");
+  EXPECT_EQ(OverrideRefusal(doc, "controllers.1=pid"),
+            "--set controllers.1: /controllers: 1: expected an index below 1 (the array's "
+            "length)");
+  EXPECT_EQ(OverrideRefusal(doc, "controllers.name=pid"),
+            "--set controllers.name: /controllers: [\"smc_eal\"]: expected an index into this "
+            "array where \"name\" stands");
+  // A word is a string, a missing object is made.
+  json changed = doc;
+  ApplyOverride(&changed, "name=run1");
+  ApplyOverride(&changed, "metrics.transient_s=5");
+  EXPECT_EQ(changed.at("name"), "run1");
+  EXPECT_EQ(changed.at("metrics").at("transient_s"), 5);
 }
 
 }  // namespace

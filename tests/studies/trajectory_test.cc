@@ -206,7 +206,7 @@ TEST(TrajectoryTest, RefusesBadInput) {
   ExpectRefused({{"type", 3}}, "/trajectory/type: 3: expected one of: helix, setpoint, waypoints");
   ExpectRefused({{"radius", 4}},
                 "/trajectory/radius: 4: expected one of the keys: type, radius_m, period_s, "
-                "descent_rate_mps, center_m, attitude_rad, joints_rad");
+                "descent_rate_mps, center_m, attitude_rad, joints_rad; did you mean \"radius_m\"?");
   ExpectRefused({{"radius_m", -1}}, "/trajectory/radius_m: -1: expected a finite number >= 0 [m]");
   ExpectRefused({{"period_s", 0}}, "/trajectory/period_s: 0: expected a finite number > 0 [s]");
   ExpectRefused({{"period_s", "50"}},
@@ -223,7 +223,7 @@ TEST(TrajectoryTest, RefusesBadInput) {
                 "/trajectory/step_time_s: -1: expected a finite number >= 0 [s]");
   ExpectRefused({{"type", "setpoint"}, {"target", {{"position", {1, 2, 3}}}}},
                 "/trajectory/target/position: [1,2,3]: expected one of the keys: position_m, "
-                "attitude_rad, joints_rad");
+                "attitude_rad, joints_rad; did you mean \"position_m\"?");
   ExpectRefused({{"type", "setpoint"}, {"radius_m", 1}},
                 "/trajectory/radius_m: 1: expected one of the keys: type, step_time_s, initial, "
                 "target");

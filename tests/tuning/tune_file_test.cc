@@ -156,6 +156,20 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
       {"unknown local algorithm", [](json& d) { d["algorithm"]["local"] = "LN_NOPE"; },
        "/algorithm/local: \"LN_NOPE\": expected one of: LN_SBPLX, LN_BOBYQA, LN_COBYLA, "
        "LN_NELDERMEAD, LN_PRAXIS, none"},
+      {"a near miss of a local algorithm", [](json& d) { d["algorithm"]["local"] = "LN_SBPLZ"; },
+       "/algorithm/local: \"LN_SBPLZ\": expected one of: LN_SBPLX, LN_BOBYQA, LN_COBYLA, "
+       "LN_NELDERMEAD, LN_PRAXIS, none; did you mean \"LN_SBPLX\"?"},
+      {"a near miss of a controller", [](json& d) { d["controller"] = "smc_eel"; },
+       "/controller: \"smc_eel\": expected a registered controller: ctc, pid, smc_bl, smc_cr, "
+       "smc_eal, smc_pr, smc_sta; did you mean \"smc_eal\"?"},
+      {"a null study", [](json& d) { d["study"] = nullptr; },
+       "/study: null: expected a study file path, relative to the tune file's folder"},
+      {"a training range beyond the limit",
+       [](json& d) {
+         d["training_trials"] = {0, 1000001};
+       },
+       "/training_trials: [0,1000001]: expected at most 1,000,000 trials, end - begin (here "
+       "1000001)"},
       {"a local algorithm as global", [](json& d) { d["algorithm"]["global"] = "LN_SBPLX"; },
        "/algorithm/global: \"LN_SBPLX\": expected " + globals},
       {"nothing to run",
@@ -307,8 +321,11 @@ TEST(TuneFile, ABadStudyOverrideIsRefusedByTheStudyItLandsIn) {
   json doc = ValidTune();
   doc["study_overrides"] = {{"duration_s", -5}};
   const std::string study = std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json";
-  // The study's own reader words the bound; the place and the value are the tune file's.
-  EXPECT_EQ(Refusal(doc).rfind(study + ": /duration_s: -5: expected ", 0), 0u) << Refusal(doc);
+  // The study's own reader words the bound; the message says where the value came from.
+  EXPECT_EQ(Refusal(doc), study +
+                              ": /duration_s: -5: expected a finite number in [0.001, 1e+05] "
+                              "[s] (with the study_overrides of " +
+                              kSource + ")");
 }
 
 TEST(TuneFile, ThePublishedTuneFilesParse) {
