@@ -18,12 +18,21 @@ option(UVMS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(UVMS_WITH_MUJOCO "Build MuJoCo cross-checks and peer benchmarks" ON)
 option(UVMS_WITH_MPI "Spread Monte Carlo trials over MPI ranks" ON)
 option(UVMS_CHECK_NO_MALLOC "Compile Eigen's run-time no-malloc check into every target" ON)
-option(UVMS_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(UVMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
+# OFF, ON (= address,undefined) or a -fsanitize list for every target, e.g.
+# fuzzer-no-link,address,undefined for the libraries under the fuzzers (scripts/sanitize.sh).
+set(UVMS_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (address,undefined) or a -fsanitize list")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(UVMS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  set(UVMS_SANITIZERS "${UVMS_SANITIZE}")
+  if(UVMS_SANITIZE MATCHES "^([Oo][Nn]|TRUE|YES|1)$")
+    set(UVMS_SANITIZERS address,undefined)
+  endif()
+  # Every report ends the process, so no test passes over undefined behaviour.
+  add_compile_options(-fsanitize=${UVMS_SANITIZERS} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${UVMS_SANITIZERS})
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -62,4 +71,8 @@ if(UVMS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(UVMS_BUILD_FUZZERS)
+  enable_testing()  # the regression inputs run as CTest tests of the fuzz build
+  add_subdirectory(tests/fuzz)
 endif()

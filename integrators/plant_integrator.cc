@@ -146,6 +146,9 @@ template <typename... Visitors>
 struct Overloaded : Visitors... {
   using Visitors::operator()...;
 };
+// C++20 deduces this without a guide; clang 14 (the fuzz build) does not yet.
+template <typename... Visitors>
+Overloaded(Visitors...) -> Overloaded<Visitors...>;
 
 // The keys present in `in`; a missing key keeps *options' value.
 template <typename S, typename... Enums, std::size_t N>

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages uvmsbench needs, only those missing. Idempotent; run as root
 # (or with sudo available). Nothing is downloaded from anywhere but Debian's archive.
+# `install_deps.sh --fuzz` adds clang and the compiler-rt runtimes of its libFuzzer and
+# sanitizers (Debian 12: libclang-rt-14-dev) for scripts/fuzz.sh.
 set -euo pipefail
 
 packages=(
@@ -11,6 +13,9 @@ packages=(
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-jsonschema python3-pytest
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -27,10 +27,12 @@ namespace {
 int g_rank = 0;
 int g_ranks = 1;
 
+#ifdef UVMS_WITH_MPI
 bool LaunchedByMpirun() {
   return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
          std::getenv("PMI_RANK") != nullptr;
 }
+#endif
 
 }  // namespace
 

@@ -28,7 +28,7 @@ import tempfile
 import time
 
 MC_STUDY = "studies/compare_current.json"
-# 6 controllers x 6 trials of 30 s: about 3 s on 2 threads, long enough to interrupt.
+# 12 controllers x 6 trials of 30 s: about 3 s on 2 threads, long enough to interrupt.
 SHORT = ["--set", "trials=6", "--set", "duration_s=30"]
 
 
@@ -138,13 +138,14 @@ def case_interrupt_threads(a):
             check(table["complete"] is False, "marked incomplete")
             rows = table["trials"]
             check(table["progress"]["trials_finished"] == len(rows) > 0, "counts its rows")
-            check(len(rows) < 36, f"stopped early: {len(rows)} of 36 rows")
+            total = table["progress"]["trials_total"]
+            check(len(rows) < total, f"stopped early: {len(rows)} of {total} rows")
             check("controllers" not in table, "no statistics over a partial sample")
             order = [(r["controller"], r["trial"]) for r in rows]
             labels = [c["label"] for c in table["study"]["controllers"]]
             check(order == sorted(order, key=lambda k: (labels.index(k[0]), k[1])),
                   "rows in table order")
-            print(f"{sig.name}: stopped in {took:.3f} s with {len(rows)} of 36 rows")
+            print(f"{sig.name}: stopped in {took:.3f} s with {len(rows)} of {total} rows")
         # One thread now: the table does not depend on it.
         run(a, "run", MC_STUDY, "--out", out, "--threads", "1", *SHORT, "--resume")
         check(without_timing(out) == reference, "resumed table equals the uninterrupted one")

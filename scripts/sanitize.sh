@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The whole CTest suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build
+# directory (default build-asan/, or UVMS_ASAN_BUILD_DIR). Any sanitizer report ends its process
+# with a non-zero code (-fno-sanitize-recover=all, halt_on_error), so the test that ran it fails.
+# Extra arguments go to ctest, e.g. `scripts/sanitize.sh -R study`.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build_dir=${UVMS_ASAN_BUILD_DIR:-$root/build-asan}
+jobs=${UVMS_JOBS:-$(nproc)}
+
+"$root/scripts/install_deps.sh"
+
+# GCC, the compiler of the plain build; it links Debian's MPI, SUNDIALS and NLopt as they are.
+# RelWithDebInfo (-O2 -g): a Debug build of the Eigen-heavy code runs the suite many times slower,
+# and -O2 hides nothing from either sanitizer. MuJoCo and the benchmarks are left out: the former
+# is a third-party cross-check, the latter are timing programs, not tests.
+start=$(date +%s)
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=gcc -DCMAKE_CXX_COMPILER=g++ \
+  -DUVMS_SANITIZE=address,undefined -DUVMS_WITH_MUJOCO=OFF -DUVMS_BUILD_BENCHMARKS=OFF \
+  -DUVMS_BUILD_FUZZERS=OFF >/dev/null
+cmake --build "$build_dir" -j "$jobs"
+built=$(date +%s)
+
+# OpenMPI's own start-up allocations (libopen-pal, PMIx, hwloc) are kept until exit by design:
+# LeakSanitizer would report them in every MPI rank, so leaks whose stack lies wholly in those
+# libraries are suppressed. A leak reached from this project's code is still reported.
+suppressions="$build_dir/lsan_suppressions.txt"
+cat >"$suppressions" <<'EOF'
+leak:libopen-pal.so
+leak:libopen-rte.so
+leak:libmpi.so
+leak:libpmix.so
+leak:libhwloc.so
+leak:libevent
+EOF
+
+# No detect_stack_use_after_return: the fixed-size Eigen temporaries of the dynamics give every
+# call its fake frame, which made one energy test take 130 s of CPU instead of 51 s (2.5 s in
+# the plain build). Leak detection stays on: LeakSanitizer works in this container.
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_init_order=1:check_initialization_order=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
+export LSAN_OPTIONS="suppressions=$suppressions:print_suppressions=0"
+
+# The results tests (label "results") are Python over the published tables and run no compiled
+# code, so the sanitizers would see nothing in them; the plain suite has already run them.
+status=0
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 -LE '^results$' \
+  "$@" || status=$?
+finished=$(date +%s)
+echo "sanitize.sh: build $((built - start)) s, tests $((finished - built)) s (ASan+UBSan, $build_dir)"
+exit "$status"
