@@ -155,24 +155,32 @@ def case_interrupt_threads(a):
 def kill_and_resume(a, ranks, kills, seed):
     rng = random.Random(seed)
     threads = "1" if ranks > 1 else "2"
+    # Twice the trials of the other cases, so that every kill lands before the run could end.
+    longer = ["--set", "trials=12"]
     with tempfile.TemporaryDirectory() as tmp:
-        reference = reference_table(a, tmp)
+        reference = reference_table(a, tmp, *longer)
         out = os.path.join(tmp, "o.json")
         ckpt = out + ".checkpoint.jsonl"
         for k in range(kills):
-            proc = start(a, "run", MC_STUDY, "--out", out, "--threads", threads, *SHORT,
+            proc = start(a, "run", MC_STUDY, "--out", out, "--threads", threads, *SHORT, *longer,
                          "--resume", ranks=ranks)
             before = lines_of(ckpt)
-            # At least one new trial, then a random moment up to 0.6 s later.
+            # At least one new trial, then a random moment up to 0.3 s later.
             wait_for_lines(ckpt, before + 2, proc)
-            time.sleep(rng.uniform(0.0, 0.6))
-            os.killpg(proc.pid, signal.SIGKILL)
+            time.sleep(rng.uniform(0.0, 0.3))
+            finished = proc.poll() is not None
+            if not finished:
+                os.killpg(proc.pid, signal.SIGKILL)
             proc.communicate()
-            # A killed run never leaves a table behind, let alone a half-written one.
-            check(not os.path.exists(out), f"kill {k}: no table after SIGKILL")
-            print(f"kill {k}: checkpoint {before - 1 if before else 0} -> {lines_of(ckpt) - 1} "
-                  "trials")
-        run(a, "run", MC_STUDY, "--out", out, "--threads", threads, *SHORT, "--resume",
+            # A killed run leaves no table, or (killed after the rename) the complete one: never
+            # a half-written one, because the table is renamed into place.
+            if os.path.exists(out):
+                check(without_timing(out) == reference, f"kill {k}: only a complete table")
+            print(f"kill {k}: checkpoint {max(before - 1, 0)} -> {max(lines_of(ckpt) - 1, 0)} "
+                  f"trials{' (the run had finished)' if finished else ''}")
+            if finished:
+                break
+        run(a, "run", MC_STUDY, "--out", out, "--threads", threads, *SHORT, *longer, "--resume",
             ranks=ranks)
         check(without_timing(out) == reference, "the resumed table equals the uninterrupted one")
 
