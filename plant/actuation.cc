@@ -243,17 +243,23 @@ int SolveMinimumNorm(
       }
     }
     qr.compute(E_F_T);
-    // E_F = R^T Q^T, so the minimum-norm solution of E_F x = c is x = Q [R^-T c; 0].
-    z.setZero(nf);
-    z.head(r) =
-        qr.matrixQR().topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose().solve(c);
-    x.resize(nf);
-    x = qr.householderQ() * z;
-    p.resize(nf);
-    p = x - f_F;
-    if (p.norm() > tolerance) {
-      StepInBox(p, lower, upper, f, set);
-      continue;
+    // With as many free thrusters as equality rows, E_F is square and (the working set being
+    // independent) nonsingular: f is the subspace's only point, and the step is zero. Solving for
+    // it anyway returns rounding of the order of cond(E_F) * eps, which may exceed the tolerance
+    // and would fix one thruster too many.
+    if (nf > r) {
+      // E_F = R^T Q^T, so the minimum-norm solution of E_F x = c is x = Q [R^-T c; 0].
+      z.setZero(nf);
+      z.head(r) =
+          qr.matrixQR().topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose().solve(c);
+      x.resize(nf);
+      x = qr.householderQ() * z;
+      p.resize(nf);
+      p = x - f_F;
+      if (p.norm() > tolerance) {
+        StepInBox(p, lower, upper, f, set);
+        continue;
+      }
     }
     f_F = -f_F;
     lambda = qr.solve(f_F);
