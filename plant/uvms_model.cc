@@ -289,6 +289,7 @@ UvmsModel::UvmsModel(const ModelParameters& parameters)
     joints_[i].fixed_rotation = RotationZyx(j.rpy_rad[0], j.rpy_rad[1], j.rpy_rad[2]);
     joints_[i].origin_m = j.origin_m;
     joints_[i].axis = j.axis.normalized();
+    flow_point_m_[i + 1] = parameters_.links[i].center_of_buoyancy_m;
   }
   vehicle_inertia_with_added_mass_ = bodies_[0].spatial_inertia + parameters_.added_mass;
 
@@ -343,6 +344,7 @@ UvmsModel::UvmsModel(const ModelParameters& parameters)
       point << P, -P * S, S * P, -S * P * S;
       strip.added_mass += strip.weights_m[j] * added_mass_per_length * point;
     }
+    flow_point_m_[i + 1] = strip.center_m;
     has_strip_[i] = true;
     any_strip_ = true;
   }
@@ -450,12 +452,32 @@ DofVector UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinema
     }
   }
 
+  // The fluid at each body's flow point (the vehicle's origin, a link's strip centre or else its
+  // CoB): the uniform current, plus a FlowField there. A uniform flow is the same everywhere, and
+  // is taken once.
+  Vector3 v_f_E[kMaxBodies], a_f_E[kMaxBodies];
+  const auto fluid_at = [&](int b, const Vector3& point_m, Vector3* v_E, Vector3* a_E) {
+    if (b > 0 && !current.varies_in_space()) {
+      *v_E = v_f_E[0];
+      *a_E = a_f_E[0];
+    } else {
+      current.At(kinematics.p_EB_E[b] + R_EB[b] * point_m, v_E, a_E);
+    }
+  };
+  if (with_inertia) {
+    fluid_at(0, Vector3::Zero(), &v_f_E[0], &a_f_E[0]);
+    for (int b = 1; b <= n; ++b) {
+      if (has_strip_[b - 1] || (parameters_.froude_krylov && bodies_[b].displaced_mass_kg != 0.0)) {
+        fluid_at(b, flow_point_m_[b], &v_f_E[b], &a_f_E[b]);
+      }
+    }
+  }
+
   // Vehicle hydrodynamics in the relative velocity nu_r = nu - nu_c.
   Vector6 drag = Vector6::Zero();
   if (with_inertia) {
-    // The fluid at the vehicle's origin (its CoG): the uniform current, plus a FlowField there.
-    Vector3 v_c_E, a_c_E;
-    current.At(kinematics.p_EB_E[0], &v_c_E, &a_c_E);
+    const Vector3& v_c_E = v_f_E[0];
+    const Vector3& a_c_E = a_f_E[0];
     const Vector3 v_c_V = R_EV.transpose() * v_c_E;
     const Vector3 omega = zeta.segment<3>(3);
     Vector6 nu_r = zeta.head<6>();
@@ -487,12 +509,10 @@ DofVector UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinema
     const Strip& strip = strips_[i];
     const int b = i + 1;
     const Matrix3& R = R_EB[b];
-    Vector3 v_f_E, a_f_E;
-    current.At(kinematics.p_EB_E[b] + R * strip.center_m, &v_f_E, &a_f_E);
-    const Vector3 v_f = R.transpose() * v_f_E;
+    const Vector3 v_f = R.transpose() * v_f_E[b];
     const Spatial v_r{v[b].lin - v_f, v[b].ang};
     Vector6 a_r;
-    a_r << a[b].lin - (R.transpose() * a_f_E - v[b].ang.cross(v_f)), a[b].ang;
+    a_r << a[b].lin - (R.transpose() * a_f_E[b] - v[b].ang.cross(v_f)), a[b].ang;
     const Spatial added = ToSpatial(strip.added_mass * a_r);
     const Spatial munk = CrossForce(v_r, ToSpatial(strip.added_mass * ToVector(v_r)));
     f[b].lin += added.lin + munk.lin;
@@ -515,14 +535,18 @@ DofVector UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinema
     }
   }
 
-  // Froude-Krylov: the buoyancy's share of the accelerating fluid's pressure gradient, rho V a_f
-  // at the centre of buoyancy (the class comment).
+  // Froude-Krylov: the buoyancy's share of the accelerating fluid's pressure gradient, rho V a_f,
+  // applied at the centre of buoyancy (the class comment).
   for (int b = 0; with_inertia && parameters_.froude_krylov && b <= n; ++b) {
     const Body& body = bodies_[b];
     if (body.displaced_mass_kg == 0.0) continue;
-    Vector3 v_f_E, a_f_E;
-    current.At(kinematics.p_EB_E[b] + R_EB[b] * body.center_of_buoyancy_m, &v_f_E, &a_f_E);
-    const Vector3 force = body.displaced_mass_kg * (R_EB[b].transpose() * a_f_E);
+    // At the CoB (exact for a fluid acceleration linear in space), from the body's own sample
+    // when its flow point is the CoB.
+    Vector3 v_B_E, a_B_E = a_f_E[b];
+    if (body.center_of_buoyancy_m != flow_point_m_[b]) {
+      fluid_at(b, body.center_of_buoyancy_m, &v_B_E, &a_B_E);
+    }
+    const Vector3 force = body.displaced_mass_kg * (R_EB[b].transpose() * a_B_E);
     f[b].lin -= force;
     f[b].ang -= body.center_of_buoyancy_m.cross(force);
   }
@@ -622,7 +646,7 @@ double UvmsModel::KineticEnergy(const DofVector& xi, const DofVector& zeta,
       R_EB = R_EB * X.R;
       if (!has_strip_[i]) continue;
       Vector3 v_f_E, a_f_E;
-      current.At(p_EB_E + R_EB * strips_[i].center_m, &v_f_E, &a_f_E);
+      current.At(p_EB_E + R_EB * flow_point_m_[i + 1], &v_f_E, &a_f_E);
       Vector6 v_r;
       v_r << v.lin - R_EB.transpose() * v_f_E, v.ang;
       strip_energy += 0.5 * v_r.dot(strips_[i].added_mass * v_r);

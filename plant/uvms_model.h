@@ -41,9 +41,11 @@
 //
 // Froude-Krylov (parameters().froude_krylov), the "buoyancy with effective gravity" form: every
 // body's buoyancy acts with g e_z - a_f instead of g e_z, i.e. the force in E at its CoB is
-//   -(B/g) (g e_z - a_f(p_B)) = -B e_z + rho V a_f(p_B),      rho V = B / g = buoyancy_fraction m,
-// a_f(p_B) the fluid's acceleration at the CoB (a_c for the uniform current, plus the FlowField
-// sampled there). The pressure gradient of an accelerating fluid, -grad p = rho (a_f - g e_z),
+//   -(B/g) (g e_z - a_f) = -B e_z + rho V a_f,      rho V = B / g = buoyancy_fraction m,
+// a_f the fluid's acceleration at the CoB (a_c for the uniform current, plus the FlowField
+// sampled there: exact for a fluid acceleration linear in space; the same sample as the body's
+// drag and added mass when its flow point, the vehicle's origin or a link's strip centre, is
+// the CoB). The pressure gradient of an accelerating fluid, -grad p = rho (a_f - g e_z),
 // integrated over the body gives this force (Newman 1977, Marine Hydrodynamics, sec. 4.13;
 // Fossen 2021, sec. 10.3). Restoring() and BiasTerms().restoring stay the still-water g(xi); the
 // rho V a_f part is in the inertial bias.
@@ -176,6 +178,10 @@ class UvmsModel {
   Matrix6 vehicle_inertia_with_added_mass_;
   std::array<bool, kMaxJoints> has_strip_{};  ///< link i + 1 has a strip and the switch is on
   std::array<Strip, kMaxJoints> strips_;
+  /// Where body b samples the fluid for its drag and added mass, in its frame: the vehicle's
+  /// origin, a link's strip centre, or else its CoB [m]. The Froude-Krylov force samples at the
+  /// CoB, from the same sample when the two coincide.
+  std::array<Vector3, kMaxBodies> flow_point_m_{};
   bool any_strip_ = false;
 };
 

@@ -1,5 +1,6 @@
 #include "plant/waves.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "plant/input_error.h"
 #include "plant/json_reader.h"
+#include "plant/vector_math.h"
 
 namespace uvms {
 
@@ -246,69 +248,75 @@ WaveField::WaveField(const WaveParameters& p, double gravity_mps2, RandomStream 
   }
   height_scale_ = 0.25 * p.significant_height_m / std::sqrt(variance);
 
-  terms_.reserve(n);
+  const int blocks = (static_cast<int>(components_.size()) + kTermBlock - 1) / kTermBlock;
+  padded_components_ = blocks * kTermBlock;
+  terms_.assign(static_cast<std::size_t>(kNumTermRows) * padded_components_, 0.0);
+  const auto row = [&](TermRow r) { return terms_.data() + r * padded_components_; };
+  std::fill_n(row(kDepthScale), padded_components_, 1.0);
   const double d = p.water_depth_m;
-  for (Component& c : components_) {
+  for (int i = 0; i < static_cast<int>(components_.size()); ++i) {
+    Component& c = components_[i];
     c.amplitude *= height_scale_;
     const double cos_theta = std::cos(c.direction), sin_theta = std::sin(c.direction);
     const double a_w = c.amplitude * c.omega, a_w2 = a_w * c.omega;
     const double two_kd = 2.0 * c.k * d;
-    terms_.push_back(Term{.kx = c.k * cos_theta,
-                          .ky = c.k * sin_theta,
-                          .omega = c.omega,
-                          .phase = c.phase,
-                          .k = c.k,
-                          .two_k_depth = two_kd,
-                          .depth_scale = d > 0.0 ? 1.0 / -std::expm1(-two_kd) : 1.0,
-                          .velocity_north = a_w * cos_theta,
-                          .velocity_east = a_w * sin_theta,
-                          .velocity_down = a_w,
-                          .acceleration_north = a_w2 * cos_theta,
-                          .acceleration_east = a_w2 * sin_theta,
-                          .acceleration_down = a_w2,
-                          .amplitude = c.amplitude});
+    row(kKx)[i] = c.k * cos_theta;
+    row(kKy)[i] = c.k * sin_theta;
+    row(kOmega)[i] = c.omega;
+    row(kPhase)[i] = c.phase;
+    row(kK)[i] = c.k;
+    row(kTwoKDepth)[i] = two_kd;
+    row(kDepthScale)[i] = d > 0.0 ? 1.0 / -std::expm1(-two_kd) : 1.0;
+    row(kVelocityNorth)[i] = a_w * cos_theta;
+    row(kVelocityEast)[i] = a_w * sin_theta;
+    row(kVelocityDown)[i] = a_w;
+    row(kAccelerationNorth)[i] = a_w2 * cos_theta;
+    row(kAccelerationEast)[i] = a_w2 * sin_theta;
+    row(kAccelerationDown)[i] = a_w2;
   }
 }
 
 double WaveField::Elevation(double t, double x_m, double y_m) const {
   double eta = 0.0;
-  for (const Term& c : terms_) {
-    eta += c.amplitude * std::cos(c.kx * x_m + c.ky * y_m - c.omega * t + c.phase);
+  for (const Component& c : components_) {
+    const double kx = c.k * std::cos(c.direction), ky = c.k * std::sin(c.direction);
+    eta += c.amplitude * std::cos(kx * x_m + ky * y_m - c.omega * t + c.phase);
   }
   return eta;
 }
 
 void WaveField::AddAt(double t, const Vector3& p_E, Vector3* velocity_E,
                       Vector3* acceleration_E) const {
+  using Block = Eigen::Array<double, kTermBlock, 1>;
+  using Row = Eigen::Map<const Block>;
   const double x = p_E.x(), y = p_E.y();
   const double d = parameters_.water_depth_m;
   const bool deep = d == 0.0;
   // Depth below the mean surface, held at 0 above it (no stretching) and at d below the seabed.
   double z = std::max(p_E.z(), 0.0);
   if (!deep) z = std::min(z, d);
-  // exp(-k z) is exactly 0 beyond this, and every term of a component scales with it.
-  constexpr double kUnderflow = 746.0;
   double u_n = 0.0, u_e = 0.0, u_d = 0.0, a_n = 0.0, a_e = 0.0, a_d = 0.0;
-  for (const Term& c : terms_) {
-    const double kz = c.k * z;
-    if (kz > kUnderflow) continue;
-    const double chi = c.kx * x + c.ky * y - c.omega * t + c.phase;
-    const double cos_chi = std::cos(chi), sin_chi = std::sin(chi);
-    const double decay = std::exp(-kz);
-    double horizontal = decay, vertical = decay;
+  Block sin_chi, cos_chi;
+  for (int o = 0; o < padded_components_; o += kTermBlock) {
+    const auto at = [&](TermRow r) { return Row(term(r) + o); };
+    const Block chi = at(kKx) * x + at(kKy) * y - at(kOmega) * t + at(kPhase);
+    BlockSinCos(chi, &sin_chi, &cos_chi);
+    const Block kz = at(kK) * z;
+    const Block decay = (-kz).exp();
+    Block horizontal = decay, vertical = decay;
     if (!deep) {
       // cosh(k (d - z)) / sinh(k d) and sinh(k (d - z)) / sinh(k d) without overflow.
-      const double image = std::exp(kz - c.two_k_depth);  // exp(-k (2 d - z)) <= exp(-k z)
-      horizontal = (decay + image) * c.depth_scale;
-      vertical = (decay - image) * c.depth_scale;
+      const Block image = (kz - at(kTwoKDepth)).exp();  // exp(-k (2 d - z)) <= exp(-k z)
+      horizontal = (decay + image) * at(kDepthScale);
+      vertical = (decay - image) * at(kDepthScale);
     }
-    const double h_cos = horizontal * cos_chi, h_sin = horizontal * sin_chi;
-    u_n += c.velocity_north * h_cos;
-    u_e += c.velocity_east * h_cos;
-    u_d -= c.velocity_down * vertical * sin_chi;
-    a_n += c.acceleration_north * h_sin;
-    a_e += c.acceleration_east * h_sin;
-    a_d += c.acceleration_down * vertical * cos_chi;
+    const Block h_cos = horizontal * cos_chi, h_sin = horizontal * sin_chi;
+    u_n += (at(kVelocityNorth) * h_cos).sum();
+    u_e += (at(kVelocityEast) * h_cos).sum();
+    u_d -= (at(kVelocityDown) * vertical * sin_chi).sum();
+    a_n += (at(kAccelerationNorth) * h_sin).sum();
+    a_e += (at(kAccelerationEast) * h_sin).sum();
+    a_d += (at(kAccelerationDown) * vertical * cos_chi).sum();
   }
   *velocity_E += Vector3(u_n, u_e, u_d);
   *acceleration_E += Vector3(a_n, a_e, a_d);

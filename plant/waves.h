@@ -52,8 +52,10 @@
 // mean surface (z < 0) the kinematics are those at z = 0 (no Wheeler stretching); below the
 // seabed (z > d) those at z = d; the local acceleration only (FlowField).
 //
-// Cost: one sin/cos pair and one exp (two in finite depth) per component and call; a component
-// whose exp(-k z) underflows to exactly 0 (k z > 746) is skipped, which changes no bit.
+// Cost: one sin/cos pair and one exp (two in finite depth) per component and call, evaluated in
+// SIMD packets on blocks of 16 components (plant/vector_math.h for sin and cos, Eigen's exp; each
+// within 1 ulp or so of glibc's). A component deeper than k z = 709 contributes 1e-308 of its
+// amplitude instead of 0.
 
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -140,28 +142,35 @@ class WaveField final : public FlowField {
   const std::vector<Component>& components() const { return components_; }
 
  private:
-  // What AddAt needs per component, precomputed.
-  struct Term {
-    double kx, ky;              // k cos(theta), k sin(theta) [rad/m]
-    double omega, phase;        // [rad/s, rad]
-    double k;                   // [rad/m]
-    double two_k_depth;         // 2 k d (finite depth only) [-]
-    double depth_scale;         // 1 / (1 - exp(-2 k d)); 1 in deep water [-]
-    double velocity_north;      // a w cos(theta) [m/s]
-    double velocity_east;       // a w sin(theta) [m/s]
-    double velocity_down;       // a w [m/s]
-    double acceleration_north;  // a w^2 cos(theta) [m/s^2]
-    double acceleration_east;   // a w^2 sin(theta) [m/s^2]
-    double acceleration_down;   // a w^2 [m/s^2]
-    double amplitude;           // a [m]
+  // What AddAt needs per component, precomputed, one array per quantity (so that AddAt works on
+  // blocks of kTermBlock components in SIMD packets), padded to a multiple of kTermBlock with
+  // components of zero amplitude.
+  static constexpr int kTermBlock = 16;
+  enum TermRow : int {
+    kKx,                 // k cos(theta) [rad/m]
+    kKy,                 // k sin(theta) [rad/m]
+    kOmega,              // [rad/s]
+    kPhase,              // [rad]
+    kK,                  // [rad/m]
+    kTwoKDepth,          // 2 k d (finite depth only) [-]
+    kDepthScale,         // 1 / (1 - exp(-2 k d)); 1 in deep water [-]
+    kVelocityNorth,      // a w cos(theta) [m/s]
+    kVelocityEast,       // a w sin(theta) [m/s]
+    kVelocityDown,       // a w [m/s]
+    kAccelerationNorth,  // a w^2 cos(theta) [m/s^2]
+    kAccelerationEast,   // a w^2 sin(theta) [m/s^2]
+    kAccelerationDown,   // a w^2 [m/s^2]
+    kNumTermRows
   };
+  const double* term(TermRow row) const { return terms_.data() + row * padded_components_; }
 
   WaveParameters parameters_;
   double gravity_mps2_ = 9.81;
   double frequency_bin_width_ = 0.0;
   double height_scale_ = 1.0;
   std::vector<Component> components_;
-  std::vector<Term> terms_;
+  int padded_components_ = 0;
+  std::vector<double> terms_;  // kNumTermRows rows of padded_components_
 };
 
 }  // namespace uvms

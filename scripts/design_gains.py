@@ -27,6 +27,7 @@ Numbers are rounded up to three significant digits, so a rounded eps never falls
 The entries replace those whose label ends in "_designed"; the rest of each file is kept.
 
 Usage: design_gains.py [--uvmsbench build/studies/uvmsbench] [--trials N]
+                       [--docs docs/controllers.md [--marker designed]]
                        --noise-free studies/compare_current.json studies/*.json ...
 """
 
@@ -150,7 +151,9 @@ def main():
     parser.add_argument("--trials", type=int, default=0, help="trials for the bound (default: the study's)")
     parser.add_argument("--noise-free", required=True,
                         help="the study without measurement noise that s(0) is read from")
-    parser.add_argument("--docs", help="a markdown file whose designed:begin/end markers get the table")
+    parser.add_argument("--docs", help="a markdown file whose MARKER:begin/end markers get the table")
+    parser.add_argument("--marker", default="designed",
+                        help="the name of those markers (default: designed)")
     parser.add_argument("studies", nargs="+")
     args = parser.parse_args()
     s0 = initial_sliding_variable(args.uvmsbench, args.noise_free)
@@ -173,7 +176,7 @@ def main():
               f"{b['trials']} trials; designed entries written", file=sys.stderr)
     if args.docs:
         try:
-            write_between_markers(args.docs, "designed", "\n" + "\n".join(tables))
+            write_between_markers(args.docs, args.marker, "\n" + "\n".join(tables))
         except (OSError, MarkerError) as e:
             fail(str(e))
 

@@ -104,6 +104,8 @@ def note(message):
 
 
 QUIET = False
+# A study <s>_dry_arm repeats <s> with the arm dry (update_readme.py shows it under <s>).
+DRY_SUFFIX = "_dry_arm"
 
 
 # --- inputs ------------------------------------------------------------------------------------
@@ -711,6 +713,8 @@ def main(argv=None):
     written = []
 
     for study in sorted(set(results) | set(traces)):
+        if study.endswith(DRY_SUFFIX) and study[: -len(DRY_SUFFIX)] in results:
+            continue  # a twin of <s> with the arm dry: a table in the README under <s>, no figures
         doc = results.get(study)
         names = controller_names(doc) if doc else {}
         order = [c["label"] for c in doc["controllers"]] if doc else sorted(traces.get(study, {}))

@@ -28,15 +28,26 @@ echo "== designed gains" >&2
 /usr/bin/python3 scripts/design_gains.py --uvmsbench "$uvmsbench" \
   --noise-free studies/compare_current.json \
   studies/compare_current.json studies/compare_current_noise.json --docs docs/controllers.md
+/usr/bin/python3 scripts/design_gains.py --uvmsbench "$uvmsbench" \
+  --noise-free studies/station_keeping_waves.json \
+  studies/station_keeping_waves.json --docs docs/controllers.md --marker designed_waves
 
 run_study() {
   echo "== study $1" >&2
   "${launch[@]}" "$uvmsbench" run "studies/$1.json" --out "results/$1.json" --threads "$threads"
 }
 for study in paper_helix paper_helix_reaching paper_helix_1khz compare_current \
-  compare_current_noise bluerov2_alpha5_reach paper_helix_thrusters bluerov2_helix; do
+  compare_current_noise station_keeping_waves bluerov2_alpha5_reach paper_helix_thrusters \
+  bluerov2_helix; do
   run_study "$study"
 done
+
+# compare_current again with the arm dry (its strips and Froude-Krylov off, the same trials and
+# gains): the README's "what the arm in water moved" (scripts/update_readme.py).
+echo "== study compare_current_dry_arm" >&2
+"${launch[@]}" "$uvmsbench" run studies/compare_current.json --set name=compare_current_dry_arm \
+  --set hydrodynamics.arm_strips=false --set hydrodynamics.froude_krylov=false \
+  --out results/compare_current_dry_arm.json --threads "$threads"
 
 # Traces of trial 0 for the figures: every controller on the paper's case, and smc_eal under the
 # current.
@@ -47,6 +58,10 @@ done
 for label in smc_eal smc_eal_designed smc_sta pid; do
   "$uvmsbench" simulate studies/compare_current.json --controller "$label" \
     --trace "results/traces/compare_current_$label.csv" >/dev/null
+done
+for label in smc_eal_designed smc_sta pid_designed; do
+  "$uvmsbench" simulate studies/station_keeping_waves.json --controller "$label" \
+    --trace "results/traces/station_keeping_waves_$label.csv" >/dev/null
 done
 # At the thruster level: the thrust of each thruster under smc_eal against smc_bl.
 for study in paper_helix_thrusters bluerov2_helix; do

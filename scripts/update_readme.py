@@ -93,7 +93,7 @@ MARKERS = "results"  # the section lies between <!-- results:begin --> and <!-- 
 # Study order within each group (under disturbance first, compare_tuned leading); other tables
 # follow in their group by name.
 STUDY_ORDER = ["paper_helix", "paper_helix_reaching", "paper_helix_1khz", "compare_tuned",
-               "compare_current", "compare_current_noise",
+               "compare_current", "compare_current_noise", "station_keeping_waves",
                "paper_helix_thrusters", "bluerov2_helix"]  # at the thruster level
 TUNE_ORDER = ["smc_eal", "smc_cr", "smc_bl", "smc_pr", "smc_sta", "pid", "ctc"]
 COMMAND = "/usr/bin/python3 scripts/update_readme.py"
@@ -173,6 +173,23 @@ TWIN_THRUSTERS = [("thrust_tv_N_per_s", "thrust TV/s [N/s]"),
                   ("thrust_limit_fraction", "time at a limit [-]")]
 THRUST_PAIR = ("smc_eal", "smc_bl")  # the pair the comparison sentence ranks
 UNCHANGED = 0.005  # a relative change below 0.5 % is "unchanged" in the sentence
+# A study <s>_dry_arm repeats <s> with the arm's strips and Froude-Krylov off (docs/hydrodynamics.md):
+# shown under <s> as what the arm in water moved, not as a study of its own.
+DRY_SUFFIX = "_dry_arm"
+DRY_BOTH = [("rms_position_error_m", "RMS position error [m]"),
+            ("rms_attitude_error_deg", "RMS attitude error [deg]"),
+            ("rms_joint_error_deg", "RMS joint error [deg]"),
+            ("mean_square_input_N2", "mean-square input")]
+DRY_WHY = (
+    "Why: each link now carries its strip's added mass (2.5 kg on link 2, +32 % on M77) and the "
+    "drag of the water moving past it (4.8 N on link 2 at 0.5 m/s across it), and every body the "
+    "Froude–Krylov force ρV a_c of the accelerating current. The model-based laws (the sliding "
+    "modes and ctc) carry the same strips in their nominal model, in still water: the links' "
+    "added mass and drag enter their inverse dynamics, and the joints' share of the disturbance "
+    "left to the switching or feedback term shrinks, while the current's drag on the links, "
+    "which no controller measures, and the Froude–Krylov force push the vehicle. pid has no "
+    "model: it meets the links' added mass and drag as a disturbance of the joints. The designed "
+    "gains follow the new bound (docs/controllers.md).")
 SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
@@ -234,10 +251,11 @@ def percent(x):
 # --- inputs ------------------------------------------------------------------------------------
 
 def disturbed(doc):
-    """Whether a table's study has a current, model mismatch or measurement noise."""
+    """Whether a table's study has a current, waves, model mismatch or measurement noise."""
     study = doc["study"]
     realism = study.get("realism", {})
     return bool(study.get("current", {}).get("enabled")
+                or study.get("waves", {}).get("enabled")
                 or realism.get("model_mismatch", {}).get("enabled")
                 or realism.get("measurement_noise", {}).get("enabled"))
 
@@ -841,6 +859,19 @@ def group_text(items, verb, total):
             f"{pct_text(items[-1][1])} (`{items[-1][0]}`)")
 
 
+def moved_text(changes):
+    """"rose for ... and fell for ... and stayed within 0.5 % for ..." of [(label, relative
+    change)], UNCHANGED deciding which."""
+    rose = [(l, c) for l, c in changes if c >= UNCHANGED]
+    fell = [(l, c) for l, c in changes if c <= -UNCHANGED]
+    same = [l for l, c in changes if abs(c) < UNCHANGED]
+    groups = ([group_text(rose, "rose", len(changes))] if rose else []) + \
+        ([group_text(fell, "fell", len(changes))] if fell else []) + \
+        ([f"stayed within {100 * UNCHANGED:g} % for " + and_join(f"`{l}`" for l in same)]
+         if same else [])
+    return and_join(groups)
+
+
 def times_text(a, b, verb, same):
     """"vary 2.6 times less" / "vary 1.4 times more" (verb "vary"), or `same` within
     UNCHANGED, for a against b; None without both, or with either 0."""
@@ -863,15 +894,8 @@ def twin_sentence(twin, thr, gen_doc, thr_doc):
     changes = [(l, c) for l, c in changes if c is not None]
     parts = []
     if changes:
-        rose = [(l, c) for l, c in changes if c >= UNCHANGED]
-        fell = [(l, c) for l, c in changes if c <= -UNCHANGED]
-        same = [l for l, c in changes if abs(c) < UNCHANGED]
-        groups = ([group_text(rose, "rose", len(changes))] if rose else []) + \
-            ([group_text(fell, "fell", len(changes))] if fell else []) + \
-            ([f"stayed within {100 * UNCHANGED:g} % for " + and_join(f"`{l}`" for l in same)]
-             if same else [])
         parts.append(f"From {twin} (generalised forces) to {thr} (thrusters), the RMS position "
-                     "error " + and_join(groups))
+                     "error " + moved_text(changes))
     a, b = THRUST_PAIR
     tv = [mean_of(thr_doc, l, "thrust_tv_N_per_s") for l in THRUST_PAIR]
     rev = [mean_of(thr_doc, l, "thrust_reversals_per_s") for l in THRUST_PAIR]
@@ -892,6 +916,35 @@ def twin_sentence(twin, thr, gen_doc, thr_doc):
         return None
     text = "; ".join(parts) + "."
     return text[0].upper() + text[1:]
+
+
+def dry_arm_section(wet, dry, wet_doc, dry_doc):
+    """Per controller of both tables: the means of the tracking phase with the arm dry (strips
+    and Froude-Krylov off) -> in water, and one sentence per metric on what moved."""
+    labels = [c["label"] for c in wet_doc["controllers"] if entry_of(dry_doc, c["label"])]
+    if not labels:
+        return []
+    lines = [f"#### What the arm in water moved in {wet}", "",
+             f"The same trials and gains with the arm's strip model and the Froude–Krylov force "
+             f"off ({dry}) → on ({wet}), means of the tracking phase and the relative change:", "",
+             "| controller | " + " | ".join(h for _, h in DRY_BOTH) + " |",
+             "|---|" + "---:|" * len(DRY_BOTH)]
+    for label in labels:
+        cells = [arrow_cell(mean_of(dry_doc, label, m), mean_of(wet_doc, label, m))
+                 for m, _ in DRY_BOTH]
+        lines.append(f"| {controller_cell(entry_of(wet_doc, label))} | " + " | ".join(cells) + " |")
+    lines.append("")
+    sentences = []
+    for metric, heading in DRY_BOTH:
+        changes = [(l, relative(mean_of(dry_doc, l, metric), mean_of(wet_doc, l, metric)))
+                   for l in labels]
+        changes = [(l, c) for l, c in changes if c is not None]
+        if not changes:
+            continue
+        name = heading.split(" [")[0]
+        lead = name if name[:2].isupper() else name[0].lower() + name[1:]  # "RMS", not "rMS"
+        sentences.append(f"The {lead} " + moved_text(changes) + ".")
+    return lines + [" ".join(sentences), "", DRY_WHY, ""]
 
 
 def ordinal(k):
@@ -1095,21 +1148,26 @@ def build_section(args):
         lines += claims_section(tables)
     # The headline first: every law tuned on equal terms, under the disturbance.
     groups = [
-        ("### Under disturbance: current and model mismatch",
+        ("### Under disturbance: current, waves and model mismatch",
          "First the tuned controllers against each other (compare_tuned, paired differences "
-         "against `smc_eal_tuned`), then the default and designed gains (compare_current), then "
-         "the same with measurement noise (compare_current_noise).",
+         "against `smc_eal_tuned`), then the default and designed gains (compare_current, and "
+         "what the arm in water moved there), then the same with measurement noise "
+         "(compare_current_noise), then station keeping under waves (station_keeping_waves).",
          [n for n in names if disturbed(tables[n]) and not thruster_level(tables[n])]),
         ("### Without disturbance", "The paper's case: no current, no mismatch, no noise.",
          [n for n in names if not disturbed(tables[n]) and not thruster_level(tables[n])]),
     ]
     for heading, intro, members in groups:
+        members = [n for n in members
+                   if not (n.endswith(DRY_SUFFIX) and n[: -len(DRY_SUFFIX)] in tables)]
         if not members:
             continue
         lines += [heading, "", intro, ""]
         for name in members:
             path, doc = results[name]
             lines += study_section(doc, os.path.abspath(path), readme_dir, args.reference)
+            if name + DRY_SUFFIX in tables:
+                lines += dry_arm_section(name, name + DRY_SUFFIX, doc, tables[name + DRY_SUFFIX])
     thrusters = [n for n in names if thruster_level(tables[n])]
     if thrusters:
         lines += thruster_group(thrusters, results, tables, readme_dir, args.reference)

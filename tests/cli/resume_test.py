@@ -29,7 +29,10 @@ import time
 
 MC_STUDY = "studies/compare_current.json"
 # 12 controllers x 6 trials of 30 s: about 3 s on 2 threads, long enough to interrupt.
-SHORT = ["--set", "trials=6", "--set", "duration_s=30"]
+# The checkpoint machinery is under test, not the physics: the arm dry (no strips, no
+# Froude-Krylov) keeps each trial at the cost the sanitizer run's TIMEOUTs were measured with.
+SHORT = ["--set", "trials=6", "--set", "duration_s=30",
+         "--set", "hydrodynamics.arm_strips=false", "--set", "hydrodynamics.froude_krylov=false"]
 
 
 def check(condition, message):

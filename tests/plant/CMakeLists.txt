@@ -26,6 +26,7 @@ foreach(stem arm_hydrodynamics_test froude_krylov_test)
 endforeach()
 # Irregular waves: spectrum, kinematics, reproducibility and input errors (issue 13).
 uvms_add_test(plant_waves_test SOURCES waves_test.cc LIBS uvms_plant uvms_test_support)
+uvms_add_test(plant_vector_math_test SOURCES vector_math_test.cc LIBS uvms_plant)
 # The second-order current (plant/ocean_current.h with acceleration_time_constant_s > 0).
 uvms_add_test(plant_ocean_current_acceleration_test SOURCES ocean_current_acceleration_test.cc
   LIBS uvms_plant uvms_test_support)

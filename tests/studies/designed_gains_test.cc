@@ -83,7 +83,8 @@ TEST_P(DesignedGains, SwitchingGainsSitAboveTheMatchedDisturbance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PublishedStudies, DesignedGains,
-                         ::testing::Values("compare_current", "compare_current_noise"));
+                         ::testing::Values("compare_current", "compare_current_noise",
+                                           "station_keeping_waves"));
 
 }  // namespace
 }  // namespace uvms
