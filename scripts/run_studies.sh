@@ -42,13 +42,6 @@ for study in paper_helix paper_helix_reaching paper_helix_1khz compare_current \
   run_study "$study"
 done
 
-# compare_current again with the arm dry (its strips and Froude-Krylov off, the same trials and
-# gains): the README's "what the arm in water moved" (scripts/update_readme.py).
-echo "== study compare_current_dry_arm" >&2
-"${launch[@]}" "$uvmsbench" run studies/compare_current.json --set name=compare_current_dry_arm \
-  --set hydrodynamics.arm_strips=false --set hydrodynamics.froude_krylov=false \
-  --out results/compare_current_dry_arm.json --threads "$threads"
-
 # Traces of trial 0 for the figures: every controller on the paper's case, and smc_eal under the
 # current.
 for label in $(/usr/bin/python3 -c "import json; print(' '.join(c['label'] for c in json.load(open('results/paper_helix.json'))['controllers']))"); do

@@ -31,7 +31,8 @@ cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DUVMS_SANITIZE=address,undefined -DUVMS_SANITIZE_SKIP=null,object-size,alignment \
-  -DUVMS_WITH_MUJOCO=OFF -DUVMS_BUILD_BENCHMARKS=OFF -DUVMS_BUILD_FUZZERS=OFF >/dev/null
+  -DUVMS_WITH_MUJOCO=OFF -DUVMS_BUILD_BENCHMARKS=OFF -DUVMS_BUILD_FUZZERS=OFF \
+  -DUVMS_TEST_TIMEOUT_SCALE=3 >/dev/null
 cmake --build "$build_dir" -j "$jobs"
 built=$(date +%s)
 

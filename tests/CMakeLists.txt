@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# The TIMEOUTs of the process-level tests (cli/, faults/) are measured on the plain Release build;
+# a sanitizer build runs 3 to 10 times slower and scales them (scripts/sanitize.sh sets 3).
+set(UVMS_TEST_TIMEOUT_SCALE 1 CACHE STRING "factor applied to the cli and faults tests' TIMEOUTs")
+
 # uvms_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2): one GoogleTest binary, each case
 # discovered as its own CTest test.
 function(uvms_add_test name)

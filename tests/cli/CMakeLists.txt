@@ -1,4 +1,5 @@
 # The trial loop, the Monte Carlo runner and the command line, tested end to end.
+math(EXPR uvms_cli_timeout "300 * ${UVMS_TEST_TIMEOUT_SCALE}")
 uvms_add_test(trial_test SOURCES trial_test.cc LIBS uvms_cli uvms_test_support)
 
 set(UVMS_PYTHON /usr/bin/python3)
@@ -9,17 +10,17 @@ foreach(case model_command bad_input simulate_trace run_determinism replay faile
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case ${case}
       --plugin $<$<TARGET_EXISTS:uvms_example_controller_plugin>:$<TARGET_FILE:uvms_example_controller_plugin>>)
-  set_tests_properties(cli.${case} PROPERTIES TIMEOUT 300)
+  set_tests_properties(cli.${case} PROPERTIES TIMEOUT ${uvms_cli_timeout})
 endforeach()
 if(UVMS_WITH_MPI)
   add_test(NAME cli.run_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case run_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(cli.run_mpi_two_ranks PROPERTIES TIMEOUT 300)
+  set_tests_properties(cli.run_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout})
   add_test(NAME cli.tune_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case tune_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(cli.tune_mpi_two_ranks PROPERTIES TIMEOUT 300)
+  set_tests_properties(cli.tune_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout})
 endif()
 
 # Interruption, resume and faults of long campaigns (tests/cli/resume_test.py, issue 11).
@@ -42,5 +43,5 @@ foreach(case ${UVMS_RESUME_CASES})
       --plugin $<$<TARGET_EXISTS:uvms_example_controller_plugin>:$<TARGET_FILE:uvms_example_controller_plugin>>
       --failing-plugin $<TARGET_FILE:uvms_rank_failure_plugin>)
   # Each case runs several short campaigns on both cores: never beside another of them.
-  set_tests_properties(cli.resume.${case} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(cli.resume.${case} PROPERTIES TIMEOUT ${uvms_cli_timeout} RUN_SERIAL TRUE)
 endforeach()

@@ -3,6 +3,7 @@
 # the campaign goes on, and a plugin the loader must refuse stops the program before any work
 # (exit 2, one line). The misbehaving plugins are built in tests/plugins/.
 # The same controller faults in process, on the trial loop itself, with laws linked in.
+math(EXPR uvms_faults_timeout "120 * ${UVMS_TEST_TIMEOUT_SCALE}")
 uvms_add_test(faults_trial_test SOURCES trial_faults_test.cc LIBS uvms_simulation)
 
 set(UVMS_FAULTS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py)
@@ -20,11 +21,11 @@ foreach(case divergence solver_failure euler_singularity plugin_controller_excep
     plugin_refusal_says_what_was_expected)
   add_test(NAME faults.${case}
     COMMAND /usr/bin/python3 ${UVMS_FAULTS_TEST} ${UVMS_FAULTS_ARGUMENTS} --case ${case})
-  set_tests_properties(faults.${case} PROPERTIES TIMEOUT 120)
+  set_tests_properties(faults.${case} PROPERTIES TIMEOUT ${uvms_faults_timeout})
 endforeach()
 if(UVMS_WITH_MPI)
   add_test(NAME faults.plugin_throws_every_step_mpi_two_ranks
     COMMAND /usr/bin/python3 ${UVMS_FAULTS_TEST} ${UVMS_FAULTS_ARGUMENTS}
       --mpiexec ${MPIEXEC_EXECUTABLE} --case plugin_throws_every_step_mpi)
-  set_tests_properties(faults.plugin_throws_every_step_mpi_two_ranks PROPERTIES TIMEOUT 120)
+  set_tests_properties(faults.plugin_throws_every_step_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_faults_timeout})
 endif()
