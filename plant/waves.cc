@@ -278,9 +278,10 @@ WaveField::WaveField(const WaveParameters& p, double gravity_mps2, RandomStream 
 
 double WaveField::Elevation(double t, double x_m, double y_m) const {
   double eta = 0.0;
-  for (const Component& c : components_) {
-    const double kx = c.k * std::cos(c.direction), ky = c.k * std::sin(c.direction);
-    eta += c.amplitude * std::cos(kx * x_m + ky * y_m - c.omega * t + c.phase);
+  const double *kx = term(kKx), *ky = term(kKy);
+  for (int i = 0; i < num_components(); ++i) {
+    const Component& c = components_[i];
+    eta += c.amplitude * std::cos(kx[i] * x_m + ky[i] * y_m - c.omega * t + c.phase);
   }
   return eta;
 }
