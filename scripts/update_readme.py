@@ -1079,6 +1079,8 @@ def tune_section(tunes, readme_dir):
                               for k, v in sorted(best.get("variables", {}).items()))
         if not best.get("improved", True):
             variables += " (no improvement: the default)"
+        if best.get("feasible") is False:
+            variables += " (infeasible: no evaluated point met every constraint)"
         settings = doc.get("settings", {})
         part = tuning.get("comparison", {}).get("validation")
         means, change = held_out_cell(part)

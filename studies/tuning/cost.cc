@@ -39,7 +39,9 @@ CostModel::CostModel(CostSettings settings, std::vector<std::string> metrics,
     weighted_.emplace_back(index(metric), w / ref->second);
   }
   for (const MetricConstraint& c : settings_.constraints) {
-    constrained_.emplace_back(index(c.metric), c.max);
+    constrained_.push_back({index(c.metric),
+                            c.relative_to.empty() ? kAbsolute : index(c.relative_to), c.max,
+                            c.statistic});
   }
 }
 
@@ -65,12 +67,46 @@ PointValue CostModel::Value(const std::vector<TrialOutcome>& trials) const {
   PointValue value;
   for (const TrialOutcome& t : trials) value.cost += TrialCost(t);
   value.cost /= static_cast<double>(std::max<std::size_t>(trials.size(), 1));
-  for (const auto& [i, max] : constrained_) {
-    const double mean = MeanOfFinite(trials, i);
-    // With no trial to measure, the constraint counts as violated by 100 %.
-    value.excess.push_back(std::isnan(mean) ? 1.0 : (mean - max) / max);
-  }
+  for (const Constrained& c : constrained_) value.excess.push_back(Excess(c, trials));
   return value;
+}
+
+namespace {
+
+// a / b for b >= 0: a positive a over b = 0 is +inf (a full violation below); 0 / 0 is 1 (equal).
+double Ratio(double a, double b) {
+  if (b > 0.0) return a / b;
+  return a == 0.0 ? 1.0 : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double CostModel::Excess(const Constrained& c, const std::vector<TrialOutcome>& trials) const {
+  const bool relative = c.relative_to != kAbsolute;
+  double sum = 0.0, sum_relative = 0.0;
+  double largest = -std::numeric_limits<double>::infinity();
+  int measured = 0, missing = 0;
+  for (const TrialOutcome& t : trials) {
+    if (!t.ok) continue;  // a failed trial is already in the cost, at failure_penalty
+    const double m = t.metrics[c.metric];
+    const double r = relative ? t.metrics[c.relative_to] : 1.0;
+    if (!std::isfinite(m) || !std::isfinite(r)) {
+      ++missing;
+      continue;
+    }
+    sum += m;
+    sum_relative += r;
+    largest = std::max(largest, relative ? Ratio(m, r) : m);
+    ++measured;
+  }
+  // With no trial to measure, the constraint counts as violated by 100 %.
+  if (measured == 0) return 1.0;
+  const double value = c.statistic == MetricConstraint::Statistic::kMax
+                           ? largest
+                           : (relative ? Ratio(sum, sum_relative) : sum / measured);
+  const double g = std::isfinite(value) ? (value - c.max) / c.max : 1.0;
+  if (missing == 0) return g;
+  return std::max(g, 0.0) + static_cast<double>(missing) / (measured + missing);
 }
 
 }  // namespace uvms::tuning

@@ -5,7 +5,17 @@
 //   J = (1/N) sum_t J_t,   J_t = sum_i w_i m_i,t / m_i,ref,
 //
 // a failed trial costing J_t = failure_penalty (large, finite: NLopt never sees NaN), and the
-// normalised constraint values g_j = (mean_t m_j,t - max_j) / max_j.
+// normalised constraint values
+//
+//   g_j = (S_t m_j,t - max_j) / max_j                 (an absolute bound), or
+//   g_j = (S_t m_j,t / S_t r_j,t - max_j) / max_j     (a bound relative to r_j),
+//
+// S_t the mean over the trials (the default) or, with `"statistic": "max"`, the largest value
+// (of m_j,t / r_j,t for a relative bound): a bound every trial must meet. S_t runs over the trials
+// that did not fail and produced the metric (and r_j). A trial that did not fail but could not
+// produce it (the settling time of an error that never settles is NaN) is a violation, not an
+// absence: with a fraction f_j of such trials, g_j becomes max(g_j, 0) + f_j, so the constraint
+// is infeasible whenever one trial lacks the metric, and g_j = 1 when none has it.
 
 #include <cstddef>
 #include <cstdint>
@@ -18,9 +28,22 @@
 
 namespace uvms::tuning {
 
+/// S(metric) <= max, or with `relative_to` set, S(metric) / S(relative_to) <= max, S the mean
+/// over the trials or their maximum. E.g. rms_position_error_m relative to
+/// late_rms_position_error_m with max 1.02 asks that moving the tracking window later changes
+/// the mean by at most 2 %, i.e. that the transient is over when the window opens; the maximum of
+/// settling_time_joint_s below 15 s asks that every trial's joints settle within 15 s.
 struct MetricConstraint {
+  enum class Statistic { kMean, kMax };
   std::string metric;
-  double max = 0.0;  ///< > 0, in the metric's unit
+  double max = 0.0;         ///< > 0, in the metric's unit (a ratio [-] with relative_to)
+  std::string relative_to;  ///< empty: an absolute bound
+  Statistic statistic = Statistic::kMean;
+  /// "metric", "metric/relative_to", with " (max)" for the maximum: a key per constraint.
+  std::string Name() const {
+    std::string name = relative_to.empty() ? metric : metric + "/" + relative_to;
+    return statistic == Statistic::kMax ? name + " (max)" : name;
+  }
 };
 
 struct CostSettings {
@@ -51,7 +74,7 @@ struct TrialOutcome {
 double MeanOfFinite(const std::vector<TrialOutcome>& trials, std::size_t i);
 
 /// The cost of a parameter set from its trials: J_t per trial and J = mean_t J_t, with the
-/// constraint values g_j = (mean_t m_j,t - max_j) / max_j over the trials that did not fail.
+/// constraint values g_j of the file comment.
 class CostModel {
  public:
   /// `references` holds m_i,ref > 0 for every metric with a positive weight; `metrics` is the
@@ -67,8 +90,16 @@ class CostModel {
   CostSettings settings_;
   std::vector<std::string> metrics_;
   std::map<std::string, double> references_;
-  std::vector<std::pair<std::size_t, double>> weighted_;     ///< metric index, w_i / m_i,ref
-  std::vector<std::pair<std::size_t, double>> constrained_;  ///< metric index, max_j
+  std::vector<std::pair<std::size_t, double>> weighted_;  ///< metric index, w_i / m_i,ref
+  struct Constrained {
+    std::size_t metric = 0;
+    std::size_t relative_to = kAbsolute;
+    double max = 0.0;
+    MetricConstraint::Statistic statistic = MetricConstraint::Statistic::kMean;
+  };
+  static constexpr std::size_t kAbsolute = static_cast<std::size_t>(-1);
+  double Excess(const Constrained& c, const std::vector<TrialOutcome>& trials) const;
+  std::vector<Constrained> constrained_;
 };
 
 }  // namespace uvms::tuning

@@ -79,9 +79,9 @@ json CompareSets(const ControllerTuning& t, const CostModel& model, const TrialR
 json EvaluationsJson(const SearchSpace& space, const ControllerTuning& t) {
   json evaluations = json::array();
   for (const Evaluation& e : t.evaluations) {
-    json constraints = json::object();
+    json constraints = json::object();  // keyed by MetricConstraint::Name()
     for (std::size_t j = 0; j < t.cost.constraints.size(); ++j) {
-      constraints[t.cost.constraints[j].metric] = e.value.excess[j];
+      constraints[t.cost.constraints[j].Name()] = e.value.excess[j];
     }
     evaluations.push_back({{"index", e.index},
                            {"phase", e.phase},
@@ -110,9 +110,7 @@ json PhasesJson(const ControllerTuning& t) {
 
 json CostJson(const ControllerTuning& t) {
   json constraints = json::array();
-  for (const MetricConstraint& c : t.cost.constraints) {
-    constraints.push_back({{"metric", c.metric}, {"max", c.max}});
-  }
+  for (const MetricConstraint& c : t.cost.constraints) constraints.push_back(ToJson(c));
   json references = json::object();
   for (const auto& [m, r] : t.references) references[m] = FiniteOrNull(r);
   return {{"weights", t.cost.weights},
@@ -231,6 +229,7 @@ json ToJson(const TuneSpec& spec, const SearchSpace& space, const ControllerTuni
         {"variables", space.VariablesJson(best.values)},
         {"params", entry["params"]},
         {"improved", t.best != 0},
+        {"feasible", best.value.Feasible()},
         {"training_cost", best.value.cost},
         {"default_training_cost", t.evaluations[0].value.cost}}},
       {"tuned_controller", entry},

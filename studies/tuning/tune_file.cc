@@ -27,7 +27,8 @@ constexpr std::array<std::string_view, 14> kTuneKeys{
 constexpr std::array<std::string_view, 3> kChoiceKeys{"name", "lower", "upper"};
 constexpr std::array<std::string_view, 5> kCostKeys{"weights", "constraints", "failure_penalty",
                                                     "constraint_penalty", "references"};
-constexpr std::array<std::string_view, 2> kConstraintKeys{"metric", "max"};
+constexpr std::array<std::string_view, 4> kConstraintKeys{"metric", "max", "relative_to",
+                                                          "statistic"};
 constexpr std::array<std::string_view, 8> kAlgorithmKeys{
     "global",   "local",    "global_evaluations", "local_evaluations",
     "xtol_rel", "ftol_rel", "local_initial_step", "seed"};
@@ -294,13 +295,22 @@ DofGrouping ReadGrouping(const JsonReader& r) {
 
 std::vector<MetricConstraint> ReadConstraints(const JsonReader& cost, const DofVocabulary& dofs) {
   const json& list = cost.Required("constraints");
-  if (!list.is_array()) cost.Fail("constraints", list, "an array of {\"metric\", \"max\"}");
+  if (!list.is_array()) {
+    cost.Fail("constraints", list,
+              "an array of {\"metric\", \"max\"[, \"relative_to\", \"statistic\"]}");
+  }
   std::vector<MetricConstraint> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const JsonReader c = cost.Element("constraints", i, kConstraintKeys);
     MetricConstraint constraint;
     constraint.metric = ReadMetric(c, "metric", dofs);
-    constraint.max = c.Number("max", Range::Positive("the metric's unit"));
+    constraint.relative_to = ReadMetric(c, "relative_to", std::string(), dofs);
+    constexpr std::array<std::string_view, 2> kStatistics{"mean", "max"};
+    if (c.Enum("statistic", "mean", kStatistics) == "max") {
+      constraint.statistic = MetricConstraint::Statistic::kMax;
+    }
+    constraint.max = c.Number(
+        "max", Range::Positive(constraint.relative_to.empty() ? "the metric's unit" : "a ratio"));
     out.push_back(std::move(constraint));
   }
   return out;
@@ -465,9 +475,7 @@ json ToJson(const TuneSpec& spec) {
     parameters[controller] = list;
   }
   json constraints = json::array();
-  for (const MetricConstraint& c : spec.cost.constraints) {
-    constraints.push_back({{"metric", c.metric}, {"max", c.max}});
-  }
+  for (const MetricConstraint& c : spec.cost.constraints) constraints.push_back(ToJson(c));
   const AlgorithmSettings& a = spec.algorithm;
   json pareto = {{"metric", spec.pareto.metric},
                  {"y_metric", spec.pareto.y_metric},
@@ -505,11 +513,21 @@ json ToJson(const TuneSpec& spec) {
   };
 }
 
+json ToJson(const MetricConstraint& constraint) {
+  json out = {{"metric", constraint.metric}, {"max", constraint.max}};
+  if (!constraint.relative_to.empty()) out["relative_to"] = constraint.relative_to;
+  out["statistic"] = constraint.statistic == MetricConstraint::Statistic::kMax ? "max" : "mean";
+  return out;
+}
+
 std::vector<std::string> TrackedMetrics(const TuneSpec& spec) {
   std::set<std::string> names = {"rms_position_error_m", "rms_attitude_error_deg",
                                  "rms_joint_error_deg", "tv_tau_per_s", "effort_N2_s"};
   for (const auto& [metric, w] : spec.cost.weights) names.insert(metric);
-  for (const MetricConstraint& c : spec.cost.constraints) names.insert(c.metric);
+  for (const MetricConstraint& c : spec.cost.constraints) {
+    names.insert(c.metric);
+    if (!c.relative_to.empty()) names.insert(c.relative_to);
+  }
   names.insert(spec.pareto.metric);
   names.insert(spec.pareto.y_metric);
   return {names.begin(), names.end()};

@@ -221,7 +221,7 @@ ParetoPoint SweepPoint(const TuneSpec& spec, const SearchSpace& space, std::size
   if (by_bound) {
     std::erase_if(cost.constraints,
                   [&](const MetricConstraint& c) { return c.metric == spec.pareto.metric; });
-    cost.constraints.push_back({spec.pareto.metric, swept});
+    cost.constraints.push_back({spec.pareto.metric, swept, ""});
   } else {
     cost.weights[spec.pareto.metric] = swept;
   }

@@ -5,10 +5,10 @@
 uvms_add_test(tuning_optimizer_test
   SOURCES optimizer_test.cc
   LIBS uvms_tuning_optimizer)
-# The search space, the tune file's refusals, the Pareto front, the tuning of one controller
+# The cost and its constraints, the search space, the tune file's refusals, the Pareto front, the tuning of one controller
 # through an injected trial runner and through the plant, and the command line's exit codes.
 uvms_add_test(tuning_test
-  SOURCES search_space_test.cc tune_file_test.cc pareto_test.cc tune_controller_test.cc
+  SOURCES cost_test.cc search_space_test.cc tune_file_test.cc pareto_test.cc tune_controller_test.cc
     tune_command_test.cc
   LIBS uvms_cli)
 # The command-line cases run the real program, so that exit code 2 is what a user sees.

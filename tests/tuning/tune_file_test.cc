@@ -100,7 +100,12 @@ TEST(TuneFile, EveryKeyItAccepts) {
   doc["description"] = "every key once";
   doc["per_dof"] = true;
   doc["cost"] = {{"weights", {{"rms_position_error_m", 2}, {"tv_tau_per_s", 0}}},
-                 {"constraints", {{{"metric", "settling_time_position_s"}, {"max", 15}}}},
+                 {"constraints",
+                  {{{"metric", "settling_time_position_s"}, {"max", 15}},
+                   {{"metric", "rms_position_error_m"},
+                    {"relative_to", "late_rms_position_error_m"},
+                    {"max", 1.02}},
+                   {{"metric", "settling_time_joint_s"}, {"statistic", "max"}, {"max", 20}}}},
                  {"failure_penalty", 500},
                  {"constraint_penalty", 0},
                  {"references", {{"rms_position_error_m", 1e-3}}}};
@@ -117,9 +122,21 @@ TEST(TuneFile, EveryKeyItAccepts) {
   EXPECT_EQ(spec.grouping, DofGrouping::kEach);
   EXPECT_EQ(spec.cost.weights,
             (std::map<std::string, double>{{"rms_position_error_m", 2}, {"tv_tau_per_s", 0}}));
-  ASSERT_EQ(spec.cost.constraints.size(), 1u);
+  ASSERT_EQ(spec.cost.constraints.size(), 3u);
   EXPECT_EQ(spec.cost.constraints[0].metric, "settling_time_position_s");
   EXPECT_EQ(spec.cost.constraints[0].max, 15.0);
+  EXPECT_EQ(spec.cost.constraints[0].relative_to, "");
+  EXPECT_EQ(spec.cost.constraints[1].metric, "rms_position_error_m");
+  EXPECT_EQ(spec.cost.constraints[1].relative_to, "late_rms_position_error_m");
+  EXPECT_EQ(spec.cost.constraints[1].max, 1.02);
+  EXPECT_EQ(spec.cost.constraints[1].statistic, MetricConstraint::Statistic::kMean);
+  EXPECT_EQ(spec.cost.constraints[2].statistic, MetricConstraint::Statistic::kMax);
+  EXPECT_EQ(ToJson(spec)["cost"]["constraints"][1],
+            json({{"metric", "rms_position_error_m"},
+                  {"relative_to", "late_rms_position_error_m"},
+                  {"max", 1.02},
+                  {"statistic", "mean"}}));
+  EXPECT_EQ(ToJson(spec)["cost"]["constraints"][2]["statistic"], "max");
   EXPECT_EQ(spec.cost.failure_penalty, 500.0);
   EXPECT_EQ(spec.cost.constraint_penalty, 0.0);
   EXPECT_EQ(spec.cost.references.at("rms_position_error_m"), 1e-3);
@@ -132,10 +149,12 @@ TEST(TuneFile, EveryKeyItAccepts) {
   EXPECT_EQ(spec.pareto.bounds, (std::vector<double>{1, 2.5}));
   EXPECT_TRUE(spec.pareto.weights.empty());
   EXPECT_EQ(spec.pareto.local_evaluations, 1);
-  // Tracked: the headline metrics, the cost's, the constraint's and both Pareto axes.
+  // Tracked: the headline metrics, the cost's, the constraints' (both metrics of the relative
+  // one) and both Pareto axes.
   EXPECT_EQ(TrackedMetrics(spec),
-            (std::vector<std::string>{"effort_N2_s", "rms_attitude_error_deg",
-                                      "rms_joint_error_deg", "rms_position_error_m",
+            (std::vector<std::string>{"effort_N2_s", "late_rms_position_error_m",
+                                      "rms_attitude_error_deg", "rms_joint_error_deg",
+                                      "rms_position_error_m", "settling_time_joint_s",
                                       "settling_time_position_s", "tv_tau_per_s"}));
 }
 
@@ -266,6 +285,18 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
          d["cost"] = {{"constraints", {{{"metric", "tv_tau_per_s"}}}}};
        },
        "/cost/constraints/0/max: missing: expected a value (the key is required)"},
+      {"a relative bound on an unknown metric",
+       [](json& d) {
+         d["cost"] = {{"constraints",
+                       {{{"metric", "tv_tau_per_s"}, {"relative_to", "late_tv"}, {"max", 1}}}}};
+       },
+       "/cost/constraints/0/relative_to: \"late_tv\": expected " + metric},
+      {"an unknown statistic",
+       [](json& d) {
+         d["cost"] = {
+             {"constraints", {{{"metric", "tv_tau_per_s"}, {"statistic", "p95"}, {"max", 1}}}}};
+       },
+       "/cost/constraints/0/statistic: \"p95\": expected one of: mean, max"},
       {"a failure penalty below 1",
        [](json& d) {
          d["cost"] = {{"failure_penalty", 0.5}};
