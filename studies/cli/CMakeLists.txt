@@ -1,9 +1,19 @@
 # uvms_cli: the commands of `uvmsbench`, one file each, with the argument parser and the
 # provenance every written table carries. The program is main.cc on top of it.
 add_library(uvms_cli command_line.cc provenance.cc list_command.cc model_command.cc
-  simulate_command.cc run_command.cc bounds_command.cc tune_command.cc)
+  simulate_command.cc run_command.cc bounds_command.cc tune_command.cc version.cc)
 target_link_libraries(uvms_cli PUBLIC uvms_tuning uvms_scaleout)
+# The commit `uvmsbench --version` prints, rewritten at every build when it changed.
+set(uvms_version_header ${CMAKE_CURRENT_BINARY_DIR}/generated/uvms_git_commit.h)
+add_custom_target(uvms_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${UVMS_SOURCE_ROOT} -DOUT=${uvms_version_header}
+    -P ${UVMS_SOURCE_ROOT}/cmake/write_version.cmake
+  BYPRODUCTS ${uvms_version_header}
+  COMMENT "uvmsbench: the commit for --version")
+add_dependencies(uvms_cli uvms_version_header)
+target_include_directories(uvms_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(uvms_cli PRIVATE
+  UVMS_VERSION="${PROJECT_VERSION}"
   UVMS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   UVMS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   UVMS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")

@@ -17,6 +17,11 @@ struct Program {
   std::vector<std::string> plugins;
 };
 
+/// `uvmsbench --version`: the version (project() in CMakeLists.txt), the commit the build was
+/// made from (12 hex digits, "-dirty" when tracked files differed from it; "unknown" outside a
+/// git checkout) and the build type and compiler, one per line.
+std::string VersionText();
+
 /// `uvmsbench model [--model FILE] [--rigid] (--state JSON | --urdf)`
 int RunModelCommand(Arguments& args);
 

@@ -18,6 +18,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: uvmsbench [--plugin LIB.so ...] COMMAND [options]\n"
+    "       uvmsbench --version\n"
     "commands:\n"
     "  model [--model FILE] [--rigid] --state '{\"xi\":[8],\"zeta\":[8]}'\n"
     "        the mass matrix M, the bias and its restoring part g, in zeta coordinates\n"
@@ -49,6 +50,10 @@ int main(int argc, char** argv) {
     if (arguments.Flag("--help") || arguments.Flag("-h") || args.empty()) {
       if (mpi.rank() == 0) std::cout << kUsage;
       return args.empty() ? 2 : 0;
+    }
+    if (arguments.Flag("--version")) {
+      if (mpi.rank() == 0) std::cout << uvms::cli::VersionText();
+      return 0;
     }
     uvms::ControllerRegistry registry = uvms::ControllerRegistry::BuiltIn();
     const std::vector<std::string> plugins = arguments.Repeated("--plugin");

@@ -8,6 +8,7 @@ import argparse
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -63,6 +64,26 @@ def case_model_command(a):
     check(rigid["M"][0][0] < out["M"][0][0], "--rigid removes the added mass")
     urdf = run(a.binary, "model", "--urdf").stdout
     check(urdf.count('type="revolute"') == 2 and "<inertia" in urdf, "URDF has 2 revolute joints")
+
+
+def case_version(a):
+    """--version: the project() version, the commit the build was made from (that of the source
+    tree when the build is current), the build type; exit code 0."""
+    out = run(a.binary, "--version").stdout.splitlines()
+    check(len(out) == 3, f"three lines: {out}")
+    cmake = open(os.path.join(a.source, "CMakeLists.txt")).read()
+    version = re.search(r"project\(uvmsbench VERSION ([0-9.]+)", cmake).group(1)
+    check(out[0] == f"uvmsbench {version}", f"version line: {out[0]}")
+    head = subprocess.run(["git", "-C", a.source, "rev-parse", "--short=12", "HEAD"],
+                          capture_output=True, text=True)
+    if head.returncode == 0:
+        check(re.fullmatch(r"commit [0-9a-f]{12}(-dirty)?", out[1]) is not None, out[1])
+        check(out[1].split()[1].removesuffix("-dirty") == head.stdout.strip(),
+              f"{out[1]} is the source tree's HEAD {head.stdout.strip()}")
+    else:
+        check(out[1] == "commit unknown", out[1])
+    check(out[2].startswith("build "), out[2])
+    check(run(a.binary, "--version", "list").returncode == 0, "--version wins over a command")
 
 
 def case_bad_input(a):
