@@ -6,8 +6,9 @@
 #
 #   UVMS_THREADS=N   threads per process (default: every core)
 #   UVMS_RANKS=R     run the Monte Carlo studies under `mpirun -np R` (same tables)
-#   UVMS_SKIP_TUNE=1 reuse the committed tune tables instead of re-tuning (compare_tuned is
-#                    still run, from those tables)
+#   UVMS_TUNE=1      also re-run the seven tunings (studies/tune_*.json, about 15 min on 2
+#                    cores) and rewrite results/tune_*.json; without it compare_tuned is run from
+#                    the committed tune tables
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh"
@@ -42,6 +43,13 @@ for study in paper_helix paper_helix_reaching paper_helix_1khz compare_current \
   run_study "$study"
 done
 
+# compare_current again with the arm dry (its strips and Froude-Krylov off, the same trials and
+# gains): the README's "what the arm in water moved" (scripts/update_readme.py).
+echo "== study compare_current_dry_arm" >&2
+"${launch[@]}" "$uvmsbench" run studies/compare_current.json --set name=compare_current_dry_arm \
+  --set hydrodynamics.arm_strips=false --set hydrodynamics.froude_krylov=false \
+  --out results/compare_current_dry_arm.json --threads "$threads"
+
 # Traces of trial 0 for the figures: every controller on the paper's case, and smc_eal under the
 # current.
 for label in $(/usr/bin/python3 -c "import json; print(' '.join(c['label'] for c in json.load(open('results/paper_helix.json'))['controllers']))"); do
@@ -65,9 +73,10 @@ for study in paper_helix_thrusters bluerov2_helix; do
 done
 
 # Tuned against tuned: all seven laws with the same tuner, budget, training trials and cost
-# (studies/tune_*.json), then compared on 200 held-out trials (2000..2199; training used 0..11,
-# validation 1000..1031) in results/compare_tuned.json.
-if [ -z "${UVMS_SKIP_TUNE:-}" ]; then
+# (studies/tune_*.json), then compared on 200 held-out trials (2000..2199; training used 0..23,
+# validation 1000..1031) in results/compare_tuned.json. The tunings themselves only with
+# UVMS_TUNE=1.
+if [ -n "${UVMS_TUNE:-}" ]; then
   for name in smc_eal smc_cr smc_bl smc_pr smc_sta pid ctc; do
     echo "== tune tune_$name" >&2
     pareto=()
