@@ -6,7 +6,7 @@
 #
 #   UVMS_THREADS=N   threads per process (default: every core)
 #   UVMS_RANKS=R     run the Monte Carlo studies under `mpirun -np R` (same tables)
-#   UVMS_TUNE=1      also re-run the seven tunings (studies/tune_*.json, about 15 min on 2
+#   UVMS_TUNE=1      also re-run the seven tunings (studies/tune_*.json, about 27 min on 2
 #                    cores) and rewrite results/tune_*.json; without it compare_tuned is run from
 #                    the committed tune tables
 set -euo pipefail
