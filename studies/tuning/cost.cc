@@ -39,9 +39,8 @@ CostModel::CostModel(CostSettings settings, std::vector<std::string> metrics,
     weighted_.emplace_back(index(metric), w / ref->second);
   }
   for (const MetricConstraint& c : settings_.constraints) {
-    constrained_.push_back({index(c.metric),
-                            c.relative_to.empty() ? kAbsolute : index(c.relative_to), c.max,
-                            c.statistic});
+    constrained_.push_back(
+        {index(c.metric), c.relative_to.empty() ? kAbsolute : index(c.relative_to)});
   }
 }
 
@@ -67,7 +66,9 @@ PointValue CostModel::Value(const std::vector<TrialOutcome>& trials) const {
   PointValue value;
   for (const TrialOutcome& t : trials) value.cost += TrialCost(t);
   value.cost /= static_cast<double>(std::max<std::size_t>(trials.size(), 1));
-  for (const Constrained& c : constrained_) value.excess.push_back(Excess(c, trials));
+  for (std::size_t j = 0; j < constrained_.size(); ++j) {
+    value.excess.push_back(Excess(settings_.constraints[j], constrained_[j], trials));
+  }
   return value;
 }
 
@@ -81,15 +82,16 @@ double Ratio(double a, double b) {
 
 }  // namespace
 
-double CostModel::Excess(const Constrained& c, const std::vector<TrialOutcome>& trials) const {
-  const bool relative = c.relative_to != kAbsolute;
+double CostModel::Excess(const MetricConstraint& c, const ConstraintColumns& columns,
+                         const std::vector<TrialOutcome>& trials) const {
+  const bool relative = columns.relative_to != kAbsolute;
   double sum = 0.0, sum_relative = 0.0;
   double largest = -std::numeric_limits<double>::infinity();
   int measured = 0, missing = 0;
   for (const TrialOutcome& t : trials) {
     if (!t.ok) continue;  // a failed trial is already in the cost, at failure_penalty
-    const double m = t.metrics[c.metric];
-    const double r = relative ? t.metrics[c.relative_to] : 1.0;
+    const double m = t.metrics[columns.metric];
+    const double r = relative ? t.metrics[columns.relative_to] : 1.0;
     if (!std::isfinite(m) || !std::isfinite(r)) {
       ++missing;
       continue;

@@ -39,6 +39,8 @@ struct MetricConstraint {
   double max = 0.0;         ///< > 0, in the metric's unit (a ratio [-] with relative_to)
   std::string relative_to;  ///< empty: an absolute bound
   Statistic statistic = Statistic::kMean;
+  /// Whether it is a plain bound on the mean of `metric` (what a Pareto bound sweep replaces).
+  bool IsMeanBound() const { return relative_to.empty() && statistic == Statistic::kMean; }
   /// "metric", "metric/relative_to", with " (max)" for the maximum: a key per constraint.
   std::string Name() const {
     std::string name = relative_to.empty() ? metric : metric + "/" + relative_to;
@@ -91,15 +93,15 @@ class CostModel {
   std::vector<std::string> metrics_;
   std::map<std::string, double> references_;
   std::vector<std::pair<std::size_t, double>> weighted_;  ///< metric index, w_i / m_i,ref
-  struct Constrained {
+  static constexpr std::size_t kAbsolute = static_cast<std::size_t>(-1);
+  /// Column indices of settings_.constraints[j]: its metric and relative_to (or kAbsolute).
+  struct ConstraintColumns {
     std::size_t metric = 0;
     std::size_t relative_to = kAbsolute;
-    double max = 0.0;
-    MetricConstraint::Statistic statistic = MetricConstraint::Statistic::kMean;
   };
-  static constexpr std::size_t kAbsolute = static_cast<std::size_t>(-1);
-  double Excess(const Constrained& c, const std::vector<TrialOutcome>& trials) const;
-  std::vector<Constrained> constrained_;
+  double Excess(const MetricConstraint& c, const ConstraintColumns& columns,
+                const std::vector<TrialOutcome>& trials) const;
+  std::vector<ConstraintColumns> constrained_;  ///< one per settings_.constraints entry
 };
 
 }  // namespace uvms::tuning

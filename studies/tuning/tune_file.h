@@ -59,7 +59,7 @@ TuneSpec ParseTuneFile(const nlohmann::json& document, const std::string& source
 TuneSpec LoadTuneFile(const std::string& path, const ControllerRegistry& registry);
 /// The spec with every default filled in, as the output echoes it.
 nlohmann::json ToJson(const TuneSpec& spec);
-/// {"metric", "max"[, "relative_to"]}, as a tune file writes it.
+/// {"metric", "max"[, "relative_to"], "statistic"}, as a tune file writes it.
 nlohmann::json ToJson(const MetricConstraint& constraint);
 
 /// The metrics a tuning records per trial: the cost's and constraints' metrics, the Pareto

@@ -219,8 +219,9 @@ ParetoPoint SweepPoint(const TuneSpec& spec, const SearchSpace& space, std::size
   const double swept = by_bound ? spec.pareto.bounds[k] : spec.pareto.weights[k];
   CostSettings cost = spec.cost;
   if (by_bound) {
-    std::erase_if(cost.constraints,
-                  [&](const MetricConstraint& c) { return c.metric == spec.pareto.metric; });
+    std::erase_if(cost.constraints, [&](const MetricConstraint& c) {
+      return c.metric == spec.pareto.metric && c.IsMeanBound();
+    });
     cost.constraints.push_back({spec.pareto.metric, swept, ""});
   } else {
     cost.weights[spec.pareto.metric] = swept;
