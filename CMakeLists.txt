@@ -18,6 +18,7 @@ option(UVMS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(UVMS_WITH_MUJOCO "Build MuJoCo cross-checks and peer benchmarks" ON)
 option(UVMS_WITH_MPI "Spread Monte Carlo trials over MPI ranks" ON)
 option(UVMS_CHECK_NO_MALLOC "Compile Eigen's run-time no-malloc check into every target" ON)
+option(UVMS_BUILD_PYTHON "Build the Python module uvmsbench (python/, pybind11)" ON)
 option(UVMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 # OFF, ON (= address,undefined) or a -fsanitize list for every target, e.g.
 # fuzzer-no-link,address,undefined for the libraries under the fuzzers (scripts/sanitize.sh).
@@ -63,10 +64,42 @@ endif()
 # The code includes headers by folder, e.g. #include "plant/uvms_model.h".
 set(UVMS_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The install (docs/install.md): the program in bin/, the libraries in lib/, their headers under
+# include/uvmsbench/ by folder (include/uvmsbench/plant/uvms_model.h), the data (models, studies,
+# tune files, schemas) under share/uvmsbench/ as the source tree lays it out, and the package
+# config, so that `find_package(uvmsbench)` gives the targets uvmsbench::plant, ... below.
+include(GNUInstallDirs)
+set(UVMS_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/uvmsbench)
+set(UVMS_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/uvmsbench)
+set(UVMS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/uvmsbench)
+# uvms_install_library(TARGET NAME): installs TARGET, exported as uvmsbench::NAME; the build tree
+# has the same name as an ALIAS, so that code linking uvmsbench::NAME builds in and out of it.
+function(uvms_install_library target name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  add_library(uvmsbench::${name} ALIAS ${target})
+  install(TARGETS ${target} EXPORT uvmsbenchTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+# uvms_install_headers(): the calling folder's headers, under include/uvmsbench/<folder>/.
+function(uvms_install_headers)
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  file(RELATIVE_PATH folder ${UVMS_SOURCE_ROOT} ${CMAKE_CURRENT_SOURCE_DIR})
+  install(FILES ${headers} DESTINATION ${UVMS_INSTALL_INCLUDEDIR}/${folder})
+endfunction()
+
 add_subdirectory(plant)
 add_subdirectory(controllers)
 add_subdirectory(integrators)
 add_subdirectory(studies)
+if(UVMS_BUILD_PYTHON AND UVMS_SANITIZE)
+  # A sanitized module cannot load into an unsanitized interpreter.
+  message(STATUS "UVMS_SANITIZE is on: building without the Python module")
+  set(UVMS_BUILD_PYTHON OFF)
+endif()
+if(UVMS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(UVMS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
@@ -80,3 +113,60 @@ if(UVMS_BUILD_FUZZERS)
   enable_testing()  # the regression inputs run as CTest tests of the fuzz build
   add_subdirectory(tests/fuzz)
 endif()
+
+# The package: config and version files for find_package(uvmsbench), and the data.
+include(CMakePackageConfigHelpers)
+install(EXPORT uvmsbenchTargets NAMESPACE uvmsbench:: DESTINATION ${UVMS_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/uvmsbenchConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/uvmsbenchConfig.cmake
+  INSTALL_DESTINATION ${UVMS_INSTALL_CMAKEDIR}
+  PATH_VARS UVMS_INSTALL_DATADIR UVMS_INSTALL_INCLUDEDIR)
+# 0.x: a minor version may change the headers' layout (and the plugin ABI), so only the same
+# major.minor is accepted.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/uvmsbenchConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/uvmsbenchConfig.cmake
+  ${PROJECT_BINARY_DIR}/uvmsbenchConfigVersion.cmake DESTINATION ${UVMS_INSTALL_CMAKEDIR})
+# The data, laid out as in the tree so that the studies' relative paths hold: the models, the
+# study and tune files, the result tables' schemas.
+file(GLOB uvms_models CONFIGURE_DEPENDS plant/models/*.json)
+file(GLOB uvms_studies CONFIGURE_DEPENDS studies/*.json)
+file(GLOB uvms_result_schemas CONFIGURE_DEPENDS results/*.schema.json)
+install(FILES ${uvms_models} DESTINATION ${UVMS_INSTALL_DATADIR}/plant/models)
+install(FILES ${uvms_studies} DESTINATION ${UVMS_INSTALL_DATADIR}/studies)
+install(FILES ${uvms_result_schemas} DESTINATION ${UVMS_INSTALL_DATADIR}/results)
+# The input files' schemas (study, tune, model), wherever the tree has them yet.
+install(DIRECTORY schemas/ DESTINATION ${UVMS_INSTALL_DATADIR}/schemas OPTIONAL
+  FILES_MATCHING PATTERN "*.json")
+install(FILES README.md LICENSE CHANGELOG.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# A Debian package of the install: `cpack -G DEB` in the build folder (tests/install/).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME uvmsbench)
+set(CPACK_PACKAGE_VENDOR "the uvmsbench authors")
+set(CPACK_PACKAGE_CONTACT "the uvmsbench authors")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "benchmark of underwater vehicle-manipulator controllers")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "the uvmsbench authors")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# The shared libraries uvmsbench needs (readelf -d: NEEDED), by the Debian 12 packages holding
+# them (dpkg -S); tests/install checks that each is an installed package.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+  "libc6, libgcc-s1, libstdc++6 (>= 12), libsundials-cvode6, libnlopt0")
+if(UVMS_WITH_MPI)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libopenmpi3")
+endif()
+# What find_package(uvmsbench) needs to build against the installed libraries and headers.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+  "g++, cmake, libeigen3-dev, nlohmann-json3-dev, libsundials-dev, libnlopt-dev")
+if(UVMS_WITH_MPI)
+  string(APPEND CPACK_DEBIAN_PACKAGE_RECOMMENDS ", libopenmpi-dev")
+endif()
+if(UVMS_BUILD_PYTHON)
+  # The Python package in /usr/lib/python3/dist-packages needs Debian's python3 and numpy.
+  string(APPEND CPACK_DEBIAN_PACKAGE_RECOMMENDS ", python3 (>= 3.11), python3-numpy")
+endif()
+include(CPack)

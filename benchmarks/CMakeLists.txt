@@ -3,9 +3,10 @@
 # scripts/benchmark_ratios.py.
 include(${CMAKE_CURRENT_SOURCE_DIR}/mujoco_peer.cmake)
 
-# benchmark_main.cc: the usual run, then the ratios to MuJoCo on stderr.
-add_executable(uvms_benchmarks benchmark_main.cc controller_benchmark.cc dynamics_benchmark.cc
-  trial_benchmark.cc)
+# benchmark_main.cc: the usual run, then the interleaved ratios to MuJoCo (peer_benchmark.cc) on
+# stderr.
+add_executable(uvms_benchmarks benchmark_main.cc benchmark_inputs.cc controller_benchmark.cc
+  dynamics_benchmark.cc peer_benchmark.cc trial_benchmark.cc)
 target_link_libraries(uvms_benchmarks PRIVATE uvms_scaleout benchmark::benchmark)
 # The example plugin is timed beside the built-ins (controller_benchmark.cc).
 target_compile_definitions(uvms_benchmarks PRIVATE
@@ -14,4 +15,22 @@ add_dependencies(uvms_benchmarks uvms_example_controller_plugin)
 if(UVMS_WITH_MUJOCO)
   target_link_libraries(uvms_benchmarks PRIVATE uvms_mujoco_peer)
   target_compile_definitions(uvms_benchmarks PRIVATE UVMS_WITH_MUJOCO=1)
+endif()
+
+# uvms_library_benchmark: the measurements of docs/libraries.md, the own statistics, FFT and Philox
+# beside Boost.Math, FFTW and Random123. FFTW is GPL: this program alone links it, never the
+# product, and it is built only where FFTW (pkg-config fftw3) and Random123's headers are found.
+find_package(Boost 1.74 REQUIRED CONFIG)
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(FFTW3 QUIET IMPORTED_TARGET fftw3)
+endif()
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h)
+if(FFTW3_FOUND AND RANDOM123_INCLUDE_DIR)
+  add_executable(uvms_library_benchmark library_benchmark.cc)
+  target_include_directories(uvms_library_benchmark PRIVATE ${RANDOM123_INCLUDE_DIR})
+  target_link_libraries(uvms_library_benchmark PRIVATE uvms_analysis Boost::headers
+    PkgConfig::FFTW3 benchmark::benchmark)
+else()
+  message(STATUS "FFTW (pkg-config fftw3) or Random123 not found: no uvms_library_benchmark")
 endif()

@@ -233,6 +233,14 @@ void MujocoPeer::SetAcceleration(const DofVector& xi, const DofVector& zeta,
   for (int j = 0; j < num_joints_; ++j) d.qacc[joint_dof_[j]] = zeta_dot(6 + j);
 }
 
+void MujocoPeer::SetAppliedForce(const DofVector& xi, const DofVector& tau) {
+  mjData& d = *data_;
+  const Matrix3 R = VehicleRotation(xi);
+  Eigen::Map<Vector3>(d.qfrc_applied + vehicle_dof_) = R * tau.head<3>();
+  Eigen::Map<Vector3>(d.qfrc_applied + vehicle_dof_ + 3) = tau.segment<3>(3);
+  for (int j = 0; j < num_joints_; ++j) d.qfrc_applied[joint_dof_[j]] = tau(6 + j);
+}
+
 void MujocoPeer::MassMatrixAndBias(const DofVector& xi, const DofVector& zeta, DofMatrix* mass,
                                    DofVector* bias) {
   const mjModel& m = *model_;
@@ -281,11 +289,9 @@ DofVector MujocoPeer::ForwardDynamics(const DofVector& xi, const DofVector& zeta
   const mjModel& m = *model_;
   mjData& d = *data_;
   SetState(xi, zeta);
-  const Matrix3 R = VehicleRotation(xi);
-  Eigen::Map<Vector3>(d.qfrc_applied + vehicle_dof_) = R * tau.head<3>();
-  Eigen::Map<Vector3>(d.qfrc_applied + vehicle_dof_ + 3) = tau.segment<3>(3);
-  for (int j = 0; j < num_joints_; ++j) d.qfrc_applied[joint_dof_[j]] = tau(6 + j);
+  SetAppliedForce(xi, tau);
   mj_forward(&m, &d);
+  const Matrix3 R = VehicleRotation(xi);
   const Vector3 v = zeta.head<3>();
   const Vector3 omega = zeta.segment<3>(3);
   DofVector zeta_dot(num_dof());

@@ -63,6 +63,8 @@ class MujocoPeer {
   void SetState(const DofVector& xi, const DofVector& zeta);
   /// Writes qacc for our zeta_dot, at the state last set.
   void SetAcceleration(const DofVector& xi, const DofVector& zeta, const DofVector& zeta_dot);
+  /// Writes qfrc_applied = T^-T tau for our tau [N, N m] at the configuration xi.
+  void SetAppliedForce(const DofVector& xi, const DofVector& tau);
 
   /// mj_forward at (xi, zeta) with no applied force, then M and bias in zeta coordinates.
   void MassMatrixAndBias(const DofVector& xi, const DofVector& zeta, DofMatrix* mass,

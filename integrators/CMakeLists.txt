@@ -5,3 +5,5 @@ add_library(uvms_integrators cvode_integrator.cc plant_integrator.cc plant_ode.c
 target_link_libraries(uvms_integrators PUBLIC uvms_plant
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
   SUNDIALS::sunlinsoldense_shared)
+uvms_install_library(uvms_integrators integrators)
+uvms_install_headers()

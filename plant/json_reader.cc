@@ -239,7 +239,22 @@ std::string IntegerRange::Describe() const {
   return out;
 }
 
-JsonReader::JsonReader(const json& node, std::string source, std::string pointer, Keys allowed)
+namespace {
+
+// The calling thread's JsonReaderObserver, if a test installed one.
+thread_local JsonReaderObserver* reader_observer = nullptr;
+
+}  // namespace
+
+ScopedJsonReaderObserver::ScopedJsonReaderObserver(JsonReaderObserver* observer)
+    : previous_(reader_observer) {
+  reader_observer = observer;
+}
+
+ScopedJsonReaderObserver::~ScopedJsonReaderObserver() { reader_observer = previous_; }
+
+JsonReader::JsonReader(const json& node, std::string source, std::string pointer, Keys allowed,
+                       const char* file, int line)
     : node_(&node), source_(std::move(source)), pointer_(std::move(pointer)) {
   if (!node.is_object()) FailHere("an object");
   for (auto it = node.begin(); it != node.end(); ++it) {
@@ -249,6 +264,9 @@ JsonReader::JsonReader(const json& node, std::string source, std::string pointer
                ? "no keys"
                : "one of the keys: " + JoinNames(allowed) + DidYouMean(it.key(), allowed));
     }
+  }
+  if (reader_observer != nullptr) {
+    reader_observer->OnReader(node, source_, pointer_, allowed, file, line);
   }
 }
 
@@ -281,13 +299,14 @@ const json& JsonReader::Required(std::string_view key) const {
   return *value;
 }
 
-JsonReader JsonReader::Child(std::string_view key, Keys allowed) const {
-  return JsonReader(Required(key), source_, PathOf(key), allowed);
+JsonReader JsonReader::Child(std::string_view key, Keys allowed, const char* file, int line) const {
+  return JsonReader(Required(key), source_, PathOf(key), allowed, file, line);
 }
 
-std::optional<JsonReader> JsonReader::OptionalChild(std::string_view key, Keys allowed) const {
+std::optional<JsonReader> JsonReader::OptionalChild(std::string_view key, Keys allowed,
+                                                    const char* file, int line) const {
   if (!Has(key)) return std::nullopt;
-  return Child(key, allowed);
+  return Child(key, allowed, file, line);
 }
 
 std::size_t JsonReader::ArraySize(std::string_view key, std::size_t min_size,
@@ -308,12 +327,14 @@ std::size_t JsonReader::ArraySize(std::string_view key, std::size_t min_size,
   Fail(key, value, expected);
 }
 
-JsonReader JsonReader::Element(std::string_view key, std::size_t index, Keys allowed) const {
+JsonReader JsonReader::Element(std::string_view key, std::size_t index, Keys allowed,
+                               const char* file, int line) const {
   const json& value = Required(key);
   if (!value.is_array() || index >= value.size()) {
     Fail(key, value, "an array of at least " + std::to_string(index + 1) + " elements");
   }
-  return JsonReader(value[index], source_, PathOf(key) + "/" + std::to_string(index), allowed);
+  return JsonReader(value[index], source_, PathOf(key) + "/" + std::to_string(index), allowed, file,
+                    line);
 }
 
 double JsonReader::Number(std::string_view key, const Range& range) const {

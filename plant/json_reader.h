@@ -88,11 +88,38 @@ struct IntegerRange {
   std::string Describe() const;
 };
 
+/// A test's view of every object the readers accept: each JsonReader, once its keys are checked,
+/// reports the object, its file and pointer, the keys it allows and the place in the parser's
+/// source that made it (`file`:`line`, the call of the constructor, Child, OptionalChild or
+/// Element). tests/schemas/ records these to check the published JSON Schemas against the
+/// parsers' own key tables. Not installed, it costs one thread-local load per reader.
+class JsonReaderObserver {
+ public:
+  virtual ~JsonReaderObserver() = default;
+  virtual void OnReader(const nlohmann::json& node, const std::string& source,
+                        const std::string& pointer, Keys allowed, const char* file, int line) = 0;
+};
+
+/// Installs `observer` for the calling thread's readers until the scope ends (restoring the one
+/// it replaced). Test-only: nothing in the program installs one.
+class ScopedJsonReaderObserver {
+ public:
+  explicit ScopedJsonReaderObserver(JsonReaderObserver* observer);
+  ~ScopedJsonReaderObserver();
+  ScopedJsonReaderObserver(const ScopedJsonReaderObserver&) = delete;
+  ScopedJsonReaderObserver& operator=(const ScopedJsonReaderObserver&) = delete;
+
+ private:
+  JsonReaderObserver* previous_;
+};
+
 class JsonReader {
  public:
   /// Throws unless `node` is an object whose keys are all in `allowed` ("expected one of the
-  /// keys: ...", with DidYouMean for a near miss).
-  JsonReader(const nlohmann::json& node, std::string source, std::string pointer, Keys allowed);
+  /// keys: ...", with DidYouMean for a near miss). `file` and `line` are the caller's, for a
+  /// JsonReaderObserver only.
+  JsonReader(const nlohmann::json& node, std::string source, std::string pointer, Keys allowed,
+             const char* file = __builtin_FILE(), int line = __builtin_LINE());
 
   const nlohmann::json& node() const { return *node_; }
   const std::string& source() const { return source_; }
@@ -114,14 +141,18 @@ class JsonReader {
   const nlohmann::json& Required(std::string_view key) const;
 
   /// The object at key, read with its own allowed keys; refused when missing or not an object.
-  JsonReader Child(std::string_view key, Keys allowed) const;
+  JsonReader Child(std::string_view key, Keys allowed, const char* file = __builtin_FILE(),
+                   int line = __builtin_LINE()) const;
   /// Child(key, allowed) if present.
-  std::optional<JsonReader> OptionalChild(std::string_view key, Keys allowed) const;
+  std::optional<JsonReader> OptionalChild(std::string_view key, Keys allowed,
+                                          const char* file = __builtin_FILE(),
+                                          int line = __builtin_LINE()) const;
   /// The size of the array at key, refused unless an array with min_size..max_size elements.
   std::size_t ArraySize(std::string_view key, std::size_t min_size = 0,
                         std::size_t max_size = std::numeric_limits<std::size_t>::max()) const;
   /// Element `index` of the array at key, itself an object with `allowed` keys.
-  JsonReader Element(std::string_view key, std::size_t index, Keys allowed) const;
+  JsonReader Element(std::string_view key, std::size_t index, Keys allowed,
+                     const char* file = __builtin_FILE(), int line = __builtin_LINE()) const;
 
   double Number(std::string_view key, const Range& range) const;
   double Number(std::string_view key, double fallback, const Range& range) const;

@@ -19,9 +19,12 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 12> kDocumentKeys{
+// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
+// schemas/model.schema.json, for editors; it is not read.
+constexpr std::array<std::string_view, 13> kDocumentKeys{
     "schema",  "name",  "description",  "rigid",          "gravity",   "water_density",
-    "vehicle", "links", "end_effector", "thruster_types", "thrusters", "joint_actuators"};
+    "vehicle", "links", "end_effector", "thruster_types", "thrusters", "joint_actuators",
+    "$schema"};
 constexpr std::array<std::string_view, 1> kSchemas{"uvmsbench.model/1"};
 constexpr std::array<std::string_view, 7> kVehicleKeys{
     "mass",       "inertia",        "buoyancy_fraction", "center_of_buoyancy",

@@ -12,6 +12,9 @@ packages=(
   libmujoco-dev libqhull-dev  # libmujoco-dev's CMake config names libqhull_r headers
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-jsonschema python3-pytest
+  python3-dev pybind11-dev pybind11-json-dev  # the Python module (python/)
+  libboost-dev librandom123-dev  # Boost.Math's Student-t; Random123's Philox as the test oracle
+  libfftw3-dev  # only benchmarks/library_benchmark.cc, to measure our FFT against (docs/libraries.md)
 )
 if [ "${1:-}" = "--fuzz" ]; then
   packages+=(clang libclang-rt-14-dev)

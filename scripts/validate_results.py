@@ -8,58 +8,56 @@ schemas are the *.schema.json files of --schemas (default: the results/ folder n
 script); each declares the table it describes through properties.schema.const, e.g.
 "uvmsbench.result/1" -> result.schema.json, "uvmsbench.tune/1" -> tune.schema.json.
 
-Besides the schema (structure and types), a result table is checked for consistency the schema
-cannot express: one row per (controller, trial), rows in controller then trial order, labels
-that exist, failure counts that agree with the rows, statistics for every metric in the rows,
-paired differences between known controllers. A tune table's evaluations and indices are
-checked likewise.
+The structure and types are checked by python3-jsonschema (Debian's, draft 2020-12,
+Draft202012Validator); a schema may refer to another of the folder by its file name
+("result.schema.json#/$defs/study"). A schema holding a keyword draft 2020-12 does not define
+(a typo such as "additionalProperites", which a validator would ignore) is refused.
 
-Exit codes: 0 every file valid, 1 some file invalid (each error on stderr as
-"FILE: /json/pointer: message"), 2 bad usage or a broken schema. Deterministic: files in sorted
-order, errors in document order. Standard library only (python3 from Debian).
+Besides the schema, a result table is checked for consistency the schema cannot express: one
+row per (controller, trial), rows in controller then trial order, labels that exist, failure
+counts that agree with the rows, statistics for every metric in the rows, paired differences
+between known controllers, per-DOF vectors as long as the initial state. A tune table's
+evaluations and indices are checked likewise.
 
-The schema language is the subset of JSON Schema draft 2020-12 below; a schema using any other
-keyword is refused (exit 2) rather than silently half-checked.
+Exit codes: 0 every file valid, 1 some file invalid (each error on stderr as one line
+"FILE: /json/pointer: message", the message naming the value and what was expected), 2 bad
+usage or a broken schema. Deterministic: files in sorted order, errors in document order.
 """
 
 import argparse
 import json
 import os
+import pathlib
 import re
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+import jsonschema  # noqa: E402  (python3-jsonschema)
 from uvms_tools import collect, load_json  # noqa: E402
 
 MAX_ERRORS_PER_FILE = 25
 
-SUPPORTED_KEYWORDS = {
-    # annotations
-    "$schema", "$id", "$comment", "title", "description", "examples", "default",
-    # structure
-    "$defs", "$ref",
-    # any instance
-    "type", "enum", "const", "anyOf", "oneOf", "allOf", "not", "if", "then", "else",
-    # objects
-    "properties", "required", "additionalProperties", "patternProperties", "propertyNames",
-    "minProperties",
-    # arrays
-    "items", "prefixItems", "minItems", "maxItems", "uniqueItems",
-    # numbers
-    "minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum",
-    # strings
-    "minLength", "maxLength", "pattern",
+# The keywords of draft 2020-12 that carry no assertion (core, meta-data, content, format).
+ANNOTATIONS = {
+    "$schema", "$id", "$anchor", "$dynamicAnchor", "$comment", "$defs", "$vocabulary",
+    "title", "description", "examples", "default", "deprecated", "readOnly", "writeOnly",
+    "contentEncoding", "contentMediaType", "contentSchema",
 }
-
-TYPE_NAMES = ("null", "boolean", "object", "array", "number", "integer", "string")
+# "then" and "else" are applied by "if".
+KEYWORDS = ANNOTATIONS | {"then", "else"} | set(jsonschema.Draft202012Validator.VALIDATORS)
+# Keywords whose value is a schema, a list of schemas or a map of names to schemas.
+SCHEMA_VALUED = {"additionalProperties", "items", "contains", "propertyNames", "not", "if",
+                 "then", "else", "unevaluatedItems", "unevaluatedProperties", "contentSchema"}
+SCHEMA_LISTS = {"allOf", "anyOf", "oneOf", "prefixItems"}
+SCHEMA_MAPS = {"properties", "patternProperties", "$defs", "dependentSchemas"}
 
 
 class SchemaError(Exception):
-    """The schema itself is broken (unknown keyword, bad $ref)."""
+    """The schema itself is broken (not a 2020-12 schema, unknown keyword, bad $ref)."""
 
 
 def pointer(path):
-    """JSON Pointer (RFC 6901) of a path given as a tuple of keys and indices."""
+    """JSON Pointer (RFC 6901) of a path given as a sequence of keys and indices."""
     if not path:
         return "/"
     return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in path)
@@ -77,237 +75,204 @@ def json_type(value):
     return type(value).__name__
 
 
-def is_type(value, name):
-    actual = json_type(value)
-    if name == "number":
-        return actual in ("number", "integer")
-    if name == "integer":
-        return actual == "integer" or (actual == "number" and value.is_integer())
-    return actual == name
-
-
 def describe(value):
     text = json.dumps(value, sort_keys=True)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def json_equal(a, b):
-    """Equality as JSON means it: 1 == 1.0, but true != 1."""
-    if isinstance(a, bool) or isinstance(b, bool):
-        return isinstance(a, bool) and isinstance(b, bool) and a == b
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
-        return a == b
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(json_equal(x, y) for x, y in zip(a, b))
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(json_equal(a[k], b[k]) for k in a)
-    return type(a) is type(b) and a == b
+def check_keywords(schema, path, name):
+    """Refuses a keyword that draft 2020-12 does not define, anywhere in the schema."""
+    if isinstance(schema, bool):
+        return
+    if not isinstance(schema, dict):
+        raise SchemaError(f"{name}: {pointer(path)}: a schema must be an object or a boolean")
+    unknown = sorted(set(schema) - KEYWORDS)
+    if unknown:
+        raise SchemaError(f"{name}: {pointer(path)}: unsupported keyword(s) {', '.join(unknown)} "
+                          "(not JSON Schema draft 2020-12)")
+    for key, value in schema.items():
+        if key in SCHEMA_VALUED:
+            check_keywords(value, path + (key,), name)
+        elif key in SCHEMA_LISTS and isinstance(value, list):
+            for i, sub in enumerate(value):
+                check_keywords(sub, path + (key, i), name)
+        elif key in SCHEMA_MAPS and isinstance(value, dict):
+            for sub_name, sub in value.items():
+                check_keywords(sub, path + (key, sub_name), name)
+
+
+# --- jsonschema's errors as one line each ------------------------------------------------------
+
+def first_error_of_each_branch(error):
+    """For anyOf / oneOf: the first error of every alternative, "POINTER: message" each."""
+    branches = {}
+    for sub in sorted(error.context, key=lambda e: (list(e.relative_schema_path), e.message)):
+        branch = sub.relative_schema_path[0] if sub.relative_schema_path else 0
+        branches.setdefault(branch, sub)
+    return " | ".join(f"{pointer(list(sub.absolute_path))}: {message(sub)}"
+                      for _, sub in sorted(branches.items()))
+
+
+def message(error):
+    """What is wrong, naming the value and what was expected."""
+    keyword, expected, value = error.validator, error.validator_value, error.instance
+    if keyword == "type":
+        names = expected if isinstance(expected, list) else [expected]
+        return f"expected {' or '.join(names)}, got {json_type(value)} {describe(value)}"
+    if keyword == "const":
+        return f"expected {describe(expected)}, got {describe(value)}"
+    if keyword == "enum":
+        return f"expected one of {', '.join(describe(e) for e in expected)}, got {describe(value)}"
+    if keyword == "minimum":
+        return f"{value!r} is below the minimum {expected!r}"
+    if keyword == "maximum":
+        return f"{value!r} is above the maximum {expected!r}"
+    if keyword == "exclusiveMinimum":
+        return f"{value!r} is not above {expected!r}"
+    if keyword == "exclusiveMaximum":
+        return f"{value!r} is not below {expected!r}"
+    if keyword == "minItems":
+        return f"expected at least {expected} items, got {len(value)}"
+    if keyword == "maxItems":
+        return f"expected at most {expected} items, got {len(value)}"
+    if keyword == "uniqueItems":
+        return "items repeat (items must be unique)"
+    if keyword == "minLength":
+        return f"string {describe(value)} shorter than {expected} characters"
+    if keyword == "maxLength":
+        return f"string {describe(value)} longer than {expected} characters"
+    if keyword == "pattern":
+        return f"{describe(value)} does not match /{expected}/"
+    if keyword == "minProperties":
+        return f"fewer than {expected} keys"
+    if keyword in ("anyOf", "oneOf") and error.context:
+        return "matches none of the alternatives: " + first_error_of_each_branch(error)
+    if keyword == "oneOf":
+        return "matches more than one alternative of oneOf, exactly one expected"
+    if keyword == "not":
+        return "matches a schema it must not match"
+    if keyword is False or error.schema is False:
+        return "is not allowed here"
+    return error.message
+
+
+def error_lines(error):
+    """(path, message) pairs of one jsonschema error: a missing key at its object, an unexpected
+    key at its own path."""
+    path = list(error.absolute_path)
+    if error.validator == "required":
+        return [(path, f"missing required key {key!r}") for key in error.validator_value
+                if isinstance(error.instance, dict) and key not in error.instance]
+    if error.validator in ("additionalProperties", "unevaluatedProperties") \
+            and error.validator_value is False:
+        known = set(error.schema.get("properties", {}))
+        patterns = [re.compile(p) for p in error.schema.get("patternProperties", {})]
+        extra = [key for key in error.instance
+                 if key not in known and not any(p.search(key) for p in patterns)]
+        return [(path + [key], "unexpected key (not in the schema)") for key in extra] or \
+            [(path, error.message)]
+    return [(path, message(error))]
+
+
+def document_order(doc):
+    """{pointer: rank} of every value of `doc` in the order the file lists them."""
+    order = {}
+
+    def walk(node, path):
+        order[pointer(path)] = len(order)
+        if isinstance(node, dict):
+            for key, value in node.items():
+                walk(value, path + (key,))
+        elif isinstance(node, list):
+            for i, value in enumerate(node):
+                walk(value, path + (i,))
+    walk(doc, ())
+    return order
+
+
+def inline_refs(schema, resolver, done, active):
+    """`schema` with every "$ref" replaced by the schema it names (resolved as jsonschema would,
+    against the schema's $id and the folder's other schemas), so that validating a large table
+    does not resolve the same references millions of times. A "$ref" beside other assertions
+    becomes {"allOf": [target], ...the others}; a recursive one is left as it is."""
+    if isinstance(schema, list):
+        return [inline_refs(s, resolver, done, active) for s in schema]
+    if not isinstance(schema, dict):
+        return schema
+    out = {}
+    for key, value in schema.items():
+        if key in ("$ref", "$defs", "const", "enum", "default", "examples"):
+            out[key] = value
+        elif key in SCHEMA_MAPS:
+            out[key] = {k: inline_refs(v, resolver, done, active) for k, v in value.items()}
+        elif key in SCHEMA_VALUED or key in SCHEMA_LISTS:
+            out[key] = inline_refs(value, resolver, done, active)
+        else:
+            out[key] = value
+    ref = out.get("$ref")
+    if not isinstance(ref, str):
+        return out
+    url, target = resolver.resolve(ref)
+    if url in active:
+        return out
+    if url not in done:
+        active.add(url)
+        resolver.push_scope(url)
+        try:
+            done[url] = inline_refs(target, resolver, done, active)
+        finally:
+            resolver.pop_scope()
+            active.discard(url)
+    rest = {k: v for k, v in out.items() if k != "$ref"}
+    if not set(rest) - ANNOTATIONS:
+        return done[url]
+    return {"allOf": [done[url]], **rest}
+
+
+def _pattern_properties(validator, patterns, instance, schema):
+    """jsonschema's patternProperties with each pattern compiled once."""
+    if not validator.is_type(instance, "object"):
+        return
+    for pattern, subschema in patterns.items():
+        compiled = _COMPILED.get(pattern) or _COMPILED.setdefault(pattern, re.compile(pattern))
+        for key, value in instance.items():
+            if compiled.search(key):
+                yield from validator.descend(value, subschema, path=key, schema_path=pattern)
+
+
+_COMPILED = {}
+FastValidator = jsonschema.validators.extend(jsonschema.Draft202012Validator,
+                                             {"patternProperties": _pattern_properties})
 
 
 class Validator:
-    """Validates instances against one schema document (its $defs reachable through $ref)."""
+    """One schema of the folder, its references to the others resolved by file name."""
 
-    def __init__(self, schema, name, documents=None):
-        """`documents`: {file name: schema} of the folder, for references "other.schema.json#/..."."""
-        self.root = schema
-        self.name = name
-        self.documents = dict(documents or {})
-        self.documents.setdefault(os.path.basename(name), schema)
-        self._patterns = {}
-        self._resolved = {}
-        self._checked = set()
-        self.check_schema(schema, (), schema)
+    def __init__(self, schema, path, store):
+        try:
+            jsonschema.Draft202012Validator.check_schema(schema)
+        except jsonschema.SchemaError as e:
+            raise SchemaError(f"{path}: {pointer(list(e.absolute_path))}: not a draft 2020-12 "
+                              f"schema: {e.message}") from e
+        check_keywords(schema, (), path)
+        base = schema.get("$id", pathlib.Path(os.path.abspath(path)).as_uri())
+        resolver = jsonschema.RefResolver(base, schema, store=store)
+        self.path = path
+        # The same checks with every $ref replaced by its target: a 16 MB table then validates
+        # in a third less time (measured in docs/results.md).
+        inlined = inline_refs(schema, resolver, {}, set())
+        self.validator = FastValidator(inlined, resolver=resolver)
 
-    # --- the schema ------------------------------------------------------------------------
-
-    def check_schema(self, schema, path, doc):
-        if isinstance(schema, bool):
-            return
-        if id(schema) in self._checked:
-            return
-        self._checked.add(id(schema))
-        if not isinstance(schema, dict):
-            raise SchemaError(f"{self.name}: {pointer(path)}: a schema must be an object or a boolean")
-        unknown = sorted(set(schema) - SUPPORTED_KEYWORDS)
-        if unknown:
-            raise SchemaError(f"{self.name}: {pointer(path)}: unsupported keyword(s) {', '.join(unknown)}")
-        types = schema.get("type")
-        if types is not None:
-            for t in types if isinstance(types, list) else [types]:
-                if t not in TYPE_NAMES:
-                    raise SchemaError(f"{self.name}: {pointer(path + ('type',))}: unknown type {t!r}")
-        if "$ref" in schema:
-            target, target_doc = self.resolve(schema["$ref"], doc, path)
-            self.check_schema(target, ("$ref", schema["$ref"]), target_doc)
-        for key in ("properties", "patternProperties", "$defs"):
-            for name, sub in schema.get(key, {}).items():
-                if key == "patternProperties":
-                    self.regex(name)
-                self.check_schema(sub, path + (key, name), doc)
-        for key in ("additionalProperties", "items", "propertyNames", "not", "if", "then", "else"):
-            if key in schema:
-                self.check_schema(schema[key], path + (key,), doc)
-        for key in ("anyOf", "oneOf", "allOf", "prefixItems"):
-            for i, sub in enumerate(schema.get(key, [])):
-                self.check_schema(sub, path + (key, i), doc)
-        if "pattern" in schema:
-            self.regex(schema["pattern"])
-
-    def resolve(self, ref, doc, path=()):
-        """(sub-schema, its document) of "#/json/pointer" or "file.schema.json#/json/pointer"."""
-        key = (ref, id(doc))
-        if key not in self._resolved:
-            self._resolved[key] = self._resolve(ref, doc, path)
-        return self._resolved[key]
-
-    def _resolve(self, ref, doc, path):
-        file_part, _, fragment = ref.partition("#")
-        if file_part:
-            if file_part not in self.documents:
-                raise SchemaError(f"{self.name}: {pointer(path)}: $ref {ref!r}: no schema file "
-                                  f"{file_part!r} beside this one")
-            doc = self.documents[file_part]
-        if fragment and not fragment.startswith("/"):
-            raise SchemaError(f"{self.name}: {pointer(path)}: $ref {ref!r}: only JSON-pointer fragments are supported")
-        node = doc
-        for part in fragment[1:].split("/") if fragment else []:
-            part = part.replace("~1", "/").replace("~0", "~")
-            if not isinstance(node, dict) or part not in node:
-                raise SchemaError(f"{self.name}: {pointer(path)}: $ref {ref!r} points nowhere")
-            node = node[part]
-        return node, doc
-
-    def regex(self, pattern):
-        compiled = self._patterns.get(pattern)
-        if compiled is None:
-            compiled = self._patterns[pattern] = re.compile(pattern)
-        return compiled
-
-    # --- instances --------------------------------------------------------------------------
-
-    def errors(self, instance, schema=None, path=(), doc=None):
-        """Every error as (path tuple, message), in document order."""
-        out = []
-        if schema is None:
-            schema, doc = self.root, self.root
-        self._validate(instance, schema, doc, path, out)
-        return out
-
-    def _validate(self, value, schema, doc, path, out):
-        if schema is True:
-            return
-        if schema is False:
-            out.append((path, "is not allowed here"))
-            return
-        if "$ref" in schema:
-            target, target_doc = self.resolve(schema["$ref"], doc)
-            self._validate(value, target, target_doc, path, out)
-        types = schema.get("type")
-        if types is not None:
-            names = types if isinstance(types, list) else [types]
-            if not any(is_type(value, t) for t in names):
-                out.append((path, f"expected {' or '.join(names)}, got {json_type(value)} {describe(value)}"))
-                return
-        if "const" in schema and not json_equal(value, schema["const"]):
-            out.append((path, f"expected {describe(schema['const'])}, got {describe(value)}"))
-        if "enum" in schema and not any(json_equal(value, e) for e in schema["enum"]):
-            choices = ", ".join(describe(e) for e in schema["enum"])
-            out.append((path, f"expected one of {choices}, got {describe(value)}"))
-        for sub in schema.get("allOf", []):
-            self._validate(value, sub, doc, path, out)
-        if "anyOf" in schema:
-            branches = [self.errors(value, sub, path, doc) for sub in schema["anyOf"]]
-            if all(branches):
-                out.append((path, "matches none of the alternatives: "
-                            + " | ".join(self._summary(b) for b in branches)))
-        if "oneOf" in schema:
-            branches = [self.errors(value, sub, path, doc) for sub in schema["oneOf"]]
-            matched = sum(1 for b in branches if not b)
-            if matched == 0:
-                out.append((path, "matches none of the alternatives: "
-                            + " | ".join(self._summary(b) for b in branches)))
-            elif matched > 1:
-                out.append((path, f"matches {matched} alternatives of oneOf, exactly one expected"))
-        if "not" in schema and not self.errors(value, schema["not"], path, doc):
-            out.append((path, "matches a schema it must not match"))
-        if "if" in schema:
-            branch = "then" if not self.errors(value, schema["if"], path, doc) else "else"
-            if branch in schema:
-                self._validate(value, schema[branch], doc, path, out)
-
-        if isinstance(value, dict):
-            self._object(value, schema, doc, path, out)
-        elif isinstance(value, list):
-            self._array(value, schema, doc, path, out)
-        elif isinstance(value, str):
-            if "minLength" in schema and len(value) < schema["minLength"]:
-                out.append((path, f"string shorter than {schema['minLength']} characters"))
-            if "maxLength" in schema and len(value) > schema["maxLength"]:
-                out.append((path, f"string longer than {schema['maxLength']} characters"))
-            if "pattern" in schema and not self.regex(schema["pattern"]).search(value):
-                out.append((path, f"{describe(value)} does not match /{schema['pattern']}/"))
-        elif isinstance(value, (int, float)) and not isinstance(value, bool):
-            if "minimum" in schema and value < schema["minimum"]:
-                out.append((path, f"{value!r} is below the minimum {schema['minimum']!r}"))
-            if "maximum" in schema and value > schema["maximum"]:
-                out.append((path, f"{value!r} is above the maximum {schema['maximum']!r}"))
-            if "exclusiveMinimum" in schema and value <= schema["exclusiveMinimum"]:
-                out.append((path, f"{value!r} is not above {schema['exclusiveMinimum']!r}"))
-            if "exclusiveMaximum" in schema and value >= schema["exclusiveMaximum"]:
-                out.append((path, f"{value!r} is not below {schema['exclusiveMaximum']!r}"))
-
-    @staticmethod
-    def _summary(errors):
-        path, message = errors[0]
-        return f"{pointer(path)}: {message}"
-
-    def _object(self, value, schema, doc, path, out):
-        for name in schema.get("required", []):
-            if name not in value:
-                out.append((path, f"missing required key {name!r}"))
-        if "minProperties" in schema and len(value) < schema["minProperties"]:
-            out.append((path, f"fewer than {schema['minProperties']} keys"))
-        properties = schema.get("properties", {})
-        patterns = schema.get("patternProperties", {})
-        additional = schema.get("additionalProperties", True)
-        names = schema.get("propertyNames")
-        for key, item in value.items():
-            child = path + (key,)
-            if names is not None:
-                for _, message in self.errors(key, names, child, doc):
-                    out.append((child, f"key {key!r}: {message}"))
-            matched = False
-            if key in properties:
-                matched = True
-                self._validate(item, properties[key], doc, child, out)
-            for pattern, sub in patterns.items():
-                if self.regex(pattern).search(key):
-                    matched = True
-                    self._validate(item, sub, doc, child, out)
-            if not matched:
-                if additional is False:
-                    out.append((child, "unexpected key (not in the schema)"))
-                elif additional is not True:
-                    self._validate(item, additional, doc, child, out)
-
-    def _array(self, value, schema, doc, path, out):
-        if "minItems" in schema and len(value) < schema["minItems"]:
-            out.append((path, f"expected at least {schema['minItems']} items, got {len(value)}"))
-        if "maxItems" in schema and len(value) > schema["maxItems"]:
-            out.append((path, f"expected at most {schema['maxItems']} items, got {len(value)}"))
-        prefix = schema.get("prefixItems", [])
-        for i, sub in enumerate(prefix[: len(value)]):
-            self._validate(value[i], sub, doc, path + (i,), out)
-        if "items" in schema:
-            for i in range(len(prefix), len(value)):
-                self._validate(value[i], schema["items"], doc, path + (i,), out)
-        if schema.get("uniqueItems"):
-            seen = set()
-            for i, item in enumerate(value):
-                key = json.dumps(item, sort_keys=True)
-                if key in seen:
-                    out.append((path + (i,), "repeats an earlier item (items must be unique)"))
-                seen.add(key)
+    def errors(self, doc):
+        """Every error as (path list, message), in document order."""
+        try:
+            found = [line for e in self.validator.iter_errors(doc) for line in error_lines(e)]
+        except jsonschema.RefResolutionError as e:
+            raise SchemaError(f"{self.path}: $ref: {e}") from e
+        if not found:
+            return found
+        order = document_order(doc)
+        return sorted(found, key=lambda pm: (order.get(pointer(pm[0]), len(order)), pm[1]))
 
 
 # --- consistency checks the schema cannot express ------------------------------------------------
@@ -487,19 +452,25 @@ def load_schemas(folder):
         if name.endswith(".schema.json"):
             path = os.path.join(folder, name)
             try:
-                documents[name] = load_json(path)
+                documents[path] = load_json(path)
             except (OSError, ValueError) as e:
                 raise SchemaError(f"{path}: not a readable JSON file: {e}") from e
+    # Each schema under its $id and its file's URI, so that "other.schema.json#/..." resolves
+    # against either base.
+    store = {}
+    for path, schema in documents.items():
+        if isinstance(schema, dict) and "$id" in schema:
+            store[schema["$id"]] = schema
+        store[pathlib.Path(os.path.abspath(path)).as_uri()] = schema
     validators = {}
-    for name, schema in documents.items():
-        path = os.path.join(folder, name)
+    for path, schema in documents.items():
         try:
             table = schema["properties"]["schema"]["const"]
         except (KeyError, TypeError) as e:
             raise SchemaError(f"{path}: /properties/schema/const: missing (names the table it describes)") from e
         if table in validators:
             raise SchemaError(f"{path}: a second schema for {table!r}")
-        validators[table] = Validator(schema, path, documents)
+        validators[table] = Validator(schema, path, store)
     return validators
 
 
@@ -537,21 +508,21 @@ def main(argv=None):
     try:
         validators = load_schemas(os.path.normpath(args.schemas))
         files = collect(args.paths)
+        bad = 0
+        for path in files:
+            lines = validate_file(path, validators)
+            if lines:
+                bad += 1
+                for line in lines:
+                    print(line, file=sys.stderr)
+            elif not args.quiet:
+                print(f"{path}: valid")
     except SchemaError as e:
         print(f"validate_results: broken schema: {e}", file=sys.stderr)
         return 2
     except FileNotFoundError as e:
         print(f"validate_results: {e}: no such file or folder", file=sys.stderr)
         return 2
-    bad = 0
-    for path in files:
-        lines = validate_file(path, validators)
-        if lines:
-            bad += 1
-            for line in lines:
-                print(line, file=sys.stderr)
-        elif not args.quiet:
-            print(f"{path}: valid")
     if not args.quiet or bad:
         print(f"validate_results: {len(files) - bad} of {len(files)} file(s) valid", file=sys.stderr)
     return 1 if bad else 0

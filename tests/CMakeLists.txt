@@ -20,6 +20,15 @@ add_library(uvms_test_support STATIC support/allocation_counter.cc)
 target_include_directories(uvms_test_support PUBLIC ${UVMS_SOURCE_ROOT})
 target_link_libraries(uvms_test_support PUBLIC Eigen3::Eigen GTest::gtest)
 
-foreach(sub plant controllers integrators studies tuning results cli plugins faults bad_inputs)
+foreach(sub plant controllers integrators studies tuning results cli plugins faults bad_inputs
+    schemas)
   add_subdirectory(${sub})
 endforeach()
+if(NOT UVMS_SANITIZE)
+  # The install, an out-of-tree plugin and the .deb: of the plain build only. A plugin built
+  # against sanitized static libraries without the sanitizer's flags is not a user's setup.
+  add_subdirectory(install)
+endif()
+if(TARGET uvmsbench_python)
+  add_subdirectory(python)  # the Python package's pytest suites
+endif()

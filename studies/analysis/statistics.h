@@ -52,7 +52,8 @@ struct PairedComparison {
   double fraction_a_less = std::numeric_limits<double>::quiet_NaN();
   /// Two-sided exact sign test of "a_i < b_i as often as b_i < a_i", ties dropped (Conover 1999,
   /// Practical Nonparametric Statistics, Sec. 3.4): p = min(1, 2 P[X <= min(a_less, b_less)]),
-  /// X ~ Binomial(a_less + b_less, 1/2); 1 when every pair ties [-].
+  /// X ~ Binomial(a_less + b_less, 1/2), the binomial CDF by Boost.Math; 1 when every pair ties
+  /// [-].
   double sign_test_p = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -65,19 +66,16 @@ PairedComparison ComparePaired(std::span<const double> a, std::span<const double
 /// NaN for an empty sample; p in [0, 1], else std::invalid_argument.
 double Quantile(std::span<const double> sorted, double p);
 
-/// Student's t distribution with `dof` > 0 degrees of freedom (real-valued): the CDF through the
-/// regularised incomplete beta function, P(T > t) = I_{dof/(dof+t^2)}(dof/2, 1/2) / 2 for t > 0
-/// (Abramowitz & Stegun 1964, eq. 26.7.1; continued fraction of Press et al. 2007, Sec. 6.4).
+/// The CDF of Student's t distribution with `dof` > 0 degrees of freedom (real-valued), by
+/// Boost.Math (boost::math::students_t_distribution). NaN for a NaN t.
 double StudentTCdf(double t, double dof);
 
-/// The p-quantile of Student's t, p in (0, 1): closed forms for dof = 1 and 2,
-/// else Newton's method on the CDF, bracketed, started from the Cornish-Fisher expansion
-/// (A&S 26.7.5), which alone serves beyond 1e4 dof; relative error below 1e-11 (1e-13 for
-/// dof <= 100). t_{0.975,1} = 12.706, t_{0.975,10} = 2.228, t_{0.975,199} = 1.972.
+/// The p-quantile of Student's t, p in (0, 1), finite `dof` > 0, by Boost.Math; within 1e-14
+/// relative of a 50-digit evaluation for dof 1 .. 1e6 (docs/libraries.md).
+/// t_{0.975,1} = 12.706, t_{0.975,10} = 2.228, t_{0.975,199} = 1.972.
 double StudentTQuantile(double p, double dof);
 
-/// The p-quantile of the standard normal distribution, p in (0, 1) (A&S 26.2.23 refined by
-/// Newton's method on erfc), accurate to rounding.
+/// The p-quantile of the standard normal distribution, p in (0, 1), by Boost.Math.
 double NormalQuantile(double p);
 
 /// {"count", "excluded", "mean", "std", "median", "p5", "p95", "min", "max", "ci_level",

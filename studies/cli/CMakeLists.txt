@@ -22,3 +22,6 @@ add_executable(uvmsbench main.cc)
 target_link_libraries(uvmsbench PRIVATE uvms_cli)
 # Where the README, the scripts and the tests have always found it: build/studies/uvmsbench.
 set_target_properties(uvmsbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/studies)
+uvms_install_library(uvms_cli cli)
+uvms_install_headers()
+install(TARGETS uvmsbench EXPORT uvmsbenchTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

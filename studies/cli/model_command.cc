@@ -12,6 +12,7 @@
 #include "plant/uvms_model.h"
 #include "studies/analysis/json_output.h"
 #include "studies/cli/commands.h"
+#include "studies/simulation/study.h"
 
 namespace uvms::cli {
 namespace {
@@ -21,7 +22,10 @@ constexpr std::array<std::string_view, 2> kStateKeys{"xi", "zeta"};
 }  // namespace
 
 int RunModelCommand(Arguments& args) {
-  const std::string model_path = args.Option("--model").value_or(DefaultModelPath());
+  const std::optional<std::string> model_option = args.Option("--model");
+  // The default model from the data folders (UVMS_DATA_DIR, the install, the source tree).
+  const std::string model_path =
+      model_option ? *model_option : FindDefaultModel("command line", "--model");
   const bool rigid = args.Flag("--rigid");
   const bool urdf = args.Flag("--urdf");
   const std::optional<std::string> state_text = args.Option("--state");

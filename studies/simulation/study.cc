@@ -18,11 +18,13 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 20> kStudyKeys{
-    "schema",          "name",          "description", "model",       "duration_s",
-    "control_rate_hz", "initial_state", "trajectory",  "integrator",  "current",
-    "waves",           "hydrodynamics", "realism",     "actuation",   "sanity",
-    "metrics",         "controllers",   "trials",      "first_trial", "seed"};
+// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
+// schemas/study.schema.json, for editors; it is not read.
+constexpr std::array<std::string_view, 21> kStudyKeys{
+    "schema",        "name",       "description", "model",   "duration_s",  "control_rate_hz",
+    "initial_state", "trajectory", "integrator",  "current", "waves",       "hydrodynamics",
+    "realism",       "actuation",  "sanity",      "metrics", "controllers", "trials",
+    "first_trial",   "seed",       "$schema"};
 constexpr std::array<std::string_view, 2> kHydrodynamicsKeys{"arm_strips", "froude_krylov"};
 constexpr std::array<std::string_view, 1> kSchemas{"uvmsbench.study/1"};
 constexpr std::array<std::string_view, 2> kStateKeys{"xi", "zeta"};
@@ -37,7 +39,7 @@ constexpr std::array<std::string_view, 3> kControllerKeys{"name", "label", "para
 constexpr std::array<std::string_view, 2> kActuationKeys{"level", "allocation"};
 constexpr std::array<std::string_view, 2> kActuationLevels{"generalized", "thrusters"};
 
-// The model of a study without "model", inside the data directory (the source tree).
+// The model of a study without "model", inside a data directory (DataDirectories()).
 constexpr std::string_view kDefaultModel = "plant/models/paper_uvms.json";
 
 // Limits on what a study may ask for, each refused before any trial with the keys that raise it.
@@ -349,25 +351,50 @@ std::optional<WaveField> TrialWaves(const Study& study, std::int64_t trial) {
       RandomStream(study.seed, static_cast<std::uint64_t>(trial), RandomPurpose::kWaves));
 }
 
-std::string FindDefaultModel(const std::string& study_source, const std::string& source_tree) {
+std::string RunningExecutable() {
+  std::error_code error;
+  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::string() : executable.string();
+}
+
+std::string InstalledDataDirectory(const std::string& executable) {
+  if (executable.empty()) return "";
+  // UVMS_INSTALL_DATA_FROM_BIN: the install's data folder relative to its bin/ folder
+  // (../share/uvmsbench), from GNUInstallDirs in studies/simulation/CMakeLists.txt.
+  return (std::filesystem::path(executable).parent_path() / UVMS_INSTALL_DATA_FROM_BIN)
+      .lexically_normal()
+      .string();
+}
+
+std::string BuildSourceTree() { return UVMS_SOURCE_DIR; }
+
+std::vector<std::string> DataDirectories(const std::string& executable,
+                                         const std::string& source_tree) {
+  std::vector<std::string> directories;
+  const char* data_dir = std::getenv("UVMS_DATA_DIR");
+  if (data_dir != nullptr && *data_dir != '\0') directories.emplace_back(data_dir);
+  const std::string installed = InstalledDataDirectory(executable);
+  if (!installed.empty()) directories.push_back(installed);
+  directories.push_back(source_tree);
+  return directories;
+}
+
+std::string FindDefaultModel(const std::string& source, const std::string& key,
+                             const std::vector<std::string>& directories) {
   namespace fs = std::filesystem;
   std::vector<std::string> tried;
-  const char* data_dir = std::getenv("UVMS_DATA_DIR");
-  if (data_dir != nullptr && *data_dir != '\0') {
-    tried.push_back((fs::path(data_dir) / kDefaultModel).string());
-  }
-  tried.push_back((fs::path(source_tree) / kDefaultModel).string());
-  for (const std::string& path : tried) {
+  for (const std::string& directory : directories) {
+    tried.push_back((fs::path(directory) / kDefaultModel).string());
     std::error_code error;
-    if (fs::is_regular_file(path, error)) return path;
+    if (fs::is_regular_file(tried.back(), error)) return tried.back();
   }
   std::string places;
   for (const std::string& path : tried) places += (places.empty() ? "" : ", ") + path;
-  throw InputError(FormatInputError(study_source, "/model", "missing",
+  throw InputError(FormatInputError(source, key, "missing",
                                     "a model file (the default " + std::string(kDefaultModel) +
-                                        " is not at " + places +
-                                        "); set /model to a model file, or UVMS_DATA_DIR to the "
-                                        "directory holding plant/models/"));
+                                        " is not at " + places + "); set " + key +
+                                        " to a model file, or UVMS_DATA_DIR to the directory "
+                                        "holding plant/models/"));
 }
 
 nlohmann::json ReadStudyDocument(const std::string& path) {

@@ -119,11 +119,25 @@ struct Study {
 /// result table, the current's grid, forced integration steps) with the keys that raise them.
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry);
-/// The model of a study that names none, plant/models/paper_uvms.json, wherever the study is:
-/// under $UVMS_DATA_DIR if it holds it, else under `source_tree`, the tree uvmsbench was built
-/// from. Throws InputError at `study_source`'s /model, saying what to set, when neither does.
-std::string FindDefaultModel(const std::string& study_source,
-                             const std::string& source_tree = UVMS_SOURCE_DIR);
+/// The running program's file (/proc/self/exe), or "" where the system does not say.
+std::string RunningExecutable();
+/// The data folder of a program installed as <prefix>/bin/uvmsbench: <prefix>/share/uvmsbench
+/// (the install's GNUInstallDirs layout, docs/install.md); "" for an empty `executable`.
+std::string InstalledDataDirectory(const std::string& executable = RunningExecutable());
+/// The source tree this library was built from, the data folder of a build that is not
+/// installed.
+std::string BuildSourceTree();
+/// The folders holding uvmsbench's data (plant/models/, studies/, schemas/), in the order they
+/// are searched: $UVMS_DATA_DIR when set, the installed data folder beside `executable`, then
+/// `source_tree`.
+std::vector<std::string> DataDirectories(const std::string& executable = RunningExecutable(),
+                                         const std::string& source_tree = BuildSourceTree());
+/// The model used when none is named, plant/models/paper_uvms.json, from the first of
+/// `directories` that holds it, wherever the study or the working directory is. Throws
+/// InputError at `source`'s `key` (a study's /model, the command line's --model) naming every
+/// place tried and what to set, when none does.
+std::string FindDefaultModel(const std::string& source, const std::string& key = "/model",
+                             const std::vector<std::string>& directories = DataDirectories());
 /// The waves of trial `trial`, drawn from its own `waves` stream of (seed, trial), so that
 /// switching waves on changes no other draw; empty when the study has none.
 std::optional<WaveField> TrialWaves(const Study& study, std::int64_t trial);

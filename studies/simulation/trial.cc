@@ -59,16 +59,19 @@ void PrepareRecording(std::int64_t n, bool with_current, TrialRecording* rec) {
 // Appends sample k to the recording. The recorded current is the fluid's velocity at the
 // vehicle's origin: the uniform current, plus the waves' orbital velocity when there are waves.
 void RecordSample(double t, const PlantState& state, const Reference& reference,
-                  const DofVector& tau, const Controller& controller, const OceanCurrent& current,
+                  const DofVector& tau, const Controller* controller, const OceanCurrent& current,
                   const FlowField* waves, bool with_current, TrialRecording* rec) {
   rec->trace.t.push_back(t);
   rec->trace.xi.push_back(state.xi);
   rec->trace.xi_d.push_back(reference.xi_d);
   rec->trace.tau.push_back(tau);
   rec->trace.zeta.push_back(state.zeta);
-  if (controller.has_sliding_surface()) rec->trace.s.push_back(controller.sliding_variable());
-  if (controller.boundary_layer())
-    rec->trace.boundary_layer.push_back(*controller.boundary_layer());
+  if (controller != nullptr && controller->has_sliding_surface()) {
+    rec->trace.s.push_back(controller->sliding_variable());
+  }
+  if (controller != nullptr && controller->boundary_layer()) {
+    rec->trace.boundary_layer.push_back(*controller->boundary_layer());
+  }
   if (with_current) {
     CurrentSample fluid = current.Sample(t);
     fluid.field = waves;
@@ -130,104 +133,147 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
                              TrialRecording* recording) const {
   const auto start = std::chrono::steady_clock::now();
   const ControllerSpec& spec = study_.controllers.at(controller_index);
-  TrialResult result;
-  result.controller = controller_index;
-  result.trial = trial;
-
   const std::shared_ptr<const UvmsModel> nominal =
       study_.realism.mismatch_enabled ? std::make_shared<const UvmsModel>(NominalParameters(trial))
                                       : plant_;
   const std::unique_ptr<Controller> controller =
       registry_.Create(spec.name, spec.params, nominal, study_.source,
                        "/controllers/" + std::to_string(controller_index) + "/params");
-  const OceanCurrent current(
-      study_.current, study_.duration_s,
-      RandomStream(study_.seed, static_cast<std::uint64_t>(trial), RandomPurpose::kOceanCurrent));
-  const std::optional<WaveField> waves = TrialWaves(study_, trial);
-  const std::unique_ptr<PlantIntegrator> integrator = MakePlantIntegrator(
-      study_.integrator, *plant_, &current, actuators_.get(), waves ? &*waves : nullptr);
-  RandomStream noise(study_.seed, static_cast<std::uint64_t>(trial),
-                     RandomPurpose::kMeasurementNoise);
-
-  const std::int64_t n = study_.num_samples();
   TrialRecording local;
   TrialRecording& rec = recording != nullptr ? *recording : local;
-  PrepareRecording(n, recording != nullptr, &rec);
+  TrialStepper stepper(*this, trial, &rec, recording != nullptr);
   rec.trace.sliding_band = controller->QuasiSlidingBand(study_.sample_period_s());
-  const Actuators* actuators = actuators_.get();
-  if (actuators != nullptr) {
-    const int m = actuators->num_thrusters();
-    rec.trace.thrust_min.resize(m);
-    rec.trace.thrust_max.resize(m);
-    for (int i = 0; i < m; ++i) {
-      rec.trace.thrust_min[i] = actuators->min_thrust(i);
-      rec.trace.thrust_max[i] = actuators->max_thrust(i);
-    }
-  }
 
-  const RealismOptions realism = study_.realism.ForModel(plant_->num_dof(), study_.source);
-  PlantState state = study_.initial_state;
-  integrator->Reset(0.0, state);
-  PlantState previous_measurement = state;
-  const auto fail = [&](double t, const std::string& reason) {
-    result.ok = false;
-    result.failure_time_s = t;
-    result.failure_reason = reason;
-  };
-
-  for (std::int64_t k = 0; k < n && result.ok; ++k) {
+  while (!stepper.finished()) {
     // A stop request abandons the trial (it is not a result): one relaxed load per sample.
     ThrowIfInterrupted();
-    const double t = static_cast<double>(k) / study_.control_rate_hz;
-    const Reference reference = study_.trajectory.Evaluate(t);
-    if (const std::optional<std::string> reason = SanityFailure(study_, state, reference)) {
-      fail(t, *reason);
-      break;
-    }
-    const PlantState measurement = Measure(realism, state, &noise);
-    const PlantState& seen =
-        realism.measurement_delay_samples > 0 ? previous_measurement : measurement;
-
     DofVector tau;
     try {
-      tau = controller->Step(t, seen, reference);
+      tau = controller->Step(stepper.time(), stepper.measurement(), stepper.reference());
     } catch (const std::exception& e) {
-      fail(t, std::string("controller: ") + e.what());
+      stepper.Fail(std::string("controller: ") + e.what());
       break;
     } catch (...) {
       // A plugin may throw anything; it is still the controller's failure, not the campaign's.
-      fail(t, "controller: an exception that is not a std::exception");
+      stepper.Fail("controller: an exception that is not a std::exception");
       break;
     }
-    previous_measurement = measurement;
-    if (realism.saturation_enabled) {
-      tau = tau.cwiseMax(-realism.tau_max).cwiseMin(realism.tau_max);
-    }
-    RecordSample(t, state, reference, tau, *controller, current, waves ? &*waves : nullptr,
-                 recording != nullptr, &rec);
-    HeldInput input = tau;
-    if (actuators != nullptr) {
-      input = actuators->Command(tau);
-      RecordThrusts(*actuators, tau, actuators->Output(integrator->actuator_state(), input),
-                    &rec.trace);
-    }
-
-    if (k + 1 == n) break;
-    const double t_next = static_cast<double>(k + 1) / study_.control_rate_hz;
-    const AdvanceResult advance = integrator->Advance(t_next, input, &state);
-    if (!advance.ok) fail(advance.time_s, "integrator: " + advance.reason);
+    stepper.Apply(tau, controller.get());
   }
-
-  result.solver = integrator->statistics();
-  if (result.ok) {
-    try {
-      result.metrics = ComputeMetrics(rec.trace, study_.metrics);
-    } catch (const std::exception& e) {
-      fail(study_.duration_s, std::string("metrics: ") + e.what());
-    }
-  }
+  TrialResult result = stepper.Finish(controller_index);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+TrialStepper::TrialStepper(const TrialRunner& runner, std::int64_t trial, TrialRecording* recording,
+                           bool record_current)
+    : runner_(runner),
+      recording_(*recording),
+      record_current_(record_current),
+      realism_(runner.study().realism.ForModel(runner.plant().num_dof(), runner.study().source)),
+      current_(std::make_unique<const OceanCurrent>(
+          runner.study().current, runner.study().duration_s,
+          RandomStream(runner.study().seed, static_cast<std::uint64_t>(trial),
+                       RandomPurpose::kOceanCurrent))),
+      waves_(TrialWaves(runner.study(), trial)),
+      integrator_(MakePlantIntegrator(runner.study().integrator, runner.plant(), current_.get(),
+                                      runner.actuators(), waves_ ? &*waves_ : nullptr)),
+      noise_(runner.study().seed, static_cast<std::uint64_t>(trial),
+             RandomPurpose::kMeasurementNoise),
+      num_samples_(runner.study().num_samples()) {
+  result_.trial = trial;
+  PrepareRecording(num_samples_, record_current_, &recording_);
+  if (const Actuators* actuators = runner_.actuators()) {
+    const int m = actuators->num_thrusters();
+    recording_.trace.thrust_min.resize(m);
+    recording_.trace.thrust_max.resize(m);
+    for (int i = 0; i < m; ++i) {
+      recording_.trace.thrust_min[i] = actuators->min_thrust(i);
+      recording_.trace.thrust_max[i] = actuators->max_thrust(i);
+    }
+  }
+  state_ = runner_.study().initial_state;
+  integrator_->Reset(0.0, state_);
+  previous_measurement_ = state_;
+  if (num_samples_ <= 0) {
+    finished_ = true;
+    return;
+  }
+  Arrive(0);
+}
+
+TrialStepper::~TrialStepper() = default;
+
+const PlantState& TrialStepper::measurement() const {
+  return realism_.measurement_delay_samples > 0 ? previous_measurement_ : measurement_;
+}
+
+void TrialStepper::Arrive(std::int64_t k) {
+  const Study& study = runner_.study();
+  sample_ = k;
+  time_ = static_cast<double>(k) / study.control_rate_hz;
+  reference_ = study.trajectory.Evaluate(time_);
+  if (const std::optional<std::string> reason = SanityFailure(study, state_, reference_)) {
+    Fail(*reason);
+    return;
+  }
+  measurement_ = Measure(realism_, state_, &noise_);
+}
+
+void TrialStepper::Fail(const std::string& reason) { Fail(time_, reason); }
+
+void TrialStepper::Fail(double time_s, const std::string& reason) {
+  if (finished_) return;
+  result_.ok = false;
+  result_.failure_time_s = time_s;
+  result_.failure_reason = reason;
+  finished_ = true;
+}
+
+void TrialStepper::Apply(const DofVector& tau_demand, const Controller* controller) {
+  if (finished_) return;
+  const Study& study = runner_.study();
+  previous_measurement_ = measurement_;
+  DofVector tau = tau_demand;
+  if (realism_.saturation_enabled) {
+    tau = tau.cwiseMax(-realism_.tau_max).cwiseMin(realism_.tau_max);
+  }
+  RecordSample(time_, state_, reference_, tau, controller, *current_, waves_ ? &*waves_ : nullptr,
+               record_current_, &recording_);
+  HeldInput input = tau;
+  if (const Actuators* actuators = runner_.actuators()) {
+    input = actuators->Command(tau);
+    RecordThrusts(*actuators, tau, actuators->Output(integrator_->actuator_state(), input),
+                  &recording_.trace);
+  }
+  if (sample_ + 1 == num_samples_) {
+    finished_ = true;
+    return;
+  }
+  const double t_next = static_cast<double>(sample_ + 1) / study.control_rate_hz;
+  const AdvanceResult advance = integrator_->Advance(t_next, input, &state_);
+  if (!advance.ok) {
+    Fail(advance.time_s, "integrator: " + advance.reason);
+    return;
+  }
+  Arrive(sample_ + 1);
+}
+
+TrialResult TrialStepper::Finish(std::size_t controller_index) {
+  finished_ = true;
+  TrialResult result = result_;
+  result.controller = controller_index;
+  result.solver = integrator_->statistics();
+  if (result.ok) {
+    try {
+      result.metrics = ComputeMetrics(recording_.trace, runner_.study().metrics);
+    } catch (const std::exception& e) {
+      result.ok = false;
+      result.failure_time_s = runner_.study().duration_s;
+      result.failure_reason = std::string("metrics: ") + e.what();
+    }
+  }
   return result;
 }
 

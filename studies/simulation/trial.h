@@ -28,6 +28,7 @@
 
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
+#include "plant/random.h"
 #include "studies/analysis/metrics.h"
 #include "studies/simulation/study.h"
 
@@ -75,6 +76,76 @@ class TrialRunner {
   const ControllerRegistry& registry_;
   std::shared_ptr<const UvmsModel> plant_;  ///< also the nominal model without mismatch
   std::shared_ptr<const Actuators> actuators_;
+};
+
+/// One trial advanced one control sample at a time by a caller that supplies tau at every
+/// control instant: the loop above turned inside out, for a policy that lives outside the
+/// program (python/uvmsbench/env.py). TrialRunner::Run() is this class driven by the study's
+/// controller, so both see the same plant, current, waves, noise, delay, saturation and
+/// actuators of trial `trial`, and the same sanity checks end both.
+///
+///   TrialStepper stepper(runner, trial, &recording);
+///   while (!stepper.finished()) stepper.Apply(policy(stepper.time(), stepper.measurement(),
+///                                                    stepper.reference()));
+///   TrialResult result = stepper.Finish(0);
+///
+/// It holds the integrator and the disturbances it points into, so it is neither copied nor
+/// moved; `runner` and `recording` must outlive it.
+class TrialStepper {
+ public:
+  /// Trial `trial` at sample 0. `record_current` adds the fluid velocity to the recording.
+  TrialStepper(const TrialRunner& runner, std::int64_t trial, TrialRecording* recording,
+               bool record_current = false);
+  ~TrialStepper();
+  TrialStepper(const TrialStepper&) = delete;
+  TrialStepper& operator=(const TrialStepper&) = delete;
+
+  /// True once the trial failed or the last sample's tau was applied.
+  bool finished() const { return finished_; }
+  bool failed() const { return !result_.ok; }
+  /// The control sample k (0 .. num_samples - 1) and its time t_k = k h [s].
+  std::int64_t sample() const { return sample_; }
+  double time() const { return time_; }
+  /// The true state at t_k [m, rad, m/s, rad/s].
+  const PlantState& state() const { return state_; }
+  /// What a controller sees at t_k: the state with the study's noise, and its delay.
+  const PlantState& measurement() const;
+  const Reference& reference() const { return reference_; }
+
+  /// Saturates and holds tau over [t_k, t_(k+1)] (at the thruster level, through the
+  /// actuators), records sample k and moves to sample k + 1, or finishes after the last one.
+  /// `controller`, when given, adds its sliding variable and boundary layer to the recording.
+  /// Does nothing once finished().
+  void Apply(const DofVector& tau, const Controller* controller = nullptr);
+  /// Ends the trial as failed at time() with `reason` (the controller's failure).
+  void Fail(const std::string& reason);
+  /// The trial's result as TrialRunner::Run() returns it, for `controller_index` of the study:
+  /// the solver's statistics and, when it did not fail, the metrics of the recording.
+  /// wall_time_s is left to the caller.
+  TrialResult Finish(std::size_t controller_index);
+
+ private:
+  // Enters sample k: its time, reference, sanity check and measurement.
+  void Arrive(std::int64_t k);
+  void Fail(double time_s, const std::string& reason);
+
+  const TrialRunner& runner_;
+  TrialRecording& recording_;
+  bool record_current_;
+  RealismOptions realism_;
+  std::unique_ptr<const OceanCurrent> current_;
+  std::optional<WaveField> waves_;
+  std::unique_ptr<PlantIntegrator> integrator_;
+  RandomStream noise_;
+  std::int64_t num_samples_;
+  std::int64_t sample_ = 0;
+  double time_ = 0.0;
+  PlantState state_;
+  PlantState measurement_;
+  PlantState previous_measurement_;
+  Reference reference_;
+  TrialResult result_;
+  bool finished_ = false;
 };
 
 /// Writes a recording as CSV with a header naming every column with its unit.

@@ -10,8 +10,13 @@
 # The layers above the optimiser stay one target: each needs the next below it and all of them
 # the registry and the study, so a split would add targets without cutting a dependency.
 add_library(uvms_tuning_optimizer optimizer.cc)
-target_include_directories(uvms_tuning_optimizer PUBLIC ${UVMS_SOURCE_ROOT})
+target_include_directories(uvms_tuning_optimizer PUBLIC $<BUILD_INTERFACE:${UVMS_SOURCE_ROOT}>
+  $<INSTALL_INTERFACE:${UVMS_INSTALL_INCLUDEDIR}>)
+target_compile_features(uvms_tuning_optimizer PUBLIC cxx_std_20)
 target_link_libraries(uvms_tuning_optimizer PUBLIC NLopt::nlopt)
 
 add_library(uvms_tuning search_space.cc cost.cc tune_file.cc tuner.cc report.cc)
 target_link_libraries(uvms_tuning PUBLIC uvms_tuning_optimizer uvms_scaleout)
+uvms_install_library(uvms_tuning_optimizer tuning_optimizer)
+uvms_install_library(uvms_tuning tuning)
+uvms_install_headers()

@@ -20,10 +20,12 @@ using nlohmann::json;
 
 constexpr const char* kSchema = "uvmsbench.tune/1";
 
-constexpr std::array<std::string_view, 14> kTuneKeys{
+// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
+// schemas/tune.schema.json, for editors; it is not read.
+constexpr std::array<std::string_view, 15> kTuneKeys{
     "schema",      "name",       "description", "study", "study_overrides", "controller",
     "controllers", "parameters", "per_dof",     "cost",  "training_trials", "validation_trials",
-    "algorithm",   "pareto"};
+    "algorithm",   "pareto",     "$schema"};
 constexpr std::array<std::string_view, 3> kChoiceKeys{"name", "lower", "upper"};
 constexpr std::array<std::string_view, 5> kCostKeys{"weights", "constraints", "failure_penalty",
                                                     "constraint_penalty", "references"};

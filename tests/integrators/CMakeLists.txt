@@ -1,6 +1,9 @@
 # Suites for integrators/ and for the randomness and ocean current of plant/ (those two plant
 # suites live here because they come with the simulation engine).
 uvms_add_test(integrators_random_test SOURCES random_test.cc LIBS uvms_plant)
+# Random123's Philox (librandom123-dev, header-only) is the random test's oracle.
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+target_include_directories(integrators_random_test PRIVATE ${RANDOM123_INCLUDE_DIR})
 uvms_add_test(integrators_ocean_current_test SOURCES ocean_current_test.cc
   LIBS uvms_plant uvms_test_support)
 uvms_add_test(integrators_test SOURCES integrators_test.cc

@@ -5,10 +5,13 @@
 
 #include "plant/random.h"
 
+#include <Random123/philox.h>  // the reference implementation, as the oracle (docs/libraries.md)
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -38,6 +41,69 @@ TEST(PhiloxTest, MatchesRandom123KnownAnswers) {
   for (const Vector& v : vectors) {
     const PhiloxBlock out = Philox4x32_10(v.counter, v.key0, v.key1);
     for (int i = 0; i < 4; ++i) EXPECT_EQ(out.word[i], v.expected.word[i]) << "word " << i;
+  }
+}
+
+// Random123's philox4x32 with its default 10 rounds, the reference implementation.
+PhiloxBlock Random123Philox(const PhiloxBlock& counter, std::uint32_t key0, std::uint32_t key1) {
+  const r123::Philox4x32::ctr_type c = {
+      {counter.word[0], counter.word[1], counter.word[2], counter.word[3]}};
+  const r123::Philox4x32::key_type k = {{key0, key1}};
+  const r123::Philox4x32::ctr_type out = r123::Philox4x32()(c, k);
+  return PhiloxBlock{{out[0], out[1], out[2], out[3]}};
+}
+
+TEST(PhiloxTest, ReferenceImplementationGivesTheKnownAnswers) {
+  // The published vectors above are what the reference computes (the Debian package ships no
+  // kat_vectors file): the oracle is Random123 itself, not a transcription.
+  static_assert(r123::Philox4x32::rounds == 10);
+  const PhiloxBlock zero = Random123Philox({{0, 0, 0, 0}}, 0, 0);
+  const PhiloxBlock pi =
+      Random123Philox({{0x243f6a88, 0x85a308d3, 0x13198a2e, 0x03707344}}, 0xa4093822, 0x299f31d0);
+  EXPECT_EQ(zero.word[0], 0x6627e8d5u);
+  EXPECT_EQ(zero.word[3], 0x9b00dbd8u);
+  EXPECT_EQ(pi.word[0], 0xd16cfe09u);
+  EXPECT_EQ(pi.word[3], 0x24126ea1u);
+}
+
+TEST(PhiloxTest, MatchesRandom123OnRandomCountersAndKeys) {
+  // 4096 counters and keys from a fixed seed, plus the edges of every word's range.
+  std::mt19937_64 rng(123);
+  std::vector<std::uint32_t> words;
+  for (int i = 0; i < 4096 * 6; ++i) words.push_back(static_cast<std::uint32_t>(rng()));
+  for (std::uint32_t edge : {0u, 1u, 0x7fffffffu, 0x80000000u, 0xfffffffeu, 0xffffffffu}) {
+    for (int i = 0; i < 6; ++i) words.push_back(edge);
+  }
+  int mismatches = 0;
+  for (std::size_t i = 0; i + 6 <= words.size(); i += 6) {
+    const PhiloxBlock counter{{words[i], words[i + 1], words[i + 2], words[i + 3]}};
+    const PhiloxBlock ours = Philox4x32_10(counter, words[i + 4], words[i + 5]);
+    const PhiloxBlock reference = Random123Philox(counter, words[i + 4], words[i + 5]);
+    for (int w = 0; w < 4; ++w) mismatches += ours.word[w] != reference.word[w];
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(PhiloxTest, StreamWordsAreRandom123BlocksInTheDocumentedLayout) {
+  // random.h: key = master seed, counter = [block, purpose, trial low, trial high]; word k is
+  // word k mod 2 of block k / 2, its low 32 bits first.
+  for (const RandomKey key :
+       {RandomKey{20240601, 3, RandomPurpose::kMeasurementNoise},
+        RandomKey{0xfedcba9876543210u, 0x0123456789abcdefu, RandomPurpose::kWaves}}) {
+    RandomStream stream(key);
+    for (std::uint32_t block = 0; block < 64; ++block) {
+      const PhiloxBlock reference =
+          Random123Philox({{block, static_cast<std::uint32_t>(key.purpose),
+                            static_cast<std::uint32_t>(key.trial_index),
+                            static_cast<std::uint32_t>(key.trial_index >> 32)}},
+                          static_cast<std::uint32_t>(key.master_seed),
+                          static_cast<std::uint32_t>(key.master_seed >> 32));
+      for (int half = 0; half < 2; ++half) {
+        const std::uint64_t expected = std::uint64_t{reference.word[2 * half]} |
+                                       (std::uint64_t{reference.word[2 * half + 1]} << 32);
+        ASSERT_EQ(stream.NextBits(), expected) << "block " << block << " half " << half;
+      }
+    }
   }
 }
 

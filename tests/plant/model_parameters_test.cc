@@ -411,7 +411,7 @@ std::vector<BadInput> BadInputs() {
       {"JointNotAnObject", set("/links/0/joint", 3), "/links/0/joint", "an object"},
       {"UnknownTopLevelKey", set("/massx", 1.0), "/massx",
        "one of the keys: schema, name, description, rigid, gravity, water_density, vehicle, links, "
-       "end_effector, thruster_types, thrusters, joint_actuators"},
+       "end_effector, thruster_types, thrusters, joint_actuators, $schema"},
       {"UnknownVehicleKey", set("/vehicle/mass_kg", 85.2), "/vehicle/mass_kg",
        "one of the keys: mass, inertia, buoyancy_fraction, center_of_buoyancy, added_mass, "
        "quadratic_drag, linear_drag"},

@@ -131,6 +131,15 @@ def main():
              ["/controllers/0/pareto: missing required key 'front'"]),
             ("tune: study echo broken", tune, lambda d: set_path(d, ["study", "duration_s"], -1),
              ["/study/duration_s: -1 is not above 0"]),
+            # Through a reference into result.schema.json, a wrong type and a missing key, each
+            # one line naming the file, the path, the value and what was expected.
+            ("tune: study echo seed of the wrong type", tune,
+             lambda d: set_path(d, ["study", "seed"], "one"),
+             ["table.json: /study/seed: expected integer, got string \"one\""]),
+            ("missing required key and a wrong type, both reported", result,
+             lambda d: (d["trials"][1].pop("status"), set_path(d, ["controllers", 0, "failed"], 1.5)),
+             ["table.json: /controllers/0/failed: expected integer, got number 1.5",
+              "table.json: /trials/1: missing required key 'status'"]),
         ]
         for i, (name, doc, edit, needles) in enumerate(cases):
             expect(name, broken(tmp, f"case{i}", doc, edit), 1, *needles)
@@ -151,16 +160,24 @@ def main():
             folder = broken(tmp, "published2_" + name, doc, lambda d: d.pop("provenance"))
             expect(f"published {name} without provenance", folder, 1, "missing required key 'provenance'")
 
-        # A schema using a keyword the validator does not implement is refused, not half-checked.
+        # A schema holding a keyword draft 2020-12 does not define (a typo, which jsonschema
+        # would ignore) is refused, not half-checked.
         schemas = os.path.join(tmp, "schemas")
         shutil.copytree(SCHEMAS, schemas, ignore=lambda d, names: [n for n in names if not n.endswith(".schema.json")])
         with open(os.path.join(schemas, "result.schema.json"), encoding="utf-8") as f:
             schema = json.load(f)
-        schema["properties"]["trials"]["contains"] = {"type": "object"}
+        schema["properties"]["trials"]["additionalItem"] = {"type": "object"}
         with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
             json.dump(schema, f)
-        expect("unsupported schema keyword refused", good, 2, "unsupported keyword(s) contains",
+        expect("unknown schema keyword refused", good, 2,
+               "result.schema.json: /properties/trials: unsupported keyword(s) additionalItem",
                schemas=schemas)
+        # A schema that is not a 2020-12 schema at all is refused likewise.
+        schema["properties"]["trials"].pop("additionalItem")
+        schema["properties"]["trials"]["minItems"] = "three"
+        with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
+            json.dump(schema, f)
+        expect("malformed schema refused", good, 2, "not a draft 2020-12 schema", schemas=schemas)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return fixtures.report(failures)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
+#include <tuple>
 #include <vector>
 
 namespace uvms {
@@ -91,9 +92,9 @@ TEST(StatisticsTest, StudentTQuantileMatchesTables) {
 }
 
 TEST(StatisticsTest, QuantileInvertsTheCdf) {
-  // The CDF is the incomplete beta function, evaluated independently of the Newton iteration's
-  // starting point; its own rounding grows with dof (its prefactor cancels lgamma terms of size
-  // dof ln dof), hence dof <= 1000 here and a tolerance relative to the smaller tail.
+  // The quantile and the CDF are separate Boost.Math evaluations; the tolerance is relative to
+  // the smaller tail. (Kept from the hand-written code, whose incomplete beta lost digits with
+  // dof, hence dof <= 1000.)
   for (double dof : {0.7, 1.0, 2.0, 2.5, 4.0, 9.0, 57.0, 1000.0}) {
     for (double p : {1e-8, 0.001, 0.025, 0.2, 0.5, 0.7, 0.95, 0.975, 0.999, 1 - 1e-8}) {
       const double t = StudentTQuantile(p, dof);
@@ -101,7 +102,7 @@ TEST(StatisticsTest, QuantileInvertsTheCdf) {
       EXPECT_NEAR(StudentTCdf(t, dof), p, 1e-11 * tail) << "p " << p << " dof " << dof;
     }
   }
-  // Either side of 1e4 dof, where the Cornish-Fisher expansion takes over, the two agree.
+  // Either side of 1e4 dof (where the hand-written code switched to Cornish-Fisher) no jump.
   for (double p : {0.001, 0.975}) {
     EXPECT_NEAR(StudentTQuantile(p, 9999.0), StudentTQuantile(p, 10001.0), 1e-6);
   }
@@ -153,6 +154,14 @@ TEST(StatisticsTest, PairedComparison) {
   EXPECT_DOUBLE_EQ(d.sign_test_p, 2.0 / 1024.0);  // 10 of 10: 2 x 2^-10
   // Each sample's own interval is about 5 wide: unpaired, the offset would be lost in it.
   EXPECT_GT(Summarize(shifted).ci_high - Summarize(shifted).ci_low, 4.0);
+  // Larger samples, against the exact sums 2 sum_{j <= k} binomial(n, j) / 2^n in rationals
+  // (Python's fractions): n = 200 pairs, 80 of them a < b, and n = 1000, 450.
+  for (const auto& [n, k, exact] :
+       {std::tuple{200, 80, 0.0056851559967503055}, std::tuple{1000, 450, 0.0017305360849763176}}) {
+    std::vector<double> lower(n, 0.0), upper(n, -1.0);
+    for (int i = 0; i < k; ++i) upper[i] = 1.0;
+    EXPECT_NEAR(ComparePaired(lower, upper).sign_test_p, exact, 1e-14 * exact) << n << " " << k;
+  }
   // Every pair tied: no evidence either way.
   EXPECT_EQ(ComparePaired(base, base).sign_test_p, 1.0);
   EXPECT_THROW(ComparePaired(a, base), std::invalid_argument);

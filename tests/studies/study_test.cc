@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "controllers/registry.h"
 #include "plant/dof_vocabulary.h"
@@ -332,21 +333,72 @@ TEST_F(StudyAnywhereTest, UvmsDataDirComesBeforeTheSourceTree) {
 
 TEST_F(StudyAnywhereTest, AMissingDefaultModelSaysWhatToSet) {
   ::setenv("UVMS_DATA_DIR", (folder_ / "empty").c_str(), 1);
-  const std::string message = [&] {
+  const auto refusal = [&](const std::string& source, const std::string& key) {
     try {
-      FindDefaultModel("s.json", "/nonexistent/tree");
+      FindDefaultModel(
+          source, key,
+          DataDirectories((folder_ / "prefix/bin/uvmsbench").string(), "/nonexistent/tree"));
     } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("found");
-  }();
-  EXPECT_EQ(message,
+  };
+  const std::string places = (folder_ / "empty").string() + "/plant/models/paper_uvms.json, " +
+                             (folder_ / "prefix/share/uvmsbench").string() +
+                             "/plant/models/paper_uvms.json, "
+                             "/nonexistent/tree/plant/models/paper_uvms.json";
+  EXPECT_EQ(refusal("s.json", "/model"),
             "s.json: /model: missing: expected a model file (the default "
             "plant/models/paper_uvms.json is not at " +
-                (folder_ / "empty").string() +
-                "/plant/models/paper_uvms.json, "
-                "/nonexistent/tree/plant/models/paper_uvms.json); set /model to a model "
+                places +
+                "); set /model to a model "
                 "file, or UVMS_DATA_DIR to the directory holding plant/models/");
+  // `uvmsbench list` and `uvmsbench model` without --model.
+  EXPECT_EQ(refusal("command line", "--model"),
+            "command line: --model: missing: expected a model file (the default "
+            "plant/models/paper_uvms.json is not at " +
+                places +
+                "); set --model to a model "
+                "file, or UVMS_DATA_DIR to the directory holding plant/models/");
+}
+
+// An installed program (<prefix>/bin/uvmsbench) reads <prefix>/share/uvmsbench, after
+// UVMS_DATA_DIR and before the source tree it was built from (docs/install.md).
+TEST_F(StudyAnywhereTest, TheInstallsDataComesAfterUvmsDataDirAndBeforeTheSourceTree) {
+  EXPECT_EQ(InstalledDataDirectory("/usr/bin/uvmsbench"), "/usr/share/uvmsbench");
+  EXPECT_EQ(InstalledDataDirectory("/opt/uvms/bin/../bin/uvmsbench"), "/opt/uvms/share/uvmsbench");
+  EXPECT_EQ(InstalledDataDirectory(""), "");
+  const std::string executable = (folder_ / "prefix/bin/uvmsbench").string();
+  const std::string installed = (folder_ / "prefix/share/uvmsbench").string();
+  const std::string source_tree = BuildSourceTree();
+  EXPECT_EQ(source_tree, UVMS_SOURCE_DIR);
+  EXPECT_EQ(DataDirectories(executable, source_tree),
+            (std::vector<std::string>{installed, source_tree}));
+  EXPECT_EQ(DataDirectories("", source_tree), (std::vector<std::string>{source_tree}));
+  // Not installed yet: the source tree's model.
+  EXPECT_EQ(FindDefaultModel("s.json", "/model", DataDirectories(executable, source_tree)),
+            DefaultModelPath());
+
+  std::filesystem::create_directories(installed + "/plant/models");
+  std::filesystem::copy_file(DefaultModelPath(), installed + "/plant/models/paper_uvms.json");
+  EXPECT_EQ(FindDefaultModel("s.json", "/model", DataDirectories(executable, source_tree)),
+            installed + "/plant/models/paper_uvms.json");
+
+  std::filesystem::create_directories(folder_ / "data/plant/models");
+  std::filesystem::copy_file(DefaultModelPath(), folder_ / "data/plant/models/paper_uvms.json");
+  ::setenv("UVMS_DATA_DIR", (folder_ / "data").c_str(), 1);
+  EXPECT_EQ(DataDirectories(executable, source_tree),
+            (std::vector<std::string>{(folder_ / "data").string(), installed, source_tree}));
+  EXPECT_EQ(FindDefaultModel("s.json", "/model", DataDirectories(executable, source_tree)),
+            (folder_ / "data/plant/models/paper_uvms.json").string());
+}
+
+TEST_F(StudyAnywhereTest, TheRunningExecutableIsThisTest) {
+  const std::filesystem::path executable = RunningExecutable();
+  EXPECT_TRUE(executable.is_absolute()) << executable;
+  EXPECT_TRUE(std::filesystem::is_regular_file(executable)) << executable;
+  EXPECT_EQ(executable.filename(), "studies_study_test");
+  EXPECT_EQ(DataDirectories().front(), InstalledDataDirectory(executable.string()));
 }
 
 TEST_F(StudyAnywhereTest, AnExplicitRelativeModelStaysRelativeToTheStudy) {

@@ -1,0 +1,117 @@
+"""uvmsbench: trajectory-tracking controllers on an underwater vehicle-manipulator system.
+
+The Python face of the benchmark (docs/python.md): the plant model on numpy arrays, one trial
+with its trace, whole studies and tunings exactly as the command line runs them, controllers
+written in Python that any study can use, and a Gymnasium-style environment.
+
+    import uvmsbench
+    table = uvmsbench.run("studies/paper_helix.json", threads=2)
+    for c in table["controllers"]:
+        print(c["label"], c["statistics"]["rms_position_error_m"]["mean"])
+"""
+
+import json
+import os
+import pathlib
+import tempfile
+
+
+def _use_installed_data():
+    """An installed package, <prefix>/lib/python3/dist-packages/uvmsbench, reads its models and
+    studies from <prefix>/share/uvmsbench unless UVMS_DATA_DIR names another place."""
+    prefix = pathlib.Path(__file__).resolve().parents[4]  # uvmsbench, dist-packages, python3, lib
+    data = prefix / "share" / "uvmsbench"
+    if (data / "plant" / "models" / "paper_uvms.json").is_file():
+        os.environ.setdefault("UVMS_DATA_DIR", str(data))
+
+
+_use_installed_data()
+
+from ._uvmsbench import (  # noqa: F401  (the compiled core, re-exported)
+    Episode,
+    InputError,
+    Model,
+    Reference,
+    kinematic_jacobian,
+    list_controllers,
+    load_plugin,
+    register_controller,
+    xi_dot,
+)
+from . import _uvmsbench
+from .env import UvmsEnv  # noqa: F401
+
+__all__ = [
+    "Episode", "InputError", "Model", "Reference", "UvmsEnv", "kinematic_jacobian",
+    "list_controllers", "load_plugin", "register_controller", "run", "simulate", "tune", "xi_dot",
+]
+
+
+def simulate(study, controller=None, trial=0, overrides=None, base_dir=None):
+    """One trial, as `uvmsbench simulate` runs it.
+
+    study: a study file's path, or a study as a dict (its relative paths, such as "model",
+    are resolved against base_dir, default the working directory). controller: a label or
+    registry name (default the study's first controller; a name the study does not list is run
+    with its defaults). trial: the trial index, whose random draws (current, waves, noise,
+    mismatch) every controller shares. overrides: {dotted key: value}, as `--set key=value`.
+
+    Returns the trial's row of a result table (status, failure_time_s, failure_reason, metrics,
+    solver) with "trace": numpy arrays t [s], xi, xi_d [m, rad], zeta [m/s, rad/s], tau [N, N m]
+    (one row per control sample; s, current_E and thrust when the trial has them), and
+    "dof_names".
+    """
+    return _uvmsbench.simulate(_study_argument(study), controller, int(trial),
+                               dict(overrides or {}), base_dir)
+
+
+def run(study, threads=None, overrides=None, base_dir=None):
+    """Every controller of a study on every trial: the result table as a dict, the same JSON
+    `uvmsbench run STUDY --out FILE` writes (docs/results.md). threads defaults to the CLI's
+    (every core); the table is the same on any number."""
+    arguments = ["--set=" + _assignment(k, v) for k, v in (overrides or {}).items()]
+    if threads is not None:
+        arguments += ["--threads", str(int(threads))]
+    return _command("run", study, arguments, base_dir)
+
+
+def tune(tune_file, threads=None, pareto=False, base_dir=None):
+    """Gain tuning as `uvmsbench tune TUNE --out FILE` runs it (docs/tuning.md): the tune table
+    as a dict. tune_file is a path or a dict (its "study" resolved against base_dir)."""
+    arguments = ["--quiet"]
+    if threads is not None:
+        arguments += ["--threads", str(int(threads))]
+    if pareto:
+        arguments.append("--pareto")
+    return _command("tune", tune_file, arguments, base_dir)
+
+
+def _study_argument(study):
+    return study if isinstance(study, dict) else os.fspath(study)
+
+
+def _assignment(key, value):
+    return f"{key}={json.dumps(value)}"
+
+
+def _command(command, document, arguments, base_dir):
+    """Runs a CLI command in process, its input written to a file when it is a dict (in
+    base_dir, so that relative paths resolve as for a file there) and its output read back."""
+    with tempfile.TemporaryDirectory(prefix="uvmsbench-") as scratch:
+        written = None
+        try:
+            if isinstance(document, dict):
+                fd, written = tempfile.mkstemp(prefix=".uvmsbench-", suffix=".json",
+                                               dir=base_dir or os.getcwd())
+                with os.fdopen(fd, "w") as f:
+                    json.dump(document, f)
+                path = written
+            else:
+                path = os.fspath(document)
+            out = os.path.join(scratch, command + ".json")
+            _uvmsbench.run_command(command, [path, "--out", out] + arguments)
+            with open(out) as f:
+                return json.load(f)
+        finally:
+            if written is not None:
+                os.unlink(written)
