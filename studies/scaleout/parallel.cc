@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -65,8 +66,12 @@ void Barrier() {
 }
 
 void AbortAllRanks(int exit_code, const std::string& reason) {
-  std::cerr << "uvmsbench: " << (exit_code == 1 ? "error: " : "") << "rank " << g_rank << ": "
-            << reason << std::endl;
+  // One write: mpirun forwards each write of a rank as it comes, and its own MPI_Abort notice
+  // landed between the pieces of a line written with several (cli.resume.mpi_failed_item).
+  const std::string line = std::string("uvmsbench: ") + (exit_code == 1 ? "error: " : "") +
+                           "rank " + std::to_string(g_rank) + ": " + reason + "\n";
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fflush(stderr);
 #ifdef UVMS_WITH_MPI
   if (g_ranks > 1) MPI_Abort(MPI_COMM_WORLD, exit_code);
 #endif
