@@ -198,15 +198,19 @@ def case_kill_mpi(a):
 
 def case_interrupt_mpi(a):
     with tempfile.TemporaryDirectory() as tmp:
-        reference = reference_table(a, tmp)
+        # Three times SHORT's trials: on a quiet machine the 72 trials finished on 2 ranks
+        # before SIGINT reached them through mpirun.
+        longer = ["--set", "trials=18"]
+        reference = reference_table(a, tmp, *longer)
         out = os.path.join(tmp, "o.json")
         ckpt = out + ".checkpoint.jsonl"
-        proc = start(a, "run", MC_STUDY, "--out", out, "--threads", "1", *SHORT, ranks=2)
+        proc = start(a, "run", MC_STUDY, "--out", out, "--threads", "1", *SHORT, *longer, ranks=2)
         wait_for_lines(ckpt, 8, proc)
         interrupt(a, proc, signal.SIGINT, None, ranks=2)
         table = validate(a, out)
         check(table["complete"] is False and table["trials"], "an incomplete table with rows")
-        run(a, "run", MC_STUDY, "--out", out, "--threads", "1", *SHORT, "--resume", ranks=2)
+        run(a, "run", MC_STUDY, "--out", out, "--threads", "1", *SHORT, *longer, "--resume",
+            ranks=2)
         check(without_timing(out) == reference, "resumed on 2 ranks: the uninterrupted table")
 
 
