@@ -38,15 +38,11 @@ pybind11::array_t<double> MatrixToNumpy(const Matrix& m) {
 /// std::invalid_argument "<what> N values: expected <size>" (a ValueError in Python) for another
 /// shape, or for entries that are not numbers.
 inline DofVector FromNumpy(const pybind11::handle& object, int size, const std::string& what) {
-  pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast> array;
-  try {
-    array =
-        pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>::ensure(
-            object);
-  } catch (const pybind11::error_already_set&) {
-  }
+  // ensure() returns an empty array, the Python error cleared, for what numpy cannot convert.
+  const auto array =
+      pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>::ensure(
+          object);
   if (!array) {
-    PyErr_Clear();
     throw std::invalid_argument(what + " " + pybind11::repr(object).cast<std::string>() +
                                 ": expected " + std::to_string(size) + " numbers");
   }
