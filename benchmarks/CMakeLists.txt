@@ -15,6 +15,9 @@ add_dependencies(uvms_benchmarks uvms_example_controller_plugin)
 if(UVMS_WITH_MUJOCO)
   target_link_libraries(uvms_benchmarks PRIVATE uvms_mujoco_peer)
   target_compile_definitions(uvms_benchmarks PRIVATE UVMS_WITH_MUJOCO=1)
+  # Whole trials against MuJoCo's, interleaved (issue 14).
+  target_sources(uvms_benchmarks PRIVATE trial_peer_benchmark.cc)
+  target_link_libraries(uvms_benchmarks PRIVATE uvms_mujoco_trial)
 endif()
 
 # uvms_library_benchmark: the measurements of docs/libraries.md, the own statistics, FFT and Philox
@@ -33,4 +36,12 @@ if(FFTW3_FOUND AND RANDOM123_INCLUDE_DIR)
     PkgConfig::FFTW3 benchmark::benchmark)
 else()
   message(STATUS "FFTW (pkg-config fftw3) or Random123 not found: no uvms_library_benchmark")
+endif()
+
+# uvms_work_precision_rigid: the rigid case of the work-precision diagram (issue 14): the paper
+# trial on the rigid plant under MuJoCo's RK4 and Euler and our RK4, against our RK4 at 0.05 ms;
+# writes results/work_precision_rigid.json in the shape of results/work_precision.json.
+if(UVMS_WITH_MUJOCO)
+  add_executable(uvms_work_precision_rigid work_precision_rigid.cc)
+  target_link_libraries(uvms_work_precision_rigid PRIVATE uvms_mujoco_trial uvms_cli)
 endif()

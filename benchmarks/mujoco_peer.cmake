@@ -19,3 +19,10 @@ if(UVMS_WITH_MUJOCO AND NOT TARGET uvms_mujoco_peer)
   target_include_directories(uvms_mujoco_peer PUBLIC ${UVMS_SOURCE_ROOT})
   target_link_libraries(uvms_mujoco_peer PUBLIC uvms_plant mujoco::mujoco)
 endif()
+
+# uvms_mujoco_trial: whole trials of a study on MuJoCo's rigid tree, driven by our controllers
+# (mujoco_trial.h), for the trial peer benchmark, the rigid work-precision diagram and their test.
+if(UVMS_WITH_MUJOCO AND NOT TARGET uvms_mujoco_trial)
+  add_library(uvms_mujoco_trial STATIC ${UVMS_SOURCE_ROOT}/benchmarks/mujoco_trial.cc)
+  target_link_libraries(uvms_mujoco_trial PUBLIC uvms_mujoco_peer uvms_simulation)
+endif()

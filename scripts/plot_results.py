@@ -56,7 +56,7 @@ import numpy as np  # noqa: E402
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from uvms_tools import (DOF_SYMBOLS, DOF_UNITS, TAU_COLUMNS, TAU_TEX, TAU_UNITS,  # noqa: E402
-                        XI_COLUMNS, load_tables, read_trace, with_fallback)
+                        XI_COLUMNS, iter_rows, load_tables, read_trace, with_fallback)
 
 DPI = 110
 XI = XI_COLUMNS  # "x_m" ... "q2_rad"
@@ -707,6 +707,10 @@ def main(argv=None):
 
     tables, tune_tables = load_tables(args.results, note)
     results = {study: doc for study, (_, doc) in tables.items()}
+    for study, (path, doc) in tables.items():
+        if "trials_file" in doc:  # rows streamed beside the table: only the plotted metrics
+            plotted = [m for m, _ in HEADLINE] + [m for m, _ in FALLBACK.values()]
+            doc["trials"] = list(iter_rows(doc, path, plotted))
     tunes = [dict(doc, _path=path) for path, doc in tune_tables]
     traces = find_traces(args.traces, results) if os.path.isdir(args.traces) else {}
     os.makedirs(args.out, exist_ok=True)

@@ -200,6 +200,31 @@ def load_tables(folder, warn=None):
     return results, tunes
 
 
+def iter_rows(doc, path, metrics=None):
+    """The rows of result table `doc` (read from `path`), one at a time: its "trials", or the
+    lines of the JSON Lines file its "trials_file" names (written by `uvmsbench run --rows`,
+    relative to the table's folder), read lazily so that a large campaign is never held whole.
+    With `metrics` (names), each row keeps only those of its metrics."""
+    keep = None if metrics is None else set(metrics)
+
+    def trimmed(row):
+        if keep is not None:
+            row["metrics"] = {k: v for k, v in row["metrics"].items() if k in keep}
+        return row
+
+    if "trials_file" not in doc:
+        for row in doc["trials"]:
+            yield trimmed(dict(row)) if keep is not None else row
+        return
+    rows_path = os.path.join(os.path.dirname(path), doc["trials_file"]["path"])
+    with open(rows_path, encoding="utf-8") as f:
+        header = json.loads(f.readline(), parse_constant=reject_constant)
+        if header.get("schema") != "uvmsbench.rows/1":
+            raise ValueError(f"{rows_path}: line 1: not a uvmsbench.rows/1 header")
+        for line in f:
+            yield trimmed(json.loads(line, parse_constant=reject_constant))
+
+
 def with_fallback(doc, columns, fallback):
     """columns [(metric, heading)], each metric that no controller of the table has replaced by
     fallback[metric] if there is one (an older table's effort_N2_s for mean_square_input_N2)."""

@@ -19,6 +19,10 @@ counts that agree with the rows, statistics for every metric in the rows, paired
 between known controllers, per-DOF vectors as long as the initial state. A tune table's
 evaluations and indices are checked likewise.
 
+A table written with `uvmsbench run ... --rows ROWS.jsonl` names its rows file in "trials_file"
+instead of holding "trials": that file is read line by line, its header checked and every row
+validated against the result schema's row, and the same cross-checks run on its rows.
+
 Exit codes: 0 every file valid, 1 some file invalid (each error on stderr as one line
 "FILE: /json/pointer: message", the message naming the value and what was expected), 2 bad
 usage or a broken schema. Deterministic: files in sorted order, errors in document order.
@@ -36,6 +40,8 @@ import jsonschema  # noqa: E402  (python3-jsonschema)
 from uvms_tools import collect, load_json  # noqa: E402
 
 MAX_ERRORS_PER_FILE = 25
+# The key of the validator of one line of a rows file (not a table's "schema").
+ROW_LINE = "uvmsbench.rows/1 line"
 
 # The keywords of draft 2020-12 that carry no assertion (core, meta-data, content, format).
 ANNOTATIONS = {
@@ -471,7 +477,52 @@ def load_schemas(folder):
         if table in validators:
             raise SchemaError(f"{path}: a second schema for {table!r}")
         validators[table] = Validator(schema, path, store)
+    # The lines of a rows file (`run --rows`) are the result schema's rows.
+    result = validators.get("uvmsbench.result/1")
+    if result is not None:
+        row = {"$id": "https://uvmsbench.invalid/results/rows.line",
+               "$ref": os.path.basename(result.path) + "#/$defs/trial_row"}
+        validators[ROW_LINE] = Validator(row, result.path, store)
     return validators
+
+
+def read_rows_file(path, doc, validators):
+    """The rows of a table written with `run --rows`, from the JSON Lines file its trials_file
+    names, each line checked against the row schema as it is read. Returns (rows, error lines);
+    each row keeps what the cross-checks read, its metric names shared between rows that have
+    the same ones, so that a large file is never held as parsed JSON."""
+    reference = doc["trials_file"]
+    rows_path = os.path.join(os.path.dirname(path), reference["path"])
+    rows, errors, shared = [], [], {}
+    try:
+        with open(rows_path, encoding="utf-8") as f:
+            for number, line in enumerate(f, start=1):
+                try:
+                    value = json.loads(line)
+                except ValueError as e:
+                    errors.append(f"{rows_path}: line {number}: not valid JSON: {e}")
+                    break
+                if number == 1:
+                    want = {"schema": "uvmsbench.rows/1", "study": doc["study"]["name"]}
+                    if value != want:
+                        errors.append(f"{rows_path}: line 1: {describe(value)}: expected the "
+                                      f"header {json.dumps(want)}")
+                        break
+                    continue
+                found = validators[ROW_LINE].errors(value)
+                if found:
+                    errors += [f"{rows_path}: line {number}: {pointer(p)}: {m}" for p, m in found]
+                    break
+                names = frozenset(value["metrics"])
+                value["metrics"] = shared.setdefault(names, names)
+                rows.append(value)
+    except OSError as e:
+        return [], [f"{path}: /trials_file/path: {reference['path']!r}: unreadable rows file: "
+                    f"{e.strerror}"]
+    if not errors and len(rows) != reference["rows"]:
+        errors.append(f"{path}: /trials_file/rows: {reference['rows']}, but {rows_path} has "
+                      f"{len(rows)} rows")
+    return rows, errors
 
 
 def validate_file(path, validators):
@@ -485,10 +536,15 @@ def validate_file(path, validators):
     if not isinstance(doc, dict):
         return [f"{path}: /: expected an object with a \"schema\" key, got {json_type(doc)}"]
     table = doc.get("schema")
-    if table not in validators:
-        known = ", ".join(sorted(validators)) or "none"
+    if table not in validators or table == ROW_LINE:
+        known = ", ".join(sorted(set(validators) - {ROW_LINE})) or "none"
         return [f"{path}: /schema: {describe(table)} names no known schema (known: {known})"]
     errors = validators[table].errors(doc)
+    if not errors and "trials_file" in doc:
+        rows, row_errors = read_rows_file(path, doc, validators)
+        if row_errors:
+            return row_errors[:MAX_ERRORS_PER_FILE]
+        doc = dict(doc, trials=rows)
     if not errors and table in CONSISTENCY:
         errors = CONSISTENCY[table](doc)
     lines = [f"{path}: {pointer(p)}: {m}" for p, m in errors[:MAX_ERRORS_PER_FILE]]

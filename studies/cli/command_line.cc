@@ -118,18 +118,34 @@ std::string ReadTextFile(const std::string& path) {
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = TemporaryPath(path);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + temporary);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("write failed: " + temporary);
+  AtomicFile file(path);
+  file.stream() << text;
+  file.Commit();
+}
+
+AtomicFile::AtomicFile(const std::string& path)
+    : path_(path),
+      temporary_(TemporaryPath(path)),
+      out_(temporary_, std::ios::binary | std::ios::trunc) {
+  if (!out_) throw std::runtime_error("cannot write " + temporary_);
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    out_.close();
+    std::remove(temporary_.c_str());
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot rename " + temporary + " to " + path);
+}
+
+void AtomicFile::Commit() {
+  out_.flush();
+  if (!out_) throw std::runtime_error("write failed: " + temporary_);
+  out_.close();
+  if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    std::remove(temporary_.c_str());
+    throw std::runtime_error("cannot rename " + temporary_ + " to " + path_);
   }
+  committed_ = true;
 }
 
 }  // namespace uvms::cli

@@ -2,6 +2,7 @@
 // Small helpers shared by the subcommands of `uvmsbench`.
 
 #include <cstdint>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -41,6 +42,24 @@ class Arguments {
 /// Writes text to `path` through a temporary file renamed into place, so that a crash never
 /// leaves a truncated file. Throws std::runtime_error on failure.
 void WriteFileAtomically(const std::string& path, const std::string& text);
+
+/// A file written through a temporary one (PATH.tmp.PID) that Commit() renames into place, for
+/// text too large to hold whole: stream() is open for writing until then. Without Commit() the
+/// destructor removes the temporary file. Throws std::runtime_error on failure.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  std::ostream& stream() { return out_; }
+  void Commit();
+
+ private:
+  std::string path_, temporary_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
 
 /// Refuses (InputError, before any work) an output path WriteFileAtomically could not write:
 /// "PATH: /: not writable (REASON): expected a path in an existing, writable directory". It

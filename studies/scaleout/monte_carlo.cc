@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
-#include <map>
 #include <stdexcept>
 #include <type_traits>
 
@@ -70,19 +69,25 @@ TrialResult TrialResultFromBytes(const std::string& in) {
   return r;
 }
 
-// Every scalar metric of a trial by name, non-finite values as NaN: what the table's row writes
-// (as null) and what the statistics read.
-std::map<std::string, double> NamedMetrics(const TrialResult& result, const DofVocabulary& dofs) {
-  std::map<std::string, double> out;
-  for (const auto& [name, value] : ScalarMetrics(result.metrics, dofs)) {
-    out[name] = std::isfinite(value) ? value : std::nan("");
-  }
-  return out;
+// A row as the table writes it, from its parts.
+nlohmann::json RowJson(const std::string& label, const std::int64_t trial, bool ok,
+                       double failure_time_s, const std::string& failure_reason,
+                       nlohmann::json metrics, const SolverStatistics& solver) {
+  return {
+      {"controller", label},
+      {"trial", trial},
+      {"status", ok ? "ok" : "failed"},
+      {"failure_time_s", ok ? nlohmann::json() : FiniteOrNull(failure_time_s)},
+      {"failure_reason", failure_reason},
+      {"metrics", std::move(metrics)},
+      {"solver", nlohmann::json(solver)},
+  };
 }
 
-double NamedMetric(const std::map<std::string, double>& metrics, const std::string& name) {
-  const auto it = metrics.find(name);
-  return it == metrics.end() ? std::nan("") : it->second;
+// A metric as the statistics read it: NaN where the row lacks it or its value is not finite.
+double StatisticsValue(const TrialTable& table, std::size_t row, std::size_t metric) {
+  const double value = table.value(row, metric);
+  return table.has(row, metric) && std::isfinite(value) ? value : std::nan("");
 }
 
 }  // namespace
@@ -92,19 +97,63 @@ nlohmann::json TrialRow(const Study& study, const DofVocabulary& dofs, const Tri
   for (const auto& [name, value] : ScalarMetrics(result.metrics, dofs)) {
     metrics[name] = FiniteOrNull(value);
   }
-  return {
-      {"controller", study.controllers[result.controller].label},
-      {"trial", result.trial},
-      {"status", result.ok ? "ok" : "failed"},
-      {"failure_time_s", result.ok ? nlohmann::json() : FiniteOrNull(result.failure_time_s)},
-      {"failure_reason", result.failure_reason},
-      {"metrics", metrics},
-      {"solver", nlohmann::json(result.solver)},
-  };
+  return RowJson(study.controllers[result.controller].label, result.trial, result.ok,
+                 result.failure_time_s, result.failure_reason, std::move(metrics), result.solver);
 }
 
-std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry& registry,
-                                   int threads, bool show_progress, Checkpoint* checkpoint) {
+TrialTable::TrialTable(const Study& study)
+    : study_(&study), dofs_(study.Vocabulary()), names_(MetricNames(dofs_)) {
+  // A complete table's size is known: reserved once, it never holds twice its rows while growing.
+  const std::size_t rows = study.controllers.size() * static_cast<std::size_t>(study.trials);
+  rows_.reserve(rows);
+  values_.reserve(rows * names_.size());
+  present_.reserve(rows * names_.size());
+}
+
+void TrialTable::Append(const TrialResult& result) {
+  rows_.push_back(RowFields{.controller = result.controller,
+                            .trial = result.trial,
+                            .ok = result.ok,
+                            .failure_time_s = result.failure_time_s,
+                            .failure_reason = result.failure_reason,
+                            .solver = result.solver});
+  const std::size_t k = names_.size();
+  values_.resize(values_.size() + k, std::nan(""));
+  present_.resize(present_.size() + k, 0);
+  double* values = values_.data() + values_.size() - k;
+  std::uint8_t* present = present_.data() + present_.size() - k;
+  // ScalarMetrics names a subsequence of MetricNames, in the same order.
+  std::size_t m = 0;
+  for (const auto& [name, value] : ScalarMetrics(result.metrics, dofs_)) {
+    while (m < k && names_[m] != name) ++m;
+    if (m == k) throw std::logic_error("TrialTable: metric '" + name + "' not in MetricNames");
+    values[m] = value;
+    present[m] = 1;
+    ++m;
+  }
+  total_wall_time_s_ += result.wall_time_s;
+}
+
+nlohmann::json TrialTable::Row(std::size_t i) const {
+  const RowFields& row = rows_[i];
+  nlohmann::json metrics = nlohmann::json::object();
+  for (std::size_t m = 0; m < names_.size(); ++m) {
+    if (has(i, m)) metrics[names_[m]] = FiniteOrNull(value(i, m));
+  }
+  return RowJson(study_->controllers[row.controller].label, row.trial, row.ok, row.failure_time_s,
+                 row.failure_reason, std::move(metrics), row.solver);
+}
+
+std::size_t TrialTable::metric_index(const std::string& name) const {
+  for (std::size_t m = 0; m < names_.size(); ++m) {
+    if (names_[m] == name) return m;
+  }
+  throw std::out_of_range("no metric named '" + name + "'");
+}
+
+void RunTrials(const Study& study, const ControllerRegistry& registry, int threads,
+               bool show_progress, const std::function<void(TrialResult&&)>& sink,
+               Checkpoint* checkpoint) {
   const TrialRunner runner(study, registry);
   const std::int64_t trials = study.trials;
   const std::int64_t total = static_cast<std::int64_t>(study.controllers.size()) * trials;
@@ -119,17 +168,23 @@ std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry&
     if (done >= n) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
-  const std::vector<std::string> bytes = parallel::DistributedMap(
+  parallel::DistributedStream(
       total, threads,
       [&](std::int64_t w) {
         return TrialResultToBytes(runner.Run(static_cast<std::size_t>(w / trials),
                                              study.first_trial + w % trials, nullptr));
       },
+      [&](std::int64_t, std::string&& bytes) { sink(TrialResultFromBytes(bytes)); },
       show_progress ? std::function<void(std::int64_t, std::int64_t)>(progress) : nullptr,
       checkpoint, "trials");
+}
+
+std::vector<TrialResult> RunTrials(const Study& study, const ControllerRegistry& registry,
+                                   int threads, bool show_progress, Checkpoint* checkpoint) {
   std::vector<TrialResult> results;
-  results.reserve(bytes.size());
-  for (const std::string& b : bytes) results.push_back(TrialResultFromBytes(b));
+  RunTrials(
+      study, registry, threads, show_progress,
+      [&](TrialResult&& result) { results.push_back(std::move(result)); }, checkpoint);
   return results;
 }
 
@@ -163,29 +218,30 @@ std::vector<std::string> HeadlineMetrics(const Study& study) {
   return names;
 }
 
-nlohmann::json SummarizeControllers(const Study& study, const std::vector<TrialResult>& results) {
+nlohmann::json SummarizeControllers(const Study& study, const TrialTable& table) {
   nlohmann::json out = nlohmann::json::array();
   const std::size_t trials = static_cast<std::size_t>(study.trials);
-  const DofVocabulary dofs = study.Vocabulary();
+  std::vector<double> samples;
+  samples.reserve(trials);
   for (std::size_t c = 0; c < study.controllers.size(); ++c) {
     const ControllerSpec& spec = study.controllers[c];
     nlohmann::json failures = nlohmann::json::array();
-    std::map<std::string, std::vector<double>> samples;
-    std::vector<std::string> order;
-    for (std::size_t i = 0; i < trials; ++i) {
-      const TrialResult& result = results[c * trials + i];
-      if (!result.ok) {
-        failures.push_back({{"trial", result.trial},
-                            {"time_s", FiniteOrNull(result.failure_time_s)},
-                            {"reason", result.failure_reason}});
-      }
-      for (const auto& [name, value] : NamedMetrics(result, dofs)) {
-        if (!samples.count(name)) order.push_back(name);
-        samples[name].push_back(value);
+    for (std::size_t i = c * trials; i < (c + 1) * trials; ++i) {
+      if (!table.ok(i)) {
+        failures.push_back({{"trial", table.trial(i)},
+                            {"time_s", FiniteOrNull(table.failure_time_s(i))},
+                            {"reason", table.failure_reason(i)}});
       }
     }
+    // Each metric over the trials that have it (a column of doubles).
     nlohmann::json statistics = nlohmann::json::object();
-    for (const std::string& name : order) statistics[name] = ToJson(Summarize(samples[name]));
+    for (std::size_t m = 0; m < table.metric_names().size(); ++m) {
+      samples.clear();
+      for (std::size_t i = c * trials; i < (c + 1) * trials; ++i) {
+        if (table.has(i, m)) samples.push_back(StatisticsValue(table, i, m));
+      }
+      if (!samples.empty()) statistics[table.metric_names()[m]] = ToJson(Summarize(samples));
+    }
     out.push_back({{"label", spec.label},
                    {"name", spec.name},
                    {"params", spec.params},
@@ -197,21 +253,18 @@ nlohmann::json SummarizeControllers(const Study& study, const std::vector<TrialR
   return out;
 }
 
-nlohmann::json PairedDifferences(const Study& study, const std::vector<TrialResult>& results) {
+nlohmann::json PairedDifferences(const Study& study, const TrialTable& table) {
   nlohmann::json out = nlohmann::json::array();
   const std::size_t trials = static_cast<std::size_t>(study.trials);
   const std::size_t n = study.controllers.size();
-  std::vector<std::map<std::string, double>> named;
-  named.reserve(results.size());
-  const DofVocabulary dofs = study.Vocabulary();
-  for (const TrialResult& result : results) named.push_back(NamedMetrics(result, dofs));
+  std::vector<double> x(trials), y(trials);
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = a + 1; b < n; ++b) {
       for (const std::string& metric : HeadlineMetrics(study)) {
-        std::vector<double> x(trials), y(trials);
+        const std::size_t m = table.metric_index(metric);
         for (std::size_t i = 0; i < trials; ++i) {
-          x[i] = NamedMetric(named[a * trials + i], metric);
-          y[i] = NamedMetric(named[b * trials + i], metric);
+          x[i] = StatisticsValue(table, a * trials + i, m);
+          y[i] = StatisticsValue(table, b * trials + i, m);
         }
         nlohmann::json entry = ToJson(ComparePaired(x, y));
         entry["a"] = study.controllers[a].label;
@@ -224,23 +277,26 @@ nlohmann::json PairedDifferences(const Study& study, const std::vector<TrialResu
   return out;
 }
 
-std::string FormatResultTable(const nlohmann::json& head, const Study& study,
-                              const std::vector<TrialResult>& results, const nlohmann::json& timing,
-                              const nlohmann::json& provenance) {
-  std::string text = "{\n";
+void WriteResultTable(std::ostream& out, const nlohmann::json& head, const TrialTable& table,
+                      bool inline_rows, const nlohmann::json& timing,
+                      const nlohmann::json& provenance) {
+  out << "{\n";
   for (auto it = head.begin(); it != head.end(); ++it) {
-    text += "  " + nlohmann::json(it.key()).dump() + ": " + it->dump(2) + ",\n";
+    out << "  " << nlohmann::json(it.key()).dump() << ": " << it->dump(2) << ",\n";
   }
-  text += "  \"trials\": [\n";
-  const DofVocabulary dofs = study.Vocabulary();
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    text +=
-        "    " + TrialRow(study, dofs, results[i]).dump() + (i + 1 < results.size() ? ",\n" : "\n");
+  if (inline_rows) {
+    out << "  \"trials\": [\n";
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      out << "    " << table.Row(i).dump() << (i + 1 < table.size() ? ",\n" : "\n");
+    }
+    out << "  ],\n";
   }
-  text += "  ],\n";
-  text += "  \"timing\": " + timing.dump() + ",\n";
-  text += "  \"provenance\": " + provenance.dump() + "\n}\n";
-  return text;
+  out << "  \"timing\": " << timing.dump() << ",\n";
+  out << "  \"provenance\": " << provenance.dump() << "\n}\n";
+}
+
+void WriteRowsHeader(std::ostream& out, const Study& study) {
+  out << nlohmann::json{{"schema", "uvmsbench.rows/1"}, {"study", study.name}}.dump() << "\n";
 }
 
 }  // namespace uvms

@@ -90,12 +90,14 @@ namespace {
 
 // Runs work(mine[k]) for every k on `threads` threads, except the items `checkpoint` already
 // holds; the first exception stops the others and is rethrown, and a stop request ends the call
-// with Interrupted. progress(done * ranks, n) on rank 0 estimates the global count.
+// with Interrupted. progress((done_before + done) * ranks, n) on rank 0 estimates the global
+// count, `done_before` being this rank's items finished in earlier rounds.
 std::vector<std::string> RunLocally(const std::vector<std::int64_t>& mine, std::int64_t n,
                                     int threads,
                                     const std::function<std::string(std::int64_t)>& work,
                                     const std::function<void(std::int64_t, std::int64_t)>& progress,
-                                    Checkpoint* checkpoint, std::int64_t map) {
+                                    Checkpoint* checkpoint, std::int64_t map,
+                                    std::int64_t done_before = 0) {
   const int rank = Rank(), ranks = Ranks();
   std::vector<std::string> local(mine.size());
   std::vector<std::size_t> todo;
@@ -108,7 +110,8 @@ std::vector<std::string> RunLocally(const std::vector<std::int64_t>& mine, std::
     }
   }
   std::atomic<std::size_t> next{0};
-  std::atomic<std::int64_t> done{static_cast<std::int64_t>(mine.size() - todo.size())};
+  std::atomic<std::int64_t> done{done_before +
+                                 static_cast<std::int64_t>(mine.size() - todo.size())};
   std::mutex progress_mutex;
   std::exception_ptr error;
   std::mutex error_mutex;
@@ -193,7 +196,82 @@ std::vector<std::string> GatherAll(const std::vector<std::string>& local, std::i
   }
   return results;
 }
+
+// Rank 0 gets the results of items [begin, end), ordered by item; the other ranks get nothing.
+// Rank r holds the items of the range with i % ranks == r (`local`, in that order). Lengths
+// first, then the bytes, both with Gatherv.
+std::vector<std::string> GatherToRoot(const std::vector<std::string>& local, std::int64_t begin,
+                                      std::int64_t end) {
+  const int rank = Rank(), ranks = Ranks();
+  std::vector<int> counts(ranks, 0), displacements(ranks, 0);
+  for (std::int64_t i = begin; i < end; ++i) ++counts[static_cast<int>(i % ranks)];
+  for (int r = 1; r < ranks; ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+  std::vector<long long> lengths(local.size());
+  std::string bytes;
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    lengths[k] = static_cast<long long>(local[k].size());
+    bytes += local[k];
+  }
+  std::vector<long long> all_lengths(rank == 0 ? static_cast<std::size_t>(end - begin) : 0);
+  MPI_Gatherv(lengths.data(), static_cast<int>(lengths.size()), MPI_LONG_LONG, all_lengths.data(),
+              counts.data(), displacements.data(), MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  std::vector<int> byte_counts(ranks, 0), byte_displacements(ranks, 0);
+  if (rank == 0) {
+    for (int r = 0; r < ranks; ++r) {
+      long long total = 0;
+      for (int k = 0; k < counts[r]; ++k) total += all_lengths[displacements[r] + k];
+      if (total > static_cast<long long>(std::numeric_limits<int>::max())) {
+        throw std::runtime_error("round too large for one MPI gather");
+      }
+      byte_counts[r] = static_cast<int>(total);
+    }
+    for (int r = 1; r < ranks; ++r) {
+      byte_displacements[r] = byte_displacements[r - 1] + byte_counts[r - 1];
+    }
+  }
+  std::string all_bytes(
+      rank == 0 ? static_cast<std::size_t>(byte_displacements[ranks - 1] + byte_counts[ranks - 1])
+                : 0,
+      '\0');
+  MPI_Gatherv(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, all_bytes.data(),
+              byte_counts.data(), byte_displacements.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::vector<std::string> results;
+  if (rank != 0) return results;
+  results.resize(static_cast<std::size_t>(end - begin));
+  // Item begin + j sits on rank (begin + j) % ranks, as that rank's k-th item of the range.
+  std::vector<std::size_t> offsets(ranks);
+  std::vector<int> taken(ranks, 0);
+  for (int r = 0; r < ranks; ++r) offsets[r] = static_cast<std::size_t>(byte_displacements[r]);
+  for (std::int64_t i = begin; i < end; ++i) {
+    const int r = static_cast<int>(i % ranks);
+    const std::size_t len = static_cast<std::size_t>(all_lengths[displacements[r] + taken[r]++]);
+    results[static_cast<std::size_t>(i - begin)] = all_bytes.substr(offsets[r], len);
+    offsets[r] += len;
+  }
+  return results;
+}
 #endif
+
+// RunLocally for the items of the rank, ending every rank at once when it fails under MPI (the
+// others would wait for it in the gather forever); a stop request is rethrown.
+std::vector<std::string> RunLocallyOrAbort(
+    const std::vector<std::int64_t>& mine, std::int64_t n, int threads,
+    const std::function<std::string(std::int64_t)>& work,
+    const std::function<void(std::int64_t, std::int64_t)>& progress, Checkpoint* checkpoint,
+    std::int64_t map, std::int64_t done_before) {
+  if (Ranks() == 1) {
+    return RunLocally(mine, n, threads, work, progress, checkpoint, map, done_before);
+  }
+  try {
+    return RunLocally(mine, n, threads, work, progress, checkpoint, map, done_before);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const InputError& e) {
+    AbortAllRanks(2, e.what());
+  } catch (const std::exception& e) {
+    AbortAllRanks(1, e.what());
+  }
+}
 
 }  // namespace
 
@@ -204,22 +282,56 @@ std::vector<std::string> DistributedMap(
   const std::int64_t map = checkpoint ? checkpoint->BeginMap(tag) : -1;
   std::vector<std::int64_t> mine;
   for (std::int64_t i = Rank(); i < n; i += Ranks()) mine.push_back(i);
-  if (Ranks() == 1) return RunLocally(mine, n, threads, work, progress, checkpoint, map);
-  std::vector<std::string> local;
-  try {
-    local = RunLocally(mine, n, threads, work, progress, checkpoint, map);
-  } catch (const Interrupted&) {
-    throw;
-  } catch (const InputError& e) {
-    AbortAllRanks(2, e.what());
-  } catch (const std::exception& e) {
-    AbortAllRanks(1, e.what());
-  }
+  std::vector<std::string> local =
+      RunLocallyOrAbort(mine, n, threads, work, progress, checkpoint, map, 0);
+  if (Ranks() == 1) return local;
 #ifdef UVMS_WITH_MPI
   return GatherAll(local, n);
 #else
   throw std::logic_error("more than one rank without MPI");
 #endif
+}
+
+void DistributedStream(std::int64_t n, int threads,
+                       const std::function<std::string(std::int64_t)>& work,
+                       const std::function<void(std::int64_t, std::string&&)>& sink,
+                       const std::function<void(std::int64_t, std::int64_t)>& progress,
+                       Checkpoint* checkpoint, std::string_view tag, std::int64_t round_items) {
+  if (const char* text = std::getenv("UVMS_STREAM_ROUND_ITEMS")) {
+    char* end = nullptr;
+    const long long value = std::strtoll(text, &end, 10);
+    if (end == text || *end != '\0' || value < 1) {
+      throw InputError(FormatInputError("environment", "UVMS_STREAM_ROUND_ITEMS", text,
+                                        "a positive integer (items per gather round)"));
+    }
+    round_items = value;
+  }
+  if (round_items < 1) throw std::invalid_argument("DistributedStream: round_items < 1");
+  const std::int64_t map = checkpoint ? checkpoint->BeginMap(tag) : -1;
+  std::int64_t done_before = 0;
+  for (std::int64_t begin = 0; begin < n; begin += round_items) {
+    const std::int64_t end = std::min(n, begin + round_items);
+    std::vector<std::int64_t> mine;
+    for (std::int64_t i = begin; i < end; ++i) {
+      if (i % Ranks() == Rank()) mine.push_back(i);
+    }
+    std::vector<std::string> local =
+        RunLocallyOrAbort(mine, n, threads, work, progress, checkpoint, map, done_before);
+    done_before += static_cast<std::int64_t>(mine.size());
+    if (Ranks() == 1) {
+      for (std::size_t k = 0; k < local.size(); ++k) sink(mine[k], std::move(local[k]));
+      continue;
+    }
+#ifdef UVMS_WITH_MPI
+    std::vector<std::string> round = GatherToRoot(local, begin, end);
+    local.clear();
+    for (std::size_t j = 0; j < round.size(); ++j) {
+      sink(begin + static_cast<std::int64_t>(j), std::move(round[j]));
+    }
+#else
+    throw std::logic_error("more than one rank without MPI");
+#endif
+  }
 }
 
 }  // namespace uvms::parallel

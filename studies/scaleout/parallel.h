@@ -58,4 +58,25 @@ std::vector<std::string> DistributedMap(
     const std::function<void(std::int64_t, std::int64_t)>& progress = {},
     Checkpoint* checkpoint = nullptr, std::string_view tag = "");
 
+/// Items per round of DistributedStream: enough that the threads' idle tail at a round's end is
+/// a small share (a few trials in a thousand per thread), few enough that a round of trial
+/// results is a few MB.
+inline constexpr std::int64_t kStreamRoundItems = 1024;
+
+/// Computes work(i) for every i in [0, n) as DistributedMap does (the same ranks, threads,
+/// checkpoint, stop request and failures), but for a writer: the results reach rank 0 alone,
+/// handed to `sink(i, bytes)` in order of i, and no rank holds more than one round of them. The
+/// items go in rounds of `round_items` consecutive indices; each round is computed (rank r
+/// taking its i % ranks == r) and then gathered to rank 0, whose sink sees it before the next
+/// round starts. Every rank returns once the last round is gathered; `sink` is called on rank 0
+/// only. The memory of a rank is thus one round's results, whatever n is. The environment
+/// variable UVMS_STREAM_ROUND_ITEMS, a positive integer, replaces `round_items` (for tests of
+/// several rounds on small campaigns; the results never depend on it).
+void DistributedStream(std::int64_t n, int threads,
+                       const std::function<std::string(std::int64_t)>& work,
+                       const std::function<void(std::int64_t, std::string&&)>& sink,
+                       const std::function<void(std::int64_t, std::int64_t)>& progress = {},
+                       Checkpoint* checkpoint = nullptr, std::string_view tag = "",
+                       std::int64_t round_items = kStreamRoundItems);
+
 }  // namespace uvms::parallel

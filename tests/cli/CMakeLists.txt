@@ -4,8 +4,8 @@ uvms_add_test(trial_test SOURCES trial_test.cc LIBS uvms_cli uvms_test_support)
 
 set(UVMS_PYTHON /usr/bin/python3)
 set(UVMS_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py)
-foreach(case version model_command bad_input simulate_trace run_determinism replay failed_trial
-    plugin published_reproduces)
+foreach(case version model_command bad_input simulate_trace run_determinism run_rows replay
+    failed_trial plugin published_reproduces)
   add_test(NAME cli.${case}
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case ${case}
@@ -17,6 +17,10 @@ if(UVMS_WITH_MPI)
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case run_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
   set_tests_properties(cli.run_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout})
+  add_test(NAME cli.run_mpi_rounds
+    COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
+      --source ${UVMS_SOURCE_ROOT} --case run_mpi_rounds --mpiexec ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.run_mpi_rounds PROPERTIES TIMEOUT ${uvms_cli_timeout})
   add_test(NAME cli.tune_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case tune_mpi --mpiexec ${MPIEXEC_EXECUTABLE})

@@ -197,6 +197,65 @@ def case_run_mpi(a):
               "2 MPI ranks give the same table as one process, byte for byte")
 
 
+def case_run_mpi_rounds(a):
+    """The rows reach the writer rank in rounds (UVMS_STREAM_ROUND_ITEMS items each): 9 rows in
+    rounds of 4, 4 and 1 on 2 ranks give the one-process table, byte for byte."""
+    with tempfile.TemporaryDirectory() as tmp:
+        study = shortened_mc(a, tmp, trials=3)
+        serial, ranks = os.path.join(tmp, "serial.json"), os.path.join(tmp, "ranks.json")
+        run(a.binary, "run", study, "--out", serial, "--threads", "2")
+        env = dict(os.environ, UVMS_STREAM_ROUND_ITEMS="4")
+        proc = subprocess.run([a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2",
+                               "-x", "UVMS_STREAM_ROUND_ITEMS", a.binary, "run", study, "--out",
+                               ranks, "--threads", "1"], capture_output=True, text=True, env=env)
+        check(proc.returncode == 0, f"mpirun ran run: {proc.stderr[-2000:]}")
+        check(json.load(open(ranks))["timing"]["ranks"] == 2, "two ranks took part")
+        check(read_without_timing(serial) == read_without_timing(ranks),
+              "3 gather rounds on 2 MPI ranks give the one-process table, byte for byte")
+        bad = dict(os.environ, UVMS_STREAM_ROUND_ITEMS="0")
+        proc = run(a.binary, "run", study, "--out", os.path.join(tmp, "bad.json"), expect=2,
+                   env=bad)
+        check("UVMS_STREAM_ROUND_ITEMS" in proc.stderr and "positive integer" in proc.stderr,
+              f"a bad round size is refused: {proc.stderr}")
+
+
+def case_run_rows(a):
+    """`run --rows` streams the rows to a JSON Lines file beside a table that names it: the
+    rows are the inline table's, line for line, the rest of the table is the same, and
+    validate_results.py reads the pair."""
+    with tempfile.TemporaryDirectory() as tmp:
+        study = shortened_mc(a, tmp, trials=3)
+        inline, split = os.path.join(tmp, "inline.json"), os.path.join(tmp, "split.json")
+        rows = os.path.join(tmp, "rows", "split.rows.jsonl")
+        os.makedirs(os.path.dirname(rows))
+        env = dict(os.environ, UVMS_STREAM_ROUND_ITEMS="2")
+        run(a.binary, "run", study, "--out", inline, "--threads", "2")
+        run(a.binary, "run", study, "--out", split, "--rows", rows, "--threads", "2", env=env)
+        one, two = json.load(open(inline)), json.load(open(split))
+        check(two["trials_file"] == {"path": "rows/split.rows.jsonl", "schema": "uvmsbench.rows/1",
+                                     "rows": 9}, f"the table names its rows: {two.get('trials_file')}")
+        lines = open(rows).read().splitlines()
+        check(json.loads(lines[0]) == {"schema": "uvmsbench.rows/1", "study": one["study"]["name"]},
+              f"the rows file's header: {lines[0]}")
+        inline_rows = [l.strip().rstrip(",") for l in open(inline).read().splitlines()
+                       if l.startswith('    {"controller"')]
+        check(lines[1:] == inline_rows, "each line is the inline table's row, byte for byte")
+        rest = {k: v for k, v in deterministic_part(two).items() if k != "trials_file"}
+        check(rest == {k: v for k, v in deterministic_part(one).items() if k != "trials"},
+              "the table is otherwise the inline one")
+        check(not [n for n in os.listdir(tmp) if ".tmp." in n], "no temporary file left")
+        validate = os.path.join(a.source, "scripts", "validate_results.py")
+        proc = subprocess.run(["/usr/bin/python3", validate, split, inline], capture_output=True,
+                              text=True)
+        check(proc.returncode == 0, f"validate_results reads the rows file: {proc.stderr}")
+        with open(rows, "a") as f:
+            f.write(lines[-1] + "\n")
+        proc = subprocess.run(["/usr/bin/python3", validate, split], capture_output=True,
+                              text=True)
+        check(proc.returncode == 1 and "/trials_file/rows: 9, but" in proc.stderr,
+              f"a rows file with a row too many is refused: {proc.stderr}")
+
+
 def case_tune_mpi(a):
     """A small tuning gives the same file on 2 MPI ranks as in one process (outside timing and
     provenance): every rank drives NLopt identically and gathers every trial."""

@@ -8,5 +8,11 @@ uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_cli)
 uvms_add_test(studies_designed_gains_test SOURCES designed_gains_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_study_test SOURCES study_test.cc LIBS uvms_simulation)
 uvms_add_test(studies_checkpoint_test SOURCES checkpoint_test.cc LIBS uvms_scaleout)
+uvms_add_test(studies_monte_carlo_test SOURCES monte_carlo_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_thruster_trial_test SOURCES thruster_trial_test.cc
   LIBS uvms_simulation uvms_test_support)
+# A whole trial on MuJoCo's rigid tree against ours (benchmarks/mujoco_trial.h; issue 14).
+if(UVMS_WITH_MUJOCO)
+  include(${UVMS_SOURCE_ROOT}/benchmarks/mujoco_peer.cmake)
+  uvms_add_test(studies_mujoco_trial_test SOURCES mujoco_trial_test.cc LIBS uvms_mujoco_trial)
+endif()

@@ -1,5 +1,5 @@
 // The checkpoint of a campaign (studies/scaleout/checkpoint.h): its encoding, its identity, a
-// torn last line, and DistributedMap taking back what it holds.
+// torn last line, and DistributedMap and DistributedStream taking back what it holds.
 
 #include "studies/scaleout/checkpoint.h"
 
@@ -164,6 +164,70 @@ TEST_F(CheckpointTest, RefusesAFolderItCannotWrite) {
             missing +
                 ": /: not writable (No such file or directory): expected a path in an existing, "
                 "writable directory");
+}
+
+TEST(DistributedStreamTest, HandsEveryResultOverInOrderWhateverTheRounds) {
+  const auto work = [](std::int64_t i) { return "item " + std::to_string(i * i); };
+  const std::vector<std::string> mapped = parallel::DistributedMap(11, 2, work);
+  for (const std::int64_t round : {1, 3, 4, 11, 1024}) {
+    std::vector<std::int64_t> order;
+    std::vector<std::string> streamed;
+    parallel::DistributedStream(
+        11, 2, work,
+        [&](std::int64_t i, std::string&& bytes) {
+          order.push_back(i);
+          streamed.push_back(std::move(bytes));
+        },
+        {}, nullptr, "", round);
+    std::vector<std::int64_t> expected(11);
+    for (std::int64_t i = 0; i < 11; ++i) expected[i] = i;
+    EXPECT_EQ(order, expected) << "rounds of " << round;
+    EXPECT_EQ(streamed, mapped) << "rounds of " << round;
+  }
+  EXPECT_THROW(parallel::DistributedStream(
+                   3, 1, work, [](std::int64_t, std::string&&) {}, {}, nullptr, "", 0),
+               std::invalid_argument);
+}
+
+TEST(DistributedStreamTest, CountsProgressAcrossRounds) {
+  std::vector<std::int64_t> seen;
+  parallel::DistributedStream(
+      7, 1, [](std::int64_t i) { return std::to_string(i); }, [](std::int64_t, std::string&&) {},
+      [&](std::int64_t done, std::int64_t n) {
+        EXPECT_EQ(n, 7);
+        seen.push_back(done);
+      },
+      nullptr, "", 3);
+  EXPECT_EQ(seen, (std::vector<std::int64_t>{1, 2, 3, 4, 5, 6, 7}));
+}
+
+TEST_F(CheckpointTest, DistributedStreamComputesOnlyWhatTheCheckpointLacks) {
+  std::atomic<int> computed{0};
+  const auto work = [&](std::int64_t i) {
+    ++computed;
+    return "item " + std::to_string(i);
+  };
+  std::vector<std::string> first;
+  const auto collect = [](std::vector<std::string>* out) {
+    return [out](std::int64_t, std::string&& bytes) { out->push_back(std::move(bytes)); };
+  };
+  {
+    auto checkpoint = Checkpoint::Open(path_, Identity(), false);
+    parallel::DistributedStream(10, 2, work, collect(&first), {}, checkpoint.get(), "tag", 3);
+  }
+  EXPECT_EQ(computed.load(), 10);
+  // Keep the header and 5 items, as if the run had been killed in its second round.
+  std::string text = Text();
+  std::size_t cut = 0;
+  for (int line = 0; line < 6; ++line) cut = text.find('\n', cut) + 1;
+  std::filesystem::resize_file(path_, cut);
+  computed = 0;
+  auto resumed = Checkpoint::Open(path_, Identity(), true);
+  EXPECT_EQ(resumed->resumed_items(), 5);
+  std::vector<std::string> second;
+  parallel::DistributedStream(10, 2, work, collect(&second), {}, resumed.get(), "tag", 3);
+  EXPECT_EQ(second, first);
+  EXPECT_EQ(computed.load(), 5);
 }
 
 }  // namespace

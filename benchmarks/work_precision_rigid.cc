@@ -1,0 +1,285 @@
+// uvms_work_precision_rigid: the rigid case of the work-precision diagram (issue 14). The paper
+// trial (studies/paper_helix.json, smc_eal, trial 0: 100 s at 100 Hz, no current, no noise) on
+// the study's plant made rigid, the tree MuJoCo integrates, solved
+//   - as the reference: by our RK4 at max_substep_s = 5e-5 s (200 substeps per 10 ms sample);
+//   - by MuJoCo's RK4 (mjINT_RK4) at timesteps 10, 5, 2.5, 1.25, 0.625 and 0.3125 ms, and at
+//     1 ms and 0.05 ms, the physics cross-check: provenance.cross_check compares each with our
+//     RK4 at the same step (the reference itself at 0.05 ms);
+//   - by MuJoCo's semi-implicit Euler (mjINT_EULER) from 10 ms down, halving, until its errors
+//     are all below kEulerSmallRelativeError or a trial costs more than kEulerCostLimit times
+//     MuJoCo's RK4 at the study's 2 substeps (5 ms);
+//   - by our RK4 at 1, 2, 4 and 8 substeps per sample.
+// MuJoCo's trials are peer::MujocoTrialRunner's (mujoco_trial.h: our controller at every sample
+// from MuJoCo's state, tau held in the vehicle frame, or with --hold generalized as
+// qfrc_applied); ours are TrialRunner::Run on the same rigid study. Each point records the median
+// thread CPU time of a whole trial over --repeats runs (every repeat gives the same solution),
+// the evaluations of the dynamics (ours: RHS; MuJoCo's: 4 per RK4 step, 1 per Euler step), the
+// headline metrics and, for the tracking RMS, against the reference m_ref:
+//   error            = |m - m_ref|,
+//   relative_error   = |m - m_ref| / |m_ref|.
+// The file has the shape of uvms_work_precision's results/work_precision.json (one case, plant
+// "rigid"), so that one plotting script reads both.
+//
+//   uvms_work_precision_rigid [--out FILE] [--repeats N] [--hold body|generalized]
+// Exit status: 0 on success, 2 on bad arguments or input.
+
+#include <time.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "benchmarks/mujoco_trial.h"
+#include "studies/cli/provenance.h"
+#include "studies/simulation/study.h"
+#include "studies/simulation/trial.h"
+
+namespace uvms {
+namespace {
+
+constexpr char kStudyFile[] = "studies/paper_helix.json";
+constexpr char kController[] = "smc_eal";
+constexpr std::int64_t kTrial = 0;
+constexpr double kReferenceStep_s = 5e-5;
+constexpr int kReferenceSubsteps = 200;  // 5e-5 s in a 10 ms sample
+// MuJoCo's RK4 at 1 ms and at the reference's 0.05 ms, against ours at the same steps.
+constexpr std::array<int, 2> kCrossCheckSubsteps{10, kReferenceSubsteps};
+constexpr int kMaxRk4Substeps = 32;  // MuJoCo's RK4 from 10 ms to 0.3125 ms
+constexpr double kEulerSmallRelativeError = 1e-6;
+constexpr double kEulerCostLimit = 20.0;
+constexpr int kEulerMaxSubsteps = 4096;
+constexpr std::array<const char*, 3> kCompared{"rms_position_error_m", "rms_attitude_error_deg",
+                                               "rms_joint_error_deg"};
+
+const ControllerRegistry& Registry() {
+  static const ControllerRegistry registry = ControllerRegistry::BuiltIn();
+  return registry;
+}
+
+nlohmann::json Headline(const TrialMetrics& m) {
+  return {{"rms_position_error_m", m.position_error.rms},
+          {"rms_attitude_error_deg", m.attitude_error.rms},
+          {"rms_joint_error_deg", m.joint_error.rms},
+          {"tv_tau_per_s", m.tv_total_per_s},
+          {"mean_square_input_N2", m.mean_square_input_N2}};
+}
+
+// The shortest text that reads back as x: "0.01", "0.00125", "5e-05".
+std::string Shortest(double x) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, x).ptr;
+  return std::string(text, end);
+}
+
+// CPU time of the calling thread [s]: the trial runs on this thread, and other processes on a
+// loaded machine do not count in it.
+double ThreadCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+struct Measured {
+  TrialResult result;
+  double wall_time_s = 0.0;  ///< median thread CPU time of a trial [s]
+};
+
+Measured Measure(int repeats, const std::function<TrialResult()>& run) {
+  Measured m;
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const double start = ThreadCpuSeconds();
+    m.result = run();
+    times.push_back(ThreadCpuSeconds() - start);
+  }
+  std::sort(times.begin(), times.end());
+  m.wall_time_s = times[times.size() / 2];
+  return m;
+}
+
+// One point of the diagram; its largest relative error over kCompared in *worst (inf if failed).
+nlohmann::json Point(const std::string& family, const std::string& setting, const Measured& m,
+                     const nlohmann::json& reference, double* worst) {
+  nlohmann::json point = {{"family", family},
+                          {"setting", setting},
+                          {"wall_time_s", m.wall_time_s},
+                          {"rhs_evaluations", m.result.solver.rhs_evaluations},
+                          {"status", m.result.ok ? "ok" : "failed"}};
+  *worst = INFINITY;
+  if (m.result.ok) {
+    const nlohmann::json metrics = Headline(m.result.metrics);
+    nlohmann::json error, relative;
+    *worst = 0.0;
+    for (const char* name : kCompared) {
+      const double value = metrics[name], ref = reference[name];
+      error[name] = std::abs(value - ref);
+      relative[name] = std::abs(value - ref) / std::abs(ref);
+      *worst = std::max(*worst, relative[name].get<double>());
+    }
+    point["metrics"] = metrics;
+    point["error"] = error;
+    point["relative_error"] = relative;
+  } else {
+    point["failure_reason"] = m.result.failure_reason;
+  }
+  std::cerr << "  " << family << " " << setting << ": " << m.wall_time_s << " s, "
+            << m.result.solver.rhs_evaluations << " evaluations, relative error " << *worst << "\n";
+  return point;
+}
+
+int Main(int argc, char** argv) {
+  std::string out = "results/work_precision_rigid.json";
+  int repeats = 3;
+  peer::MujocoForceHold hold = peer::MujocoForceHold::kBodyFrame;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--out" && has_value) {
+      out = argv[++i];
+    } else if (arg == "--repeats" && has_value) {
+      repeats = std::atoi(argv[++i]);
+      if (repeats < 1) {
+        std::cerr << "uvms_work_precision_rigid: --repeats: " << argv[i]
+                  << ": expected an integer >= 1\n";
+        return 2;
+      }
+    } else if (arg == "--hold" && has_value) {
+      const std::string value = argv[++i];
+      if (value != "body" && value != "generalized") {
+        std::cerr << "uvms_work_precision_rigid: --hold: " << value
+                  << ": expected body or generalized\n";
+        return 2;
+      }
+      hold = value == "body" ? peer::MujocoForceHold::kBodyFrame
+                             : peer::MujocoForceHold::kGeneralizedForce;
+    } else {
+      std::cerr << "usage: uvms_work_precision_rigid [--out FILE] [--repeats N] "
+                   "[--hold body|generalized]\n";
+      return 2;
+    }
+  }
+
+  const std::string path = std::string(UVMS_SOURCE_DIR) + "/" + kStudyFile;
+  const double sample_period_s = peer::LoadPeerStudy(path, {}, false, Registry()).sample_period_s();
+  // Our rigid trial under `overrides`, `repeats` times.
+  const auto ours = [&](const std::vector<std::string>& overrides, int n) {
+    const Study study = peer::LoadPeerStudy(path, overrides, true, Registry());
+    const TrialRunner runner(study, Registry());
+    const std::size_t controller = study.ControllerIndex(kController);
+    return Measure(n, [&] { return runner.Run(controller, kTrial); });
+  };
+  // MuJoCo's trial at `substeps` per sample.
+  const Study rigid = peer::LoadPeerStudy(path, {}, true, Registry());
+  const auto theirs = [&](peer::MujocoIntegrator integrator, int substeps) {
+    peer::MujocoTrialRunner runner(rigid, Registry(), {integrator, substeps, hold});
+    const std::size_t controller = rigid.ControllerIndex(kController);
+    return Measure(repeats, [&] { return runner.Run(controller, kTrial); });
+  };
+
+  std::cerr << "reference: our rigid RK4 at " << kReferenceStep_s << " s\n";
+  const Measured reference = ours(
+      {"integrator.kind=rk4", "integrator.rk4.max_substep_s=" + Shortest(kReferenceStep_s)}, 1);
+  if (!reference.result.ok) {
+    std::cerr << "uvms_work_precision_rigid: the reference failed: "
+              << reference.result.failure_reason << "\n";
+    return 2;
+  }
+  const nlohmann::json reference_metrics = Headline(reference.result.metrics);
+
+  nlohmann::json points = nlohmann::json::array();
+  double worst = 0.0;
+  const auto timestep = [&](int substeps) {
+    return "timestep_s=" + Shortest(sample_period_s / substeps);
+  };
+  double rk4_cost_s = 0.0;  // MuJoCo's RK4 at the study's 2 substeps
+  for (int substeps = 1; substeps <= kMaxRk4Substeps; substeps *= 2) {
+    const Measured m = theirs(peer::MujocoIntegrator::kRk4, substeps);
+    if (substeps == 2) rk4_cost_s = m.wall_time_s;
+    points.push_back(Point("mujoco_rk4", timestep(substeps), m, reference_metrics, &worst));
+  }
+  // The physics cross-check: MuJoCo's RK4 and ours at the same small steps, 1 ms and 0.05 ms.
+  nlohmann::json cross_check = nlohmann::json::object();
+  for (const int substeps : kCrossCheckSubsteps) {
+    const Measured m = theirs(peer::MujocoIntegrator::kRk4, substeps);
+    points.push_back(Point("mujoco_rk4", timestep(substeps), m, reference_metrics, &worst));
+    const Measured o = substeps == kReferenceSubsteps
+                           ? reference
+                           : ours(peer::Rk4Overrides(sample_period_s, substeps), 1);
+    nlohmann::json relative;
+    for (const char* name : kCompared) {
+      const double a = Headline(o.result.metrics)[name], b = Headline(m.result.metrics)[name];
+      relative[name] = std::abs(b - a) / std::abs(a);
+    }
+    cross_check[timestep(substeps)] = {{"ours", Headline(o.result.metrics)},
+                                       {"mujoco", Headline(m.result.metrics)},
+                                       {"relative_difference", relative}};
+  }
+  for (int substeps = 1; substeps <= kEulerMaxSubsteps; substeps *= 2) {
+    const Measured m = theirs(peer::MujocoIntegrator::kEuler, substeps);
+    points.push_back(Point("mujoco_euler", timestep(substeps), m, reference_metrics, &worst));
+    if (worst < kEulerSmallRelativeError || m.wall_time_s > kEulerCostLimit * rk4_cost_s) break;
+  }
+  for (const int substeps : {1, 2, 4, 8}) {
+    points.push_back(Point("rk4", "substeps=" + std::to_string(substeps),
+                           ours(peer::Rk4Overrides(sample_period_s, substeps), repeats),
+                           reference_metrics, &worst));
+  }
+
+  const nlohmann::json the_case = {
+      {"name", std::string("paper_helix_rigid/") + kController + "/trial" + std::to_string(kTrial)},
+      {"study", kStudyFile},
+      {"controller", kController},
+      {"trial", kTrial},
+      {"plant", "rigid"},
+      {"reference",
+       {{"family", "rk4"},
+        {"setting", "max_substep_s=" + Shortest(kReferenceStep_s)},
+        {"rhs_evaluations", reference.result.solver.rhs_evaluations},
+        {"metrics", reference_metrics}}},
+      {"points", points}};
+  nlohmann::json provenance = BuildProvenance();
+  provenance["repeats"] = repeats;
+  provenance["timing"] =
+      "median thread CPU time of a whole trial (TrialRunner::Run, "
+      "peer::MujocoTrialRunner::Run) [s]";
+  provenance["mujoco_version"] = mj_version();
+  provenance["mujoco_force_hold"] =
+      hold == peer::MujocoForceHold::kBodyFrame
+          ? "body: tau held in the vehicle frame, written at every evaluation (mjcb_control)"
+          : "generalized: qfrc_applied = T^-T tau held over the sample";
+  provenance["cross_check"] = cross_check;
+  provenance["mujoco_euler_stop"] = "halving from 10 ms until every relative error < " +
+                                    Shortest(kEulerSmallRelativeError) + " or a trial costs > " +
+                                    Shortest(kEulerCostLimit) + "x MuJoCo's RK4 at 5 ms";
+  const nlohmann::json document = {{"schema", "uvmsbench.work_precision/1"},
+                                   {"cases", nlohmann::json::array({the_case})},
+                                   {"provenance", provenance}};
+  std::ofstream file(out);
+  file << document.dump(2) << "\n";
+  if (!file) {
+    std::cerr << "uvms_work_precision_rigid: cannot write " << out << "\n";
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace uvms
+
+int main(int argc, char** argv) {
+  try {
+    return uvms::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+}
