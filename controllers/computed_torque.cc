@@ -29,10 +29,12 @@ ComputedTorqueController::ComputedTorqueController(const CtcParameters& paramete
 
 DofVector ComputedTorqueController::DoStep(double /*t*/, double /*dt*/, const PlantState& measured,
                                            const Reference& reference) {
-  const TrackingError error = ComputeTrackingError(measured, reference);
+  // The vehicle's attitude once for the step's four kinematic maps (the same bits).
+  const VehicleAttitude attitude(measured.xi);
+  const TrackingError error = ComputeTrackingError(attitude, measured, reference);
   const DofVector xi_dd_ref = reference.xi_d_ddot + parameters_.kd.cwiseProduct(error.e_dot) +
                               parameters_.kp.cwiseProduct(error.e);
-  return InverseDynamicsInXi(nominal_model(), measured, xi_dd_ref);
+  return InverseDynamicsInXi(nominal_model(), attitude, measured, xi_dd_ref);
 }
 
 }  // namespace uvms

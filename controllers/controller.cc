@@ -1,6 +1,7 @@
 #include "controllers/controller.h"
 
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +11,7 @@
 namespace uvms {
 namespace {
 
-// Only reached on the error path, so building the message may allocate.
+// Only reached on the error path (after AllFinite below), so building the message may allocate.
 void RequireFinite(const DofVector& v, const char* name, int num_dof) {
   if (v.size() != num_dof) {
     throw std::invalid_argument(std::string("Controller::Step: ") + name + " has " +
@@ -24,6 +25,18 @@ void RequireFinite(const DofVector& v, const char* name, int num_dof) {
                                   " is not finite");
     }
   }
+}
+
+// True when every vector has num_dof entries, all finite: x * 0 is +-0 for a finite x and NaN for
+// an infinite or NaN one, so the sum of them all is +-0 exactly when every entry is finite. One
+// pass, no branch per entry; RequireFinite only runs to name the offender.
+bool AllFinite(std::initializer_list<const DofVector*> vectors, int num_dof) {
+  double probe = 0.0;
+  for (const DofVector* v : vectors) {
+    if (v->size() != num_dof) return false;
+    for (int i = 0; i < num_dof; ++i) probe += (*v)[i] * 0.0;
+  }
+  return probe == 0.0;
 }
 
 }  // namespace
@@ -53,11 +66,16 @@ DofVector Controller::Step(double t, const PlantState& measured, const Reference
     throw std::invalid_argument("Controller::Step: t = " + FormatNumber(t) + " is not finite");
   }
   const int n = nominal_->num_dof();
-  RequireFinite(measured.xi, "measured.xi", n);
-  RequireFinite(measured.zeta, "measured.zeta", n);
-  RequireFinite(reference.xi_d, "reference.xi_d", n);
-  RequireFinite(reference.xi_d_dot, "reference.xi_d_dot", n);
-  RequireFinite(reference.xi_d_ddot, "reference.xi_d_ddot", n);
+  if (!AllFinite({&measured.xi, &measured.zeta, &reference.xi_d, &reference.xi_d_dot,
+                  &reference.xi_d_ddot},
+                 n)) {
+    // Name the first offender, in this order.
+    RequireFinite(measured.xi, "measured.xi", n);
+    RequireFinite(measured.zeta, "measured.zeta", n);
+    RequireFinite(reference.xi_d, "reference.xi_d", n);
+    RequireFinite(reference.xi_d_dot, "reference.xi_d_dot", n);
+    RequireFinite(reference.xi_d_ddot, "reference.xi_d_ddot", n);
+  }
   if (has_previous_step_ && t < previous_t_) {
     throw std::invalid_argument("Controller::Step: t = " + FormatNumber(t) +
                                 " s is before the previous step's t = " +

@@ -77,12 +77,14 @@ SlidingModeController::SlidingModeController(std::shared_ptr<const UvmsModel> no
 
 DofVector SlidingModeController::DoStep(double /*t*/, double dt, const PlantState& measured,
                                         const Reference& reference) {
-  const TrackingError error = ComputeTrackingError(measured, reference);
+  // The vehicle's attitude once for the step's four kinematic maps (the same bits).
+  const VehicleAttitude attitude(measured.xi);
+  const TrackingError error = ComputeTrackingError(attitude, measured, reference);
   const DofVector s = c_.cwiseProduct(error.e) + error.e_dot;
   set_sliding_variable(s);
   const DofVector xi_dd_ref =
       reference.xi_d_ddot + c_.cwiseProduct(error.e_dot) + ReachingTerm(s, dt);
-  return InverseDynamicsInXi(nominal_model(), measured, xi_dd_ref);
+  return InverseDynamicsInXi(nominal_model(), attitude, measured, xi_dd_ref);
 }
 
 // --- smc_eal ---------------------------------------------------------------------------------

@@ -5,15 +5,25 @@
 namespace uvms {
 
 TrackingError ComputeTrackingError(const PlantState& measured, const Reference& reference) {
+  return ComputeTrackingError(VehicleAttitude(measured.xi), measured, reference);
+}
+
+TrackingError ComputeTrackingError(const VehicleAttitude& attitude, const PlantState& measured,
+                                   const Reference& reference) {
   return {.e = reference.xi_d - measured.xi,
-          .e_dot = reference.xi_d_dot - XiDot(measured.xi, measured.zeta)};
+          .e_dot = reference.xi_d_dot - XiDot(attitude, measured.zeta)};
 }
 
 DofVector InverseDynamicsInXi(const UvmsModel& nominal, const PlantState& measured,
                               const DofVector& xi_dd_ref) {
-  const DofVector zeta_dot_ref = ZetaFromXiDot(
-      measured.xi, xi_dd_ref - KinematicJacobianDotTimesZeta(measured.xi, measured.zeta));
-  return nominal.InverseDynamics(measured.xi, measured.zeta, zeta_dot_ref);
+  return InverseDynamicsInXi(nominal, VehicleAttitude(measured.xi), measured, xi_dd_ref);
+}
+
+DofVector InverseDynamicsInXi(const UvmsModel& nominal, const VehicleAttitude& attitude,
+                              const PlantState& measured, const DofVector& xi_dd_ref) {
+  const DofVector zeta_dot_ref =
+      ZetaFromXiDot(attitude, xi_dd_ref - KinematicJacobianDotTimesZeta(attitude, measured.zeta));
+  return nominal.InverseDynamics(attitude, measured.xi, measured.zeta, zeta_dot_ref);
 }
 
 DofVector XiForceToTau(const DofVector& xi, const DofVector& f_xi) {

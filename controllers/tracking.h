@@ -4,6 +4,7 @@
 // act as generalised forces in xi coordinates.
 
 #include "controllers/controller.h"
+#include "plant/kinematics.h"
 #include "plant/types.h"
 #include "plant/uvms_model.h"
 
@@ -16,6 +17,10 @@ struct TrackingError {
 };
 
 TrackingError ComputeTrackingError(const PlantState& measured, const Reference& reference);
+/// The same from the attitude VehicleAttitude(measured.xi), taken once per step and shared with
+/// InverseDynamicsInXi: the same bits.
+TrackingError ComputeTrackingError(const VehicleAttitude& attitude, const PlantState& measured,
+                                   const Reference& reference);
 
 /// The torque that makes the nominal model accelerate at xi_ddot = xi_dd_ref, without forming
 /// M_xi (DESIGN.md section 3):
@@ -24,6 +29,9 @@ TrackingError ComputeTrackingError(const PlantState& measured, const Reference& 
 /// The nominal model sees no current: a controller does not know it.
 DofVector InverseDynamicsInXi(const UvmsModel& nominal, const PlantState& measured,
                               const DofVector& xi_dd_ref);
+/// The same from the attitude VehicleAttitude(measured.xi): the same bits.
+DofVector InverseDynamicsInXi(const UvmsModel& nominal, const VehicleAttitude& attitude,
+                              const PlantState& measured, const DofVector& xi_dd_ref);
 
 /// tau = J(xi)^T f_xi: a generalised force in xi coordinates (earth-frame force, Euler-angle
 /// moments, joint torques) as the body-frame tau that does the same virtual work.

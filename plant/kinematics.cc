@@ -49,6 +49,47 @@ Matrix3 InverseEulerRate(double cf, double sf, double ct, double st) {
 
 }  // namespace
 
+Matrix3 Skew(const Vector3& a) {
+  Matrix3 S;
+  S << 0.0, -a.z(), a.y(),  //
+      a.z(), 0.0, -a.x(),   //
+      -a.y(), a.x(), 0.0;
+  return S;
+}
+
+Matrix3 AxisRotation(const Vector3& axis, double angle) {
+  const Matrix3 S = Skew(axis);
+  return Matrix3::Identity() + std::sin(angle) * S + (1.0 - std::cos(angle)) * S * S;
+}
+
+Matrix3 UnitAxisRotation(int k, double angle) {
+  const double s = std::sin(angle), c = std::cos(angle);
+  if (!std::isfinite(s) || !std::isfinite(c)) return AxisRotation(Vector3::Unit(k), angle);
+  // AxisRotation's entries with S = S(e_k): the diagonal off the axis is 1 + (-(1 - c)), the two
+  // rotating entries 0 + s and 0 - s (which round -0 to +0 as the sum there does), every other
+  // entry +0 or 1 exactly.
+  const double d = 1.0 + -(1.0 - c), plus = 0.0 + s, minus = 0.0 - s;
+  Matrix3 R;
+  switch (k) {
+    case 0:
+      R << 1.0, 0.0, 0.0,  //
+          0.0, d, minus,   //
+          0.0, plus, d;
+      break;
+    case 1:
+      R << d, 0.0, plus,  //
+          0.0, 1.0, 0.0,  //
+          minus, 0.0, d;
+      break;
+    default:
+      R << d, minus, 0.0,  //
+          plus, d, 0.0,    //
+          0.0, 0.0, 1.0;
+      break;
+  }
+  return R;
+}
+
 Matrix3 RotationZyx(double phi, double theta, double psi) {
   return Rotation(EulerTrig(phi, theta, psi));
 }
@@ -73,34 +114,54 @@ DofMatrix KinematicJacobian(const DofVector& xi) {
   return J;
 }
 
-DofVector XiDot(const DofVector& xi, const DofVector& zeta) {
+VehicleAttitude::VehicleAttitude(const DofVector& xi) : theta(xi[4]) {
   const EulerTrig e(xi[3], xi[4], xi[5]);
-  DofVector xi_dot(xi.size());
-  xi_dot.head<3>() = Rotation(e) * zeta.head<3>();
-  xi_dot.segment<3>(3) = EulerRate(e.cf, e.sf, e.ct, std::tan(xi[4])) * zeta.segment<3>(3);
+  cf = e.cf;
+  sf = e.sf;
+  ct = e.ct;
+  st = e.st;
+  cp = e.cp;
+  sp = e.sp;
+  R_EV = Rotation(e);
+}
+
+DofVector XiDot(const DofVector& xi, const DofVector& zeta) {
+  return XiDot(VehicleAttitude(xi), zeta);
+}
+
+DofVector ZetaFromXiDot(const DofVector& xi, const DofVector& xi_dot) {
+  return ZetaFromXiDot(VehicleAttitude(xi), xi_dot);
+}
+
+DofVector KinematicJacobianDotTimesZeta(const DofVector& xi, const DofVector& zeta) {
+  return KinematicJacobianDotTimesZeta(VehicleAttitude(xi), zeta);
+}
+
+DofVector XiDot(const VehicleAttitude& a, const DofVector& zeta) {
+  DofVector xi_dot(zeta.size());
+  xi_dot.head<3>() = a.R_EV * zeta.head<3>();
+  xi_dot.segment<3>(3) = EulerRate(a.cf, a.sf, a.ct, std::tan(a.theta)) * zeta.segment<3>(3);
   JointPart(xi_dot) = JointPart(zeta);
   return xi_dot;
 }
 
-DofVector ZetaFromXiDot(const DofVector& xi, const DofVector& xi_dot) {
-  const EulerTrig e(xi[3], xi[4], xi[5]);
-  DofVector zeta(xi.size());
-  zeta.head<3>() = Rotation(e).transpose() * xi_dot.head<3>();
-  zeta.segment<3>(3) = InverseEulerRate(e.cf, e.sf, e.ct, e.st) * xi_dot.segment<3>(3);
+DofVector ZetaFromXiDot(const VehicleAttitude& a, const DofVector& xi_dot) {
+  DofVector zeta(xi_dot.size());
+  zeta.head<3>() = a.R_EV.transpose() * xi_dot.head<3>();
+  zeta.segment<3>(3) = InverseEulerRate(a.cf, a.sf, a.ct, a.st) * xi_dot.segment<3>(3);
   JointPart(zeta) = JointPart(xi_dot);
   return zeta;
 }
 
-DofVector KinematicJacobianDotTimesZeta(const DofVector& xi, const DofVector& zeta) {
-  const EulerTrig e(xi[3], xi[4], xi[5]);
+DofVector KinematicJacobianDotTimesZeta(const VehicleAttitude& a, const DofVector& zeta) {
   const Vector3 v = zeta.head<3>();
   const Vector3 w = zeta.segment<3>(3);
   // R_dot = R S(w), so R_dot v = R (w x v).
-  DofVector out = DofVector::Zero(xi.size());
-  out.head<3>() = Rotation(e) * w.cross(v);
+  DofVector out = DofVector::Zero(zeta.size());
+  out.head<3>() = a.R_EV * w.cross(v);
   // T_dot w = (dT/dphi phi_dot + dT/dtheta theta_dot) w, with [phi_dot theta_dot] = (T w)(0:2).
-  const double cf = e.cf, sf = e.sf;
-  const double ct = e.ct, st = e.st, tt = st / ct;
+  const double cf = a.cf, sf = a.sf;
+  const double ct = a.ct, st = a.st, tt = st / ct;
   const double sec2 = 1.0 / (ct * ct);
   const double phi_dot = w[0] + sf * tt * w[1] + cf * tt * w[2];
   const double theta_dot = cf * w[1] - sf * w[2];

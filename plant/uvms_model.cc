@@ -15,14 +15,6 @@
 namespace uvms {
 namespace {
 
-Matrix3 Skew(const Vector3& a) {
-  Matrix3 S;
-  S << 0.0, -a.z(), a.y(),  //
-      a.z(), 0.0, -a.x(),   //
-      -a.y(), a.x(), 0.0;
-  return S;
-}
-
 // A spatial motion or force vector, [linear; angular], both parts in one body's frame.
 struct Spatial {
   Vector3 lin = Vector3::Zero();
@@ -88,11 +80,6 @@ struct JointTransform {
   }
 };
 
-Matrix3 AxisRotation(const Vector3& axis, double angle) {
-  const Matrix3 S = Skew(axis);
-  return Matrix3::Identity() + std::sin(angle) * S + (1.0 - std::cos(angle)) * S * S;
-}
-
 RigidInertia InertiaOf(const BodyParameters& body) {
   return {body.mass_kg, body.center_of_mass_m, body.inertia_kgm2};
 }
@@ -107,9 +94,11 @@ Vector6 ToVector(const Spatial& s) {
 // Solves A x = b for a symmetric positive-definite A (at most kMaxDof square) by Cholesky
 // factorisation, written out on stack arrays: Eigen's general LLT costs about 1.5 times as much
 // at n = 8. Returns NaN if A is not positive definite, which the integrators report as a
-// non-finite state.
-DofVector SolveSymmetricPositiveDefinite(const DofMatrix& A, const DofVector& b) {
-  const int n = static_cast<int>(b.size());
+// non-finite state. kN > 0 is n known at compile time, so that the loops unroll; the order of
+// every operation is the same for every kN, so are the bits (kN = 0: n = b.size()).
+template <int kN>
+DofVector SolveSymmetricPositiveDefiniteN(const DofMatrix& A, const DofVector& b) {
+  const int n = kN > 0 ? kN : static_cast<int>(b.size());
   double L[kMaxDof][kMaxDof];
   double inverse_diagonal[kMaxDof];
   for (int j = 0; j < n; ++j) {
@@ -137,6 +126,21 @@ DofVector SolveSymmetricPositiveDefinite(const DofMatrix& A, const DofVector& b)
     x[i] = v * inverse_diagonal[i];
   }
   return x;
+}
+
+DofVector SolveSymmetricPositiveDefinite(const DofMatrix& A, const DofVector& b) {
+  switch (b.size()) {
+    case 7:
+      return SolveSymmetricPositiveDefiniteN<7>(A, b);
+    case 8:
+      return SolveSymmetricPositiveDefiniteN<8>(A, b);
+    case 9:
+      return SolveSymmetricPositiveDefiniteN<9>(A, b);
+    case 10:
+      return SolveSymmetricPositiveDefiniteN<10>(A, b);
+    default:
+      return SolveSymmetricPositiveDefiniteN<0>(A, b);
+  }
 }
 
 // A spatial inertia of the child frame expressed in its parent: X_f I X_m, with X_m the motion
@@ -180,10 +184,11 @@ void GaussLegendre(int n, double* s, double* w) {
 
 // The joint columns of M, shared by both composite-body paths: F_j = I_c,j+1 s_j (from
 // joint_force), projected on joint j and the joints below it and carried to the vehicle; then M's
-// lower triangle from its upper one (Featherstone 2008, sec. 6.2).
+// lower triangle from its upper one (Featherstone 2008, sec. 6.2). With the vehicle's 6 x 6 block
+// set before, every entry of M is written here: M needs no zeroing.
 template <typename Axis, typename JointForce>
-DofMatrix FillJointColumns(const JointTransform* X, int n, DofMatrix M, Axis axis,
-                           JointForce joint_force) {
+void FillJointColumns(const JointTransform* X, int n, DofMatrix& M, Axis axis,
+                      JointForce joint_force) {
   for (int j = n - 1; j >= 0; --j) {
     Spatial F = joint_force(j);
     M(6 + j, 6 + j) = axis(j).dot(F.ang);
@@ -198,7 +203,6 @@ DofMatrix FillJointColumns(const JointTransform* X, int n, DofMatrix M, Axis axi
   for (int j = 1; j < n; ++j) {
     for (int i = 0; i < j; ++i) M(6 + j, 6 + i) = M(6 + i, 6 + j);
   }
-  return M;
 }
 
 }  // namespace
@@ -211,15 +215,41 @@ struct TreeKinematics {
 };
 }  // namespace internal
 
-internal::TreeKinematics UvmsModel::Kinematics(const DofVector& xi) const {
+Matrix3 UvmsModel::JointRotation(int i, double q) const {
+  const Joint& joint = joints_[i];
+  if (joint.unit_axis < 0) return joint.fixed_rotation * AxisRotation(joint.axis, q);
+  // For a finite q UnitAxisRotation's zeros are all +0, so I times it is it, bit for bit
+  // (kinematics_test.cc); a non-finite q keeps the product's NaNs.
+  const Matrix3 A = UnitAxisRotation(joint.unit_axis, q);
+  if (joint.fixed_identity && std::isfinite(q)) return A;
+  return joint.fixed_rotation * A;
+}
+
+internal::TreeKinematics UvmsModel::Kinematics(const DofVector& xi,
+                                               const CurrentSample& current) const {
+  return Kinematics(xi, RotationZyx(xi[3], xi[4], xi[5]), current);
+}
+
+internal::TreeKinematics UvmsModel::Kinematics(const DofVector& xi, const Matrix3& R_EV,
+                                               const CurrentSample& current) const {
+  // RecursiveNewtonEuler reads the links' R_EB whole only for the strips, Froude-Krylov and a
+  // flow sampled along the chain, and their origins only for that flow; else the last row of
+  // R_EB for the weight. Row 2 of R_EB[i] * X.R is row 2 of R_EB[i] times X.R, the same
+  // products and sums in the same order: the same bits.
+  const bool full_rotations = any_strip_ || parameters_.froude_krylov || current.varies_in_space();
   internal::TreeKinematics k;
-  k.R_EB[0] = RotationZyx(xi[3], xi[4], xi[5]);
+  k.R_EB[0] = R_EV;
   k.p_EB_E[0] = xi.head<3>();
   for (int i = 0; i < num_joints_; ++i) {
-    k.X[i] = {joints_[i].fixed_rotation * AxisRotation(joints_[i].axis, xi[6 + i]),
-              joints_[i].origin_m};
-    k.R_EB[i + 1] = k.R_EB[i] * k.X[i].R;
-    k.p_EB_E[i + 1] = k.p_EB_E[i] + k.R_EB[i] * joints_[i].origin_m;
+    k.X[i] = {JointRotation(i, xi[6 + i]), joints_[i].origin_m};
+    if (full_rotations) {
+      k.R_EB[i + 1] = k.R_EB[i] * k.X[i].R;
+    } else {
+      k.R_EB[i + 1].row(2) = k.R_EB[i].row(2) * k.X[i].R;
+    }
+    if (current.varies_in_space()) {
+      k.p_EB_E[i + 1] = k.p_EB_E[i] + k.R_EB[i] * joints_[i].origin_m;
+    }
   }
   return k;
 }
@@ -289,6 +319,10 @@ UvmsModel::UvmsModel(const ModelParameters& parameters)
     joints_[i].fixed_rotation = RotationZyx(j.rpy_rad[0], j.rpy_rad[1], j.rpy_rad[2]);
     joints_[i].origin_m = j.origin_m;
     joints_[i].axis = j.axis.normalized();
+    for (int axis = 0; axis < 3; ++axis) {
+      if (joints_[i].axis == Vector3::Unit(axis)) joints_[i].unit_axis = axis;
+    }
+    joints_[i].fixed_identity = joints_[i].fixed_rotation == Matrix3::Identity();
     flow_point_m_[i + 1] = parameters_.links[i].center_of_buoyancy_m;
   }
   vehicle_inertia_with_added_mass_ = bodies_[0].spatial_inertia + parameters_.added_mass;
@@ -351,7 +385,7 @@ UvmsModel::UvmsModel(const ModelParameters& parameters)
 }
 
 DofMatrix UvmsModel::MassMatrix(const DofVector& xi) const {
-  const internal::TreeKinematics kinematics = Kinematics(xi);
+  const internal::TreeKinematics kinematics = Kinematics(xi, CurrentSample{});
   return any_strip_ ? CompositeSpatial(kinematics) : CompositeRigidBody(kinematics);
 }
 
@@ -371,14 +405,15 @@ DofMatrix UvmsModel::CompositeSpatial(const internal::TreeKinematics& kinematics
     composite[b] = body_inertia(b) + InertiaToParent(X[b], composite[b + 1]);
   }
 
-  DofMatrix M = DofMatrix::Zero(num_dof(), num_dof());
+  DofMatrix M(num_dof(), num_dof());  // every entry written below
   // X^T I X is symmetric but for rounding; M is made so exactly, as the rigid path's is.
   const Matrix6 vehicle_block =
       vehicle_inertia_with_added_mass_ + InertiaToParent(X[0], composite[1]);
   M.topLeftCorner<6, 6>() = 0.5 * (vehicle_block + vehicle_block.transpose());
-  return FillJointColumns(
-      X, n, std::move(M), [this](int j) -> const Vector3& { return joints_[j].axis; },
+  FillJointColumns(
+      X, n, M, [this](int j) -> const Vector3& { return joints_[j].axis; },
       [&](int j) { return ToSpatial(composite[j + 1].rightCols<3>() * joints_[j].axis); });
+  return M;
 }
 
 DofMatrix UvmsModel::CompositeRigidBody(const internal::TreeKinematics& kinematics) const {
@@ -394,15 +429,16 @@ DofMatrix UvmsModel::CompositeRigidBody(const internal::TreeKinematics& kinemati
   }
   const RigidInertia composite0_arm = composite[1].InParent(X[0].R, X[0].p);
 
-  DofMatrix M = DofMatrix::Zero(num_dof(), num_dof());
+  DofMatrix M(num_dof(), num_dof());  // every entry written below
   M.topLeftCorner<6, 6>() = vehicle_inertia_with_added_mass_ + composite0_arm.Matrix();
 
   // Joint j: F = I_c,j+1 s_j, projected on the joints below it and carried to the vehicle.
-  return FillJointColumns(
-      X, n, std::move(M), [this](int j) -> const Vector3& { return joints_[j].axis; },
+  FillJointColumns(
+      X, n, M, [this](int j) -> const Vector3& { return joints_[j].axis; },
       [&](int j) {
         return composite[j + 1].Apply({Vector3::Zero(), joints_[j].axis});
       });
+  return M;
 }
 
 DofVector UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinematics,
@@ -587,19 +623,26 @@ DofVector UvmsModel::RecursiveNewtonEuler(const internal::TreeKinematics& kinema
 DofVector UvmsModel::InverseDynamics(const DofVector& xi, const DofVector& zeta,
                                      const DofVector& zeta_dot,
                                      const CurrentSample& current) const {
-  return RecursiveNewtonEuler(Kinematics(xi), zeta, zeta_dot, current, true, nullptr);
+  return RecursiveNewtonEuler(Kinematics(xi, current), zeta, zeta_dot, current, true, nullptr);
+}
+
+DofVector UvmsModel::InverseDynamics(const VehicleAttitude& attitude, const DofVector& xi,
+                                     const DofVector& zeta, const DofVector& zeta_dot,
+                                     const CurrentSample& current) const {
+  return RecursiveNewtonEuler(Kinematics(xi, attitude.R_EV, current), zeta, zeta_dot, current, true,
+                              nullptr);
 }
 
 DofVector UvmsModel::Bias(const DofVector& xi, const DofVector& zeta,
                           const CurrentSample& current) const {
-  return RecursiveNewtonEuler(Kinematics(xi), zeta, DofVector::Zero(num_dof()), current, true,
-                              nullptr);
+  return RecursiveNewtonEuler(Kinematics(xi, current), zeta, DofVector::Zero(num_dof()), current,
+                              true, nullptr);
 }
 
 DynamicsTerms UvmsModel::BiasTerms(const DofVector& xi, const DofVector& zeta,
                                    const CurrentSample& current) const {
   DynamicsTerms terms;
-  const internal::TreeKinematics kinematics = Kinematics(xi);
+  const internal::TreeKinematics kinematics = Kinematics(xi, current);
   const DofVector zero = DofVector::Zero(num_dof());
   RecursiveNewtonEuler(kinematics, zeta, zero, current, true, &terms);
   RecursiveNewtonEuler(kinematics, zeta, zero, current, false, &terms);
@@ -609,14 +652,14 @@ DynamicsTerms UvmsModel::BiasTerms(const DofVector& xi, const DofVector& zeta,
 DofVector UvmsModel::Restoring(const DofVector& xi) const {
   DynamicsTerms terms;
   const DofVector zero = DofVector::Zero(num_dof());
-  RecursiveNewtonEuler(Kinematics(xi), zero, zero, CurrentSample{}, false, &terms);
+  RecursiveNewtonEuler(Kinematics(xi, CurrentSample{}), zero, zero, CurrentSample{}, false, &terms);
   return terms.restoring;
 }
 
 DofVector UvmsModel::ForwardDynamics(const DofVector& xi, const DofVector& zeta,
                                      const DofVector& tau, const CurrentSample& current) const {
   // One set of joint transforms serves both the mass matrix and the bias.
-  const internal::TreeKinematics kinematics = Kinematics(xi);
+  const internal::TreeKinematics kinematics = Kinematics(xi, current);
   const DofVector bias =
       RecursiveNewtonEuler(kinematics, zeta, DofVector::Zero(num_dof()), current, true, nullptr);
   return SolveSymmetricPositiveDefinite(

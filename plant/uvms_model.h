@@ -70,6 +70,7 @@
 
 #include <array>
 
+#include "plant/kinematics.h"
 #include "plant/model_parameters.h"
 #include "plant/types.h"
 
@@ -106,6 +107,12 @@ class UvmsModel {
 
   /// tau = M zeta_dot + bias(xi, zeta, current) [N, N m].
   DofVector InverseDynamics(const DofVector& xi, const DofVector& zeta, const DofVector& zeta_dot,
+                            const CurrentSample& current = {}) const;
+
+  /// The same from the vehicle's attitude already taken for this xi, VehicleAttitude(xi) (a
+  /// controller step shares it with its kinematic maps): the same bits, one rotation fewer.
+  DofVector InverseDynamics(const VehicleAttitude& attitude, const DofVector& xi,
+                            const DofVector& zeta, const DofVector& zeta_dot,
                             const CurrentSample& current = {}) const;
 
   /// The generalised force at zero acceleration: inverse dynamics with zeta_dot = 0.
@@ -162,9 +169,21 @@ class UvmsModel {
     Matrix3 fixed_rotation;  ///< parent -> child at q = 0
     Vector3 origin_m;        ///< in the parent frame
     Vector3 axis;            ///< unit, child frame
+    /// 0, 1 or 2 when axis is exactly +e_x, +e_y or +e_z, else -1: the joint's rotation then
+    /// skips the zeros of the Rodrigues form (the same bits, plant/uvms_model.cc).
+    int unit_axis = -1;
+    bool fixed_identity = false;  ///< fixed_rotation is exactly I
   };
 
-  internal::TreeKinematics Kinematics(const DofVector& xi) const;
+  /// Joint i's rotation at angle q [rad], fixed_rotation * AxisRotation(axis, q).
+  Matrix3 JointRotation(int i, double q) const;
+  /// The joint transforms and the bodies' poses for the dynamics under `current`. What the
+  /// dynamics do not read is left unset: without strips, Froude-Krylov or a flow varying in space,
+  /// only the last row of each link's R_EB (its weight's direction) and the vehicle's pose.
+  internal::TreeKinematics Kinematics(const DofVector& xi, const CurrentSample& current) const;
+  /// The same from R_EV already taken, RotationZyx(xi[3], xi[4], xi[5]).
+  internal::TreeKinematics Kinematics(const DofVector& xi, const Matrix3& R_EV,
+                                      const CurrentSample& current) const;
   DofMatrix CompositeRigidBody(const internal::TreeKinematics& kinematics) const;
   DofMatrix CompositeSpatial(const internal::TreeKinematics& kinematics) const;
   DofVector RecursiveNewtonEuler(const internal::TreeKinematics& kinematics, const DofVector& zeta,

@@ -8,9 +8,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
+#include "plant/uvms_model.h"
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
@@ -124,6 +128,84 @@ TEST(KinematicsTest, EulerSingularityDetectedAtNinetyDegreesOfPitch) {
   for (const double theta : {0.0, 1.2, -1.2, testing::kPi / 2 - 1e-3, testing::kPi / 2 + 1e-3}) {
     xi(4) = theta;
     EXPECT_FALSE(IsNearEulerSingularity(xi)) << "theta = " << theta;
+  }
+}
+
+// Bit for bit, not to a tolerance: the plant's joints use UnitAxisRotation for the unit axes and
+// the published tables were computed with AxisRotation, so they must agree in every bit, the
+// signs of zeros included (a -0 where AxisRotation has +0 could differ after a division). The
+// angles cover every sign class of sin and 1 - cos: zeros of either sign, multiples of pi/2 and
+// pi, tiny and huge arguments and random ones; a non-finite angle gives AxisRotation's NaNs.
+// And the identity times it is it, as UvmsModel::JointRotation assumes for a joint without a
+// fixed rotation.
+TEST(KinematicsTest, UnitAxisRotationIsBitIdentical) {
+  std::vector<double> angles = {0.0,
+                                -0.0,
+                                testing::kPi,
+                                -testing::kPi,
+                                testing::kPi / 2,
+                                -testing::kPi / 2,
+                                2 * testing::kPi,
+                                1e-300,
+                                -1e-300,
+                                1e-8,
+                                -1e-8,
+                                1e300,
+                                -1e300,
+                                std::numeric_limits<double>::denorm_min()};
+  std::mt19937_64 rng(35);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 20000; ++i) angles.push_back(10.0 * unit(rng));
+  const auto same_bits = [](const Matrix3& a, const Matrix3& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * 9) == 0;
+  };
+  for (int k = 0; k < 3; ++k) {
+    for (const double angle : angles) {
+      const Matrix3 R = UnitAxisRotation(k, angle);
+      ASSERT_TRUE(same_bits(R, AxisRotation(Vector3::Unit(k), angle)))
+          << "axis " << k << ", angle " << angle << "\n"
+          << R;
+      ASSERT_TRUE(same_bits(Matrix3(Matrix3::Identity() * R), R))
+          << "axis " << k << ", angle " << angle;
+    }
+    for (const double angle :
+         {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+      EXPECT_TRUE(UnitAxisRotation(k, angle).array().isNaN().all()) << "axis " << k;
+    }
+  }
+}
+
+// The overloads taking an attitude taken once return the same bits as those taking xi.
+TEST(KinematicsTest, AttitudeOverloadsAreBitIdentical) {
+  for (const auto& [xi, zeta, zeta_dot, current] : testing::RandomSamples(36, kSamples, kJoints)) {
+    const VehicleAttitude attitude(xi);
+    const Matrix3 R = RotationZyx(xi(3), xi(4), xi(5));
+    EXPECT_EQ(std::memcmp(attitude.R_EV.data(), R.data(), sizeof(double) * 9), 0);
+    const auto same_bits = [](const DofVector& a, const DofVector& b) {
+      return a.size() == b.size() &&
+             std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+    };
+    EXPECT_TRUE(same_bits(XiDot(attitude, zeta), XiDot(xi, zeta)));
+    EXPECT_TRUE(same_bits(ZetaFromXiDot(attitude, zeta_dot), ZetaFromXiDot(xi, zeta_dot)));
+    EXPECT_TRUE(same_bits(KinematicJacobianDotTimesZeta(attitude, zeta),
+                          KinematicJacobianDotTimesZeta(xi, zeta)));
+  }
+  // And the inverse dynamics from it, on the paper's model (unit-axis joints) and on random
+  // chains (general axes and fixed rotations), with and without current.
+  std::vector<UvmsModel> models = {UvmsModel(testing::PaperParameters())};
+  for (const int joints : {1, 4, kMaxJoints}) {
+    models.emplace_back(testing::ChainParameters(joints, testing::kChainSeed));
+  }
+  for (const UvmsModel& model : models) {
+    const int n = model.num_joints();
+    for (const auto& [xi, zeta, zeta_dot, current] : testing::RandomSamples(37, 100, n)) {
+      const VehicleAttitude attitude(xi);
+      for (const CurrentSample& c : {CurrentSample{}, current}) {
+        const DofVector a = model.InverseDynamics(attitude, xi, zeta, zeta_dot, c);
+        const DofVector b = model.InverseDynamics(xi, zeta, zeta_dot, c);
+        EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0) << n << " joints";
+      }
+    }
   }
 }
 

@@ -87,6 +87,13 @@ TEST_P(NoAllocationTest, DynamicsCallsAllocateNothing) {
   ExpectNoAllocation("ZetaFromXiDot", [&] { return ZetaFromXiDot(xi_, zeta_).sum(); });
   ExpectNoAllocation("KinematicJacobianDotTimesZeta",
                      [&] { return KinematicJacobianDotTimesZeta(xi_, zeta_).sum(); });
+  // The overloads a controller step uses, from one attitude.
+  ExpectNoAllocation("VehicleAttitude overloads", [&] {
+    const VehicleAttitude attitude(xi_);
+    return XiDot(attitude, zeta_).sum() + ZetaFromXiDot(attitude, zeta_).sum() +
+           KinematicJacobianDotTimesZeta(attitude, zeta_).sum() +
+           model_.InverseDynamics(attitude, xi_, zeta_, zeta_dot_, current_).sum();
+  });
 }
 
 // The actuators' per-sample and right-hand-side calls (plant/actuation.h) on the model's arm with
