@@ -38,6 +38,12 @@ else()
   message(STATUS "FFTW (pkg-config fftw3) or Random123 not found: no uvms_library_benchmark")
 endif()
 
+# uvms_work_precision: the work-precision diagram (docs/integrators.md section 4), error of the
+# tracking RMS against a reference solution versus CPU time, for CVODE and RK4 through the study
+# API; writes results/work_precision.json, drawn by scripts/plot_work_precision.py.
+add_executable(uvms_work_precision work_precision.cc)
+target_link_libraries(uvms_work_precision PRIVATE uvms_cli)
+
 # uvms_work_precision_rigid: the rigid case of the work-precision diagram (issue 14): the paper
 # trial on the rigid plant under MuJoCo's RK4 and Euler and our RK4, against our RK4 at 0.05 ms;
 # writes results/work_precision_rigid.json in the shape of results/work_precision.json.

@@ -13,6 +13,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <sunnonlinsol/sunnonlinsol_newton.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -106,6 +107,9 @@ struct CvodeIntegrator::Impl {
   std::string exception_message;
   std::string cvode_message;       // the last error CVODE reported through ErrorHandler
   SolverStatistics before_reinit;  // counters folded in before CVODE's are zeroed by a reinit
+  // The first step CVODE accepted after the last re-initialisation [s]; 0 before the first
+  // sample of a trial, when CVODE estimates it (cvHin).
+  double restart_step_s = 0.0;
 
   // Declared in construction order, destroyed in reverse: CVODE's memory before the solvers it
   // uses, the context last.
@@ -269,7 +273,13 @@ CvodeIntegrator::CvodeIntegrator(const UvmsModel& model, const OceanCurrent* cur
   Check(CVodeSetUserData(mem, &impl), "CVodeSetUserData");
   Check(CVodeSStolerances(mem, options.relative_tolerance, options.absolute_tolerance),
         "CVodeSStolerances");
-  Check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
+  // Re-initialised, an Advance takes its first step alone (CV_ONE_STEP) and the rest in one
+  // CV_NORMAL call, which may then take max_steps - 1 (for max_steps = 1, DoAdvance stops after
+  // the first step).
+  const bool first_step_alone = options.zoh_strategy == ZohStrategy::kReinitEachSample;
+  const long normal_call_steps =
+      first_step_alone ? std::max(1L, options.max_steps - 1) : options.max_steps;
+  Check(CVodeSetMaxNumSteps(mem, normal_call_steps), "CVodeSetMaxNumSteps");
   if (options.max_step_s > 0.0) Check(CVodeSetMaxStep(mem, options.max_step_s), "CVodeSetMaxStep");
   if (options.zoh_strategy == ZohStrategy::kStopTime) {
     // Through a jump of the input the first step must shrink to h ~ tol / |jump of f|; with
@@ -317,6 +327,8 @@ void CvodeIntegrator::DoReset(double t0, const StateVector& x0) {
   Check(CVodeReInit(impl.cvode.get(), t0, impl.y.get()), "CVodeReInit");
   impl.before_reinit = SolverStatistics{};
   impl.before_reinit.reinitializations = 1;
+  impl.restart_step_s = 0.0;
+  Check(CVodeSetInitStep(impl.cvode.get(), 0.0), "CVodeSetInitStep");
   mutable_statistics().reinitializations = 1;
 }
 
@@ -364,11 +376,27 @@ AdvanceResult CvodeIntegrator::DoAdvance(double t0, double t1, const HeldInput& 
       const int flag = CVodeReInit(mem, t0, y);
       if (flag < 0) return failure("CVodeReInit returned " + FlagName(flag), t0);
     }
+    const bool restarted = options_.zoh_strategy == ZohStrategy::kReinitEachSample;
+    if (restarted && statistics.advances > 0) {
+      const int flag = CVodeSetInitStep(mem, impl.restart_step_s);
+      if (flag < 0) return failure("CVodeSetInitStep returned " + FlagName(flag), t0);
+    }
     // Never step past the sample with the old input, whatever the strategy.
     int flag = CVodeSetStopTime(mem, t1);
     if (flag < 0) return failure("CVodeSetStopTime returned " + FlagName(flag), t0);
     sunrealtype t_reached = t0;
-    flag = CVode(mem, t1, y, &t_reached, CV_NORMAL);
+    if (restarted) {
+      // The first step on its own, for the step it accepted: the next sample starts from it.
+      flag = CVode(mem, t1, y, &t_reached, CV_ONE_STEP);
+      if (flag >= 0) {
+        sunrealtype h = 0.0;
+        flag = CVodeGetLastStep(mem, &h);
+        if (flag < 0) return failure("CVodeGetLastStep returned " + FlagName(flag), t_reached);
+        impl.restart_step_s = h;
+        if (options_.max_steps == 1 && t_reached < t1) flag = CV_TOO_MUCH_WORK;
+      }
+    }
+    if (flag >= 0 && t_reached < t1) flag = CVode(mem, t1, y, &t_reached, CV_NORMAL);
 
     const long long advances = statistics.advances;
     statistics = impl.before_reinit;

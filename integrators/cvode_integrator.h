@@ -10,6 +10,16 @@
 // re-initialised at every sample or integrates through with a stop time. In both cases the stop
 // time is t1, so CVODE never steps past a sample with the old input.
 //
+// Re-initialised, each sample restarts at order 1. The first sample of a trial takes CVODE's own
+// initial step estimate (cvHin, 2 to 4 f evaluations); every later one starts with
+//   h_0(k+1) = h_1(k),  the first step accepted in sample k (CVodeSetInitStep),
+// taken alone in CV_ONE_STEP mode so that CVodeGetLastStep reads it. h_0 never grows, so a sample
+// never retries a step that an earlier one had to reject; after the first step CVODE may grow h
+// by up to 10^4 (its ETAMX1), so a small first step costs about one step. On the paper's trial
+// this cuts the f evaluations at rtol 1e-9 from 240,414 to about 157,000 and the error of the
+// tracking RMS about fourfold (docs/integrators.md section 4). Reset() returns to cvHin, so a
+// trial's solution does not depend on the trials before it.
+//
 // Every SUNDIALS object is owned by a unique_ptr with its destroy function; every return code is
 // checked (construction throws std::runtime_error naming the call and the flag; Advance reports
 // failures in its result). CVODE's error messages go to an error handler of ours, not to stderr

@@ -118,8 +118,11 @@ enum class CvodeJacobian { kStructured, kInternalDifferenceQuotient };
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::kAdams;
   CvodeIteration iteration = CvodeIteration::kDefault;
-  double relative_tolerance = 1e-9;   ///< rtol [-]
-  double absolute_tolerance = 1e-11;  ///< atol, on every state [m, rad, m/s, rad/s]
+  // The tolerances: the loosest decade that keeps the tracking RMS metrics of the CVODE studies'
+  // controllers within 1e-5 relative of a reference solution (RK4 at 0.05 ms), all but
+  // smc_cr_same_eps of paper_helix_reaching, at 2e-5 (docs/integrators.md section 4).
+  double relative_tolerance = 1e-10;  ///< rtol [-]
+  double absolute_tolerance = 1e-12;  ///< atol, on every state [m, rad, m/s, rad/s]
   long max_steps = 20000;             ///< steps allowed per Advance [-]
   double max_step_s = 0.0;            ///< largest step; 0 = no limit [s]
   ZohStrategy zoh_strategy = ZohStrategy::kReinitEachSample;

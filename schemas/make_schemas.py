@@ -173,9 +173,9 @@ def integrator():
     cvode = obj("CVODE's options (docs/integrators.md has the measurements behind the defaults)", {
         "method": enum("linear multistep method", ["adams", "bdf"]),
         "iteration": enum("nonlinear iteration", ["default", "fixed_point", "newton"]),
-        "relative_tolerance": number("relative tolerance", "-", 1e-15, 0.1, default=1e-8),
+        "relative_tolerance": number("relative tolerance", "-", 1e-15, 0.1, default=1e-10),
         "absolute_tolerance": number("absolute tolerance", "m | rad | m/s | rad/s", 0,
-                                     lower_open=True, default=1e-10),
+                                     lower_open=True, default=1e-12),
         "max_steps": integer("steps per sample", "-", 1, default=20000),
         "max_step_s": number("largest step, 0 for no limit", "s", 0, default=0),
         "zoh_strategy": enum("how a sample's held input is integrated",
@@ -185,7 +185,7 @@ def integrator():
     })
     rk4 = obj("fixed-step RK4's options", {
         "max_substep_s": number("largest substep inside a sample", "s", 0, lower_open=True,
-                                default=1e-3),
+                                default=5e-3),
     })
     return obj("the plant integrator (docs/integrators.md)", {
         "kind": enum("the integrator", ["cvode", "rk4"], default="cvode"),

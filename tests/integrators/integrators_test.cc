@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -604,6 +605,34 @@ TEST_P(CvodeAgreesWithRk4Test, PositionAgreesAfter20Seconds) {
   RecordProperty("final_position_error_m", error_text.str());
 }
 
+// Re-initialised at every sample, CVODE starts each sample (after the first) from the first step
+// it accepted after the previous re-initialisation (CVodeSetInitStep) instead of its own
+// estimate (cvHin). The error must still follow the tolerance: over 20 s of the PD loop in a
+// current, the largest position error against RK4 at 0.1 ms stays below kMetresPerRtol rtol
+// (measured: Adams 5.3e-8, 6.1e-9, 1.5e-10 m and BDF 1.0e-6, 8.7e-9, 1.3e-9 m at rtol 1e-7, 1e-9,
+// 1e-10; atol = 1e-2 rtol).
+TEST(CvodeRestartTest, ErrorFollowsTheToleranceFromTheReusedFirstStep) {
+  constexpr double kMetresPerRtol = 30.0;  // [m]
+  const OceanCurrent current(SomeCurrent(), 20.0, RandomStream(9, 0, RandomPurpose::kOceanCurrent));
+  const PdLaw pd(PaperModel(), testing::SlowHelixStart().xi, 1.0);
+  const auto law = [&pd](double t, const PlantState& s) { return pd(testing::SlowHelix(t), s); };
+  Rk4Integrator rk4(PaperModel(), &current, Rk4Options{1e-4});
+  const auto reference = RunSampled(rk4, testing::SlowHelixStart(), 20.0, kSample, law);
+  ASSERT_TRUE(reference.last.ok) << reference.last.reason;
+  for (const CvodeMethod method : {CvodeMethod::kAdams, CvodeMethod::kBdf}) {
+    for (const double rtol : {1e-7, 1e-9, 1e-10}) {
+      SCOPED_TRACE(::testing::Message()
+                   << (method == CvodeMethod::kAdams ? "adams" : "bdf") << " rtol " << rtol);
+      CvodeIntegrator cvode(PaperModel(), &current,
+                            Cvode(method, ZohStrategy::kReinitEachSample, rtol, 1e-2 * rtol));
+      const auto run = RunSampled(cvode, testing::SlowHelixStart(), 20.0, kSample, law);
+      ASSERT_TRUE(run.last.ok) << run.last.reason;
+      const double error = MaxPositionError(run.states, reference.states);
+      EXPECT_LT(error, kMetresPerRtol * rtol);
+    }
+  }
+}
+
 // --- Options.
 
 TEST(IntegratorOptionsTest, JsonRoundTripsAndDefaults) {
@@ -695,12 +724,14 @@ TEST(IntegratorOptionsTest, ValuesBuiltInCodeMeetTheFileBounds) {
             "integrator options: /rk4/max_substep_s: 0: expected a finite number > 0 [s]");
 }
 
-// The echo in result tables: every key, enumerations by name, max_steps as an integer.
+// The echo in result tables: every key, enumerations by name, max_steps as an integer. The
+// tolerances are the work-precision choice of docs/integrators.md section 4 (1e-10 / 1e-12 since
+// the restart step; 1e-9 / 1e-11 before).
 TEST(IntegratorOptionsTest, DefaultsWriteTheSameJsonAsEver) {
   EXPECT_EQ(nlohmann::json(IntegratorOptions{}).dump(),
-            R"({"cvode":{"absolute_tolerance":1e-11,"iteration":"default",)"
+            R"({"cvode":{"absolute_tolerance":1e-12,"iteration":"default",)"
             R"("jacobian":"structured","max_step_s":0.0,"max_steps":20000,"method":"adams",)"
-            R"("relative_tolerance":1e-09,"zoh_strategy":"reinit_each_sample"},"kind":"cvode",)"
+            R"("relative_tolerance":1e-10,"zoh_strategy":"reinit_each_sample"},"kind":"cvode",)"
             R"("rk4":{"max_substep_s":0.005}})");
 }
 

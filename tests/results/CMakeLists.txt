@@ -51,3 +51,16 @@ add_test(NAME results_thruster_level
           ${UVMS_SOURCE_ROOT}/tests/results/thrusters_test.py)
 set_tests_properties(results_thruster_level PROPERTIES
   LABELS results TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+
+# scripts/scaling.py's --smoke sweep on the built program (under mpirun when MPI is on) and
+# scripts/plot_scaling.py on its table: the table valid against
+# results/benchmarks/scaling.schema.json, the figure reproducible, bad input refused. Correctness
+# only; the timings it takes are not compared with anything (docs/scaling.md).
+if(UVMS_WITH_MPI)
+  set(uvms_scaling_mpiexec --mpiexec ${MPIEXEC_EXECUTABLE})
+endif()
+add_test(NAME results_scaling_smoke
+  COMMAND ${UVMS_PYTHON} ${UVMS_SOURCE_ROOT}/tests/results/scaling_test.py
+          --source ${UVMS_SOURCE_ROOT} --binary $<TARGET_FILE:uvmsbench> ${uvms_scaling_mpiexec})
+set_tests_properties(results_scaling_smoke PROPERTIES LABELS results TIMEOUT 120
+  ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")

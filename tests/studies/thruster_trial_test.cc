@@ -110,7 +110,7 @@ TEST(ThrusterTrialTest, NoLimitsAndNoDynamicsReproduceTheGeneralisedForceTrial) 
 
 // A held command f through G(s) = 1 / (T s + 1) from rest: f (1 - exp(-t / T)), inside the plant
 // ODE of either integrator, to 1e-10 N (RK4 at 1 ms, T = 0.2 s: local error (h/T)^5 / 120 per
-// step) and 1e-7 N (CVODE at its default rtol 1e-9 on thrusts of ~10 N).
+// step) and 1e-7 N (CVODE at its default rtol 1e-10 on thrusts of ~10 N).
 TEST(ThrusterTrialTest, AFirstOrderThrusterFollowsItsAnalyticStepResponse) {
   ModelParameters model = PaperStudy(1.0).plant;
   ActuatorDynamics lag;
