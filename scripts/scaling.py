@@ -289,8 +289,9 @@ def memory_summary(runs):
         peaks = [by_rows[r] for r in rows]
         fit = linear_fit(rows, peaks) if len(rows) >= 2 else None
         target = WRITER_RSS_TARGET_MB if role in ("writer", "single") else OTHER_RSS_TARGET_MB
-        if TARGET_ROWS in by_rows:
-            at_target, how = by_rows[TARGET_ROWS] / MB, "measured"
+        reached = [r for r in rows if r >= TARGET_ROWS]
+        if reached:  # the sweep's rows are whole trials of every controller: 100,008 for 10^5
+            at_target, how = by_rows[reached[0]] / MB, "measured"
         elif fit:
             at_target, how = (fit["a"] + fit["b"] * TARGET_ROWS) / MB, "extrapolated"
         else:
