@@ -149,60 +149,13 @@ std::vector<std::string> RunLocally(const std::vector<std::int64_t>& mine, std::
 }
 
 #ifdef UVMS_WITH_MPI
-// Every rank gets every result, ordered by item: lengths first, then the bytes, both with
-// Allgatherv. Rank r holds items r, r + ranks, ... (`local`, in that order).
-std::vector<std::string> GatherAll(const std::vector<std::string>& local, std::int64_t n) {
+// The results of items [begin, end), ordered by item, on every rank (`to_all`: Allgatherv) or
+// on rank 0 alone (Gatherv; the other ranks get nothing). Rank r holds the items of the range
+// with i % ranks == r (`local`, in that order). Lengths first, then the bytes.
+std::vector<std::string> Gather(const std::vector<std::string>& local, std::int64_t begin,
+                                std::int64_t end, bool to_all) {
   const int ranks = Ranks();
-  std::vector<long long> lengths(local.size());
-  std::string bytes;
-  for (std::size_t k = 0; k < local.size(); ++k) {
-    lengths[k] = static_cast<long long>(local[k].size());
-    bytes += local[k];
-  }
-  std::vector<int> counts(ranks), displacements(ranks);
-  for (int r = 0; r < ranks; ++r) {
-    counts[r] = static_cast<int>(n > r ? (n - r + ranks - 1) / ranks : 0);
-  }
-  for (int r = 1; r < ranks; ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
-  std::vector<long long> all_lengths(static_cast<std::size_t>(n));
-  MPI_Allgatherv(lengths.data(), static_cast<int>(lengths.size()), MPI_LONG_LONG,
-                 all_lengths.data(), counts.data(), displacements.data(), MPI_LONG_LONG,
-                 MPI_COMM_WORLD);
-  std::vector<int> byte_counts(ranks, 0), byte_displacements(ranks, 0);
-  for (int r = 0; r < ranks; ++r) {
-    long long total = 0;
-    for (int k = 0; k < counts[r]; ++k) total += all_lengths[displacements[r] + k];
-    if (total > static_cast<long long>(std::numeric_limits<int>::max())) {
-      throw std::runtime_error("result too large for one MPI gather");
-    }
-    byte_counts[r] = static_cast<int>(total);
-  }
-  for (int r = 1; r < ranks; ++r) {
-    byte_displacements[r] = byte_displacements[r - 1] + byte_counts[r - 1];
-  }
-  std::string all_bytes(
-      static_cast<std::size_t>(byte_displacements[ranks - 1] + byte_counts[ranks - 1]), '\0');
-  MPI_Allgatherv(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, all_bytes.data(),
-                 byte_counts.data(), byte_displacements.data(), MPI_CHAR, MPI_COMM_WORLD);
-  std::vector<std::string> results(static_cast<std::size_t>(n));
-  for (int r = 0; r < ranks; ++r) {
-    std::size_t offset = static_cast<std::size_t>(byte_displacements[r]);
-    for (int k = 0; k < counts[r]; ++k) {
-      const std::size_t len = static_cast<std::size_t>(all_lengths[displacements[r] + k]);
-      results[static_cast<std::size_t>(r + static_cast<std::int64_t>(k) * ranks)] =
-          all_bytes.substr(offset, len);
-      offset += len;
-    }
-  }
-  return results;
-}
-
-// Rank 0 gets the results of items [begin, end), ordered by item; the other ranks get nothing.
-// Rank r holds the items of the range with i % ranks == r (`local`, in that order). Lengths
-// first, then the bytes, both with Gatherv.
-std::vector<std::string> GatherToRoot(const std::vector<std::string>& local, std::int64_t begin,
-                                      std::int64_t end) {
-  const int rank = Rank(), ranks = Ranks();
+  const bool receives = to_all || Rank() == 0;
   std::vector<int> counts(ranks, 0), displacements(ranks, 0);
   for (std::int64_t i = begin; i < end; ++i) ++counts[static_cast<int>(i % ranks)];
   for (int r = 1; r < ranks; ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
@@ -212,16 +165,26 @@ std::vector<std::string> GatherToRoot(const std::vector<std::string>& local, std
     lengths[k] = static_cast<long long>(local[k].size());
     bytes += local[k];
   }
-  std::vector<long long> all_lengths(rank == 0 ? static_cast<std::size_t>(end - begin) : 0);
-  MPI_Gatherv(lengths.data(), static_cast<int>(lengths.size()), MPI_LONG_LONG, all_lengths.data(),
-              counts.data(), displacements.data(), MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  const auto gather = [&](const void* send, int count, MPI_Datatype type, void* receive,
+                          const int* receive_counts, const int* receive_displacements) {
+    if (to_all) {
+      MPI_Allgatherv(send, count, type, receive, receive_counts, receive_displacements, type,
+                     MPI_COMM_WORLD);
+    } else {
+      MPI_Gatherv(send, count, type, receive, receive_counts, receive_displacements, type, 0,
+                  MPI_COMM_WORLD);
+    }
+  };
+  std::vector<long long> all_lengths(receives ? static_cast<std::size_t>(end - begin) : 0);
+  gather(lengths.data(), static_cast<int>(lengths.size()), MPI_LONG_LONG, all_lengths.data(),
+         counts.data(), displacements.data());
   std::vector<int> byte_counts(ranks, 0), byte_displacements(ranks, 0);
-  if (rank == 0) {
+  if (receives) {
     for (int r = 0; r < ranks; ++r) {
       long long total = 0;
       for (int k = 0; k < counts[r]; ++k) total += all_lengths[displacements[r] + k];
       if (total > static_cast<long long>(std::numeric_limits<int>::max())) {
-        throw std::runtime_error("round too large for one MPI gather");
+        throw std::runtime_error("results too large for one MPI gather");
       }
       byte_counts[r] = static_cast<int>(total);
     }
@@ -230,15 +193,15 @@ std::vector<std::string> GatherToRoot(const std::vector<std::string>& local, std
     }
   }
   std::string all_bytes(
-      rank == 0 ? static_cast<std::size_t>(byte_displacements[ranks - 1] + byte_counts[ranks - 1])
-                : 0,
+      receives ? static_cast<std::size_t>(byte_displacements[ranks - 1] + byte_counts[ranks - 1])
+               : 0,
       '\0');
-  MPI_Gatherv(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, all_bytes.data(),
-              byte_counts.data(), byte_displacements.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  gather(bytes.data(), static_cast<int>(bytes.size()), MPI_CHAR, all_bytes.data(),
+         byte_counts.data(), byte_displacements.data());
   std::vector<std::string> results;
-  if (rank != 0) return results;
+  if (!receives) return results;
   results.resize(static_cast<std::size_t>(end - begin));
-  // Item begin + j sits on rank (begin + j) % ranks, as that rank's k-th item of the range.
+  // Item i sits on rank i % ranks, as that rank's next item of the range.
   std::vector<std::size_t> offsets(ranks);
   std::vector<int> taken(ranks, 0);
   for (int r = 0; r < ranks; ++r) offsets[r] = static_cast<std::size_t>(byte_displacements[r]);
@@ -286,7 +249,7 @@ std::vector<std::string> DistributedMap(
       RunLocallyOrAbort(mine, n, threads, work, progress, checkpoint, map, 0);
   if (Ranks() == 1) return local;
 #ifdef UVMS_WITH_MPI
-  return GatherAll(local, n);
+  return Gather(local, 0, n, /*to_all=*/true);
 #else
   throw std::logic_error("more than one rank without MPI");
 #endif
@@ -323,7 +286,7 @@ void DistributedStream(std::int64_t n, int threads,
       continue;
     }
 #ifdef UVMS_WITH_MPI
-    std::vector<std::string> round = GatherToRoot(local, begin, end);
+    std::vector<std::string> round = Gather(local, begin, end, /*to_all=*/false);
     local.clear();
     for (std::size_t j = 0; j < round.size(); ++j) {
       sink(begin + static_cast<std::int64_t>(j), std::move(round[j]));
