@@ -26,8 +26,6 @@
 
 #ifdef UVMS_WITH_MUJOCO
 
-#include <time.h>
-
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -38,6 +36,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_inputs.h"
+#include "benchmarks/interleaved_timing.h"
 #include "benchmarks/mujoco_peer.h"
 #include "controllers/registry.h"
 #include "plant/uvms_model.h"
@@ -63,61 +62,15 @@ constexpr double kRigidForwardDynamicsTarget = 0.5;
 constexpr double kInverseDynamicsTarget = 0.25;
 constexpr double kSlidingModeStepTarget = 0.25;
 
-std::int64_t ThreadCpuNanoseconds() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
-
-// The value at fraction p in [0, 1] of sorted values, interpolated linearly between ranks.
-double Quantile(const std::vector<double>& sorted, double p) {
-  const double rank = p * static_cast<double>(sorted.size() - 1);
-  const auto below = static_cast<std::size_t>(rank);
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  return sorted[below] + (rank - static_cast<double>(below)) * (sorted[above] - sorted[below]);
-}
-
-// Runs the rounds and writes the counters. Each block runs kCallsPerBlock calls.
+// Runs the rounds (benchmarks/interleaved_timing.h) and writes the counters. Each block runs
+// kCallsPerBlock calls.
 template <typename OursBlock, typename TheirsBlock>
 void Interleave(benchmark::State& state, OursBlock ours, TheirsBlock theirs,
                 std::optional<double> target) {
-  std::vector<double> ratios, ours_ns, theirs_ns;
-  for (std::vector<double>* v : {&ratios, &ours_ns, &theirs_ns}) v->reserve(kRounds);
-  const auto time = [](auto& block) {
-    const std::int64_t start = ThreadCpuNanoseconds();
-    block();
-    return static_cast<double>(ThreadCpuNanoseconds() - start);
-  };
   for (auto _ : state) {
-    ours();
-    theirs();
-    for (int round = 0; round < kRounds; ++round) {
-      double t_ours = 0.0, t_theirs = 0.0;
-      if (round % 2 == 0) {
-        t_ours = time(ours);
-        t_theirs = time(theirs);
-      } else {
-        t_theirs = time(theirs);
-        t_ours = time(ours);
-      }
-      ratios.push_back(t_ours / t_theirs);
-      ours_ns.push_back(t_ours / kCallsPerBlock);
-      theirs_ns.push_back(t_theirs / kCallsPerBlock);
-    }
+    bench::WriteInterleavedCounters(state, bench::Interleave(kRounds, ours, theirs), kCallsPerBlock,
+                                    target);
   }
-  for (std::vector<double>* v : {&ratios, &ours_ns, &theirs_ns}) std::sort(v->begin(), v->end());
-  state.counters["ratio"] = Quantile(ratios, 0.5);
-  state.counters["ratio_q1"] = Quantile(ratios, 0.25);
-  state.counters["ratio_q3"] = Quantile(ratios, 0.75);
-  state.counters["ratio_min"] = ratios.front();
-  state.counters["ratio_max"] = ratios.back();
-  state.counters["ours_ns"] = Quantile(ours_ns, 0.5);
-  state.counters["theirs_ns"] = Quantile(theirs_ns, 0.5);
-  state.counters["ours_min_ns"] = ours_ns.front();
-  state.counters["theirs_min_ns"] = theirs_ns.front();
-  state.counters["rounds"] = kRounds;
-  state.counters["calls_per_block"] = kCallsPerBlock;
-  if (target) state.counters["target"] = *target;
 }
 
 // MuJoCo's block: mj_inverse (inverse) or mj_forward over the pool, on the rigid tree.
