@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/work_precision_table.h"
 #include "studies/cli/provenance.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
@@ -39,10 +40,10 @@
 namespace uvms {
 namespace {
 
-const ControllerRegistry& Registry() {
-  static const ControllerRegistry registry = ControllerRegistry::BuiltIn();
-  return registry;
-}
+using work_precision::Headline;
+using work_precision::kCompared;
+using work_precision::Registry;
+using work_precision::ThreadCpuSeconds;
 
 // One trial of one study, with the study's own plant, current, realism and metrics.
 struct Case {
@@ -60,32 +61,11 @@ struct Setting {
   std::vector<std::string> overrides;
 };
 
-// The metrics compared against the reference, then the rest of the headline that the tables
-// publish (recorded, not compared).
-constexpr std::array<const char*, 3> kCompared{"rms_position_error_m", "rms_attitude_error_deg",
-                                               "rms_joint_error_deg"};
-
-nlohmann::json Headline(const TrialMetrics& m) {
-  return {{"rms_position_error_m", m.position_error.rms},
-          {"rms_attitude_error_deg", m.attitude_error.rms},
-          {"rms_joint_error_deg", m.joint_error.rms},
-          {"tv_tau_per_s", m.tv_total_per_s},
-          {"mean_square_input_N2", m.mean_square_input_N2}};
-}
-
 // "1e-06": the spelling a study override and the output share.
 std::string Scientific(double x) {
   char text[32];
   std::snprintf(text, sizeof text, "%.0e", x);
   return text;
-}
-
-// CPU time of the calling thread [s]: the trial runs on this thread, and other processes on a
-// loaded machine do not count in it (they still evict caches and share the core's frequency).
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::vector<Setting> Settings(double sample_period_s) {
@@ -254,15 +234,7 @@ int Main(int argc, char** argv) {
   nlohmann::json provenance = BuildProvenance();
   provenance["repeats"] = repeats;
   provenance["timing"] = "median thread CPU time of TrialRunner::Run [s]";
-  const nlohmann::json document = {
-      {"schema", "uvmsbench.work_precision/1"}, {"cases", results}, {"provenance", provenance}};
-  std::ofstream file(out);
-  file << document.dump(2) << "\n";
-  if (!file) {
-    std::cerr << "uvms_work_precision: cannot write " << out << "\n";
-    return 2;
-  }
-  return 0;
+  return work_precision::WriteTable(out, results, provenance, "uvms_work_precision");
 }
 
 }  // namespace

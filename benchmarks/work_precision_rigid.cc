@@ -39,12 +39,18 @@
 #include <vector>
 
 #include "benchmarks/mujoco_trial.h"
+#include "benchmarks/work_precision_table.h"
 #include "studies/cli/provenance.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
 
 namespace uvms {
 namespace {
+
+using work_precision::Headline;
+using work_precision::kCompared;
+using work_precision::Registry;
+using work_precision::ThreadCpuSeconds;
 
 constexpr char kStudyFile[] = "studies/paper_helix.json";
 constexpr char kController[] = "smc_eal";
@@ -57,35 +63,11 @@ constexpr int kMaxRk4Substeps = 32;  // MuJoCo's RK4 from 10 ms to 0.3125 ms
 constexpr double kEulerSmallRelativeError = 1e-6;
 constexpr double kEulerCostLimit = 20.0;
 constexpr int kEulerMaxSubsteps = 4096;
-constexpr std::array<const char*, 3> kCompared{"rms_position_error_m", "rms_attitude_error_deg",
-                                               "rms_joint_error_deg"};
-
-const ControllerRegistry& Registry() {
-  static const ControllerRegistry registry = ControllerRegistry::BuiltIn();
-  return registry;
-}
-
-nlohmann::json Headline(const TrialMetrics& m) {
-  return {{"rms_position_error_m", m.position_error.rms},
-          {"rms_attitude_error_deg", m.attitude_error.rms},
-          {"rms_joint_error_deg", m.joint_error.rms},
-          {"tv_tau_per_s", m.tv_total_per_s},
-          {"mean_square_input_N2", m.mean_square_input_N2}};
-}
-
 // The shortest text that reads back as x: "0.01", "0.00125", "5e-05".
 std::string Shortest(double x) {
   char text[32];
   const auto end = std::to_chars(text, text + sizeof text, x).ptr;
   return std::string(text, end);
-}
-
-// CPU time of the calling thread [s]: the trial runs on this thread, and other processes on a
-// loaded machine do not count in it.
-double ThreadCpuSeconds() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 struct Measured {
@@ -260,16 +242,8 @@ int Main(int argc, char** argv) {
   provenance["mujoco_euler_stop"] = "halving from 10 ms until every relative error < " +
                                     Shortest(kEulerSmallRelativeError) + " or a trial costs > " +
                                     Shortest(kEulerCostLimit) + "x MuJoCo's RK4 at 5 ms";
-  const nlohmann::json document = {{"schema", "uvmsbench.work_precision/1"},
-                                   {"cases", nlohmann::json::array({the_case})},
-                                   {"provenance", provenance}};
-  std::ofstream file(out);
-  file << document.dump(2) << "\n";
-  if (!file) {
-    std::cerr << "uvms_work_precision_rigid: cannot write " << out << "\n";
-    return 2;
-  }
-  return 0;
+  return work_precision::WriteTable(out, nlohmann::json::array({the_case}), provenance,
+                                    "uvms_work_precision_rigid");
 }
 
 }  // namespace
