@@ -42,12 +42,12 @@ endif()
 # tracking RMS against a reference solution versus CPU time, for CVODE and RK4 through the study
 # API; writes results/work_precision.json, drawn by scripts/plot_work_precision.py.
 add_executable(uvms_work_precision work_precision.cc)
-target_link_libraries(uvms_work_precision PRIVATE uvms_cli)
+target_link_libraries(uvms_work_precision PRIVATE uvms_scaleout)
 
 # uvms_work_precision_rigid: the rigid case of the work-precision diagram (issue 14): the paper
 # trial on the rigid plant under MuJoCo's RK4 and Euler and our RK4, against our RK4 at 0.05 ms;
 # writes results/work_precision_rigid.json in the shape of results/work_precision.json.
 if(UVMS_WITH_MUJOCO)
   add_executable(uvms_work_precision_rigid work_precision_rigid.cc)
-  target_link_libraries(uvms_work_precision_rigid PRIVATE uvms_mujoco_trial uvms_cli)
+  target_link_libraries(uvms_work_precision_rigid PRIVATE uvms_mujoco_trial uvms_scaleout)
 endif()

@@ -33,7 +33,8 @@
 #include <vector>
 
 #include "benchmarks/work_precision_table.h"
-#include "studies/cli/provenance.h"
+#include "studies/scaleout/arguments.h"
+#include "studies/scaleout/provenance.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
 
@@ -197,28 +198,14 @@ nlohmann::json RunCase(const Case& c, int repeats) {
 }
 
 int Main(int argc, char** argv) {
-  std::string out = "results/work_precision.json";
-  int repeats = 3;
-  std::vector<std::string> selected;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (arg == "--out" && has_value) {
-      out = argv[++i];
-    } else if (arg == "--repeats" && has_value) {
-      repeats = std::atoi(argv[++i]);
-      if (repeats < 1) {
-        std::cerr << "uvms_work_precision: --repeats: " << argv[i]
-                  << ": expected an integer >= 1\n";
-        return 2;
-      }
-    } else if (arg == "--case" && has_value) {
-      selected.push_back(argv[++i]);
-    } else {
-      std::cerr << "usage: uvms_work_precision [--out FILE] [--repeats N] [--case NAME]...\n";
-      return 2;
-    }
-  }
+  Arguments args(argc, argv);
+  const work_precision::CommonOptions options =
+      work_precision::ParseCommonOptions(args, "results/work_precision.json");
+  const std::vector<std::string> selected = args.Repeated("--case");
+  args.ExpectNoneLeft("uvms_work_precision", "uvms_work_precision [--out FILE] [--repeats N] "
+                                             "[--case NAME]...");
+  const std::string& out = options.out;
+  const int repeats = options.repeats;
   const std::vector<Case> cases{
       {"paper_helix/smc_eal/trial0", "studies/paper_helix.json", "smc_eal", 0},
       {"compare_current/smc_eal/trial0", "studies/compare_current.json", "smc_eal", 0},
@@ -244,7 +231,7 @@ int main(int argc, char** argv) {
   try {
     return uvms::Main(argc, argv);
   } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
+    std::cerr << "uvms_work_precision: " << e.what() << "\n";
     return 2;
   }
 }

@@ -29,7 +29,6 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <functional>
@@ -40,7 +39,9 @@
 
 #include "benchmarks/mujoco_trial.h"
 #include "benchmarks/work_precision_table.h"
-#include "studies/cli/provenance.h"
+#include "plant/input_error.h"
+#include "studies/scaleout/arguments.h"
+#include "studies/scaleout/provenance.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
 
@@ -118,104 +119,144 @@ nlohmann::json Point(const std::string& family, const std::string& setting, cons
   return point;
 }
 
-int Main(int argc, char** argv) {
-  std::string out = "results/work_precision_rigid.json";
-  int repeats = 3;
+struct Options {
+  work_precision::CommonOptions common;
   peer::MujocoForceHold hold = peer::MujocoForceHold::kBodyFrame;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (arg == "--out" && has_value) {
-      out = argv[++i];
-    } else if (arg == "--repeats" && has_value) {
-      repeats = std::atoi(argv[++i]);
-      if (repeats < 1) {
-        std::cerr << "uvms_work_precision_rigid: --repeats: " << argv[i]
-                  << ": expected an integer >= 1\n";
-        return 2;
-      }
-    } else if (arg == "--hold" && has_value) {
-      const std::string value = argv[++i];
-      if (value != "body" && value != "generalized") {
-        std::cerr << "uvms_work_precision_rigid: --hold: " << value
-                  << ": expected body or generalized\n";
-        return 2;
-      }
-      hold = value == "body" ? peer::MujocoForceHold::kBodyFrame
-                             : peer::MujocoForceHold::kGeneralizedForce;
-    } else {
-      std::cerr << "usage: uvms_work_precision_rigid [--out FILE] [--repeats N] "
-                   "[--hold body|generalized]\n";
-      return 2;
-    }
-  }
+};
 
-  const std::string path = std::string(UVMS_SOURCE_DIR) + "/" + kStudyFile;
-  const double sample_period_s = peer::LoadPeerStudy(path, {}, false, Registry()).sample_period_s();
-  // Our rigid trial under `overrides`, `repeats` times.
-  const auto ours = [&](const std::vector<std::string>& overrides, int n) {
-    const Study study = peer::LoadPeerStudy(path, overrides, true, Registry());
+Options ParseOptions(int argc, char** argv) {
+  Arguments args(argc, argv);
+  Options options{.common = work_precision::ParseCommonOptions(
+                      args, "results/work_precision_rigid.json")};
+  const std::string hold = args.Option("--hold").value_or("body");
+  if (hold != "body" && hold != "generalized") {
+    throw InputError(FormatInputError("command line", "--hold", hold, "body or generalized"));
+  }
+  options.hold = hold == "body" ? peer::MujocoForceHold::kBodyFrame
+                                : peer::MujocoForceHold::kGeneralizedForce;
+  args.ExpectNoneLeft("uvms_work_precision_rigid",
+                      "uvms_work_precision_rigid [--out FILE] [--repeats N] "
+                      "[--hold body|generalized]");
+  return options;
+}
+
+// The trials of the diagram: ours on the rigid study under overrides, MuJoCo's at a step.
+class Trials {
+ public:
+  explicit Trials(const Options& options)
+      : options_(options),
+        path_(std::string(UVMS_SOURCE_DIR) + "/" + kStudyFile),
+        rigid_(peer::LoadPeerStudy(path_, {}, true, Registry())),
+        sample_period_s_(peer::LoadPeerStudy(path_, {}, false, Registry()).sample_period_s()) {}
+
+  double sample_period_s() const { return sample_period_s_; }
+  std::string Timestep(int substeps) const {
+    return "timestep_s=" + Shortest(sample_period_s_ / substeps);
+  }
+  // Our rigid trial under `overrides`, `n` times.
+  Measured Ours(const std::vector<std::string>& overrides, int n) const {
+    const Study study = peer::LoadPeerStudy(path_, overrides, true, Registry());
     const TrialRunner runner(study, Registry());
     const std::size_t controller = study.ControllerIndex(kController);
     return Measure(n, [&] { return runner.Run(controller, kTrial); });
-  };
+  }
+  Measured OurRk4(int substeps, int n) const {
+    return Ours(peer::Rk4Overrides(sample_period_s_, substeps), n);
+  }
   // MuJoCo's trial at `substeps` per sample.
-  const Study rigid = peer::LoadPeerStudy(path, {}, true, Registry());
-  const auto theirs = [&](peer::MujocoIntegrator integrator, int substeps) {
-    peer::MujocoTrialRunner runner(rigid, Registry(), {integrator, substeps, hold});
-    const std::size_t controller = rigid.ControllerIndex(kController);
-    return Measure(repeats, [&] { return runner.Run(controller, kTrial); });
-  };
+  Measured Theirs(peer::MujocoIntegrator integrator, int substeps) const {
+    peer::MujocoTrialRunner runner(rigid_, Registry(), {integrator, substeps, options_.hold});
+    const std::size_t controller = rigid_.ControllerIndex(kController);
+    return Measure(options_.common.repeats, [&] { return runner.Run(controller, kTrial); });
+  }
 
+ private:
+  const Options& options_;
+  std::string path_;
+  Study rigid_;
+  double sample_period_s_;
+};
+
+// The physics cross-check: MuJoCo's RK4 and ours at the same small steps, 1 ms and 0.05 ms;
+// MuJoCo's points are added to `points`.
+nlohmann::json CrossCheck(const Trials& trials, const Measured& reference,
+                          const nlohmann::json& reference_metrics, nlohmann::json* points,
+                          double* worst) {
+  nlohmann::json cross_check = nlohmann::json::object();
+  for (const int substeps : kCrossCheckSubsteps) {
+    const Measured m = trials.Theirs(peer::MujocoIntegrator::kRk4, substeps);
+    points->push_back(
+        Point("mujoco_rk4", trials.Timestep(substeps), m, reference_metrics, worst));
+    const Measured o = substeps == kReferenceSubsteps ? reference : trials.OurRk4(substeps, 1);
+    nlohmann::json relative;
+    for (const char* name : kCompared) {
+      const double a = Headline(o.result.metrics)[name], b = Headline(m.result.metrics)[name];
+      relative[name] = std::abs(b - a) / std::abs(a);
+    }
+    cross_check[trials.Timestep(substeps)] = {{"ours", Headline(o.result.metrics)},
+                                              {"mujoco", Headline(m.result.metrics)},
+                                              {"relative_difference", relative}};
+  }
+  return cross_check;
+}
+
+// Every point of the diagram, in the order of the file comment; the cross-check in *cross_check.
+nlohmann::json Points(const Trials& trials, const Measured& reference, int repeats,
+                      nlohmann::json* cross_check) {
+  const nlohmann::json reference_metrics = Headline(reference.result.metrics);
+  nlohmann::json points = nlohmann::json::array();
+  double worst = 0.0;
+  double rk4_cost_s = 0.0;  // MuJoCo's RK4 at the study's 2 substeps
+  for (int substeps = 1; substeps <= kMaxRk4Substeps; substeps *= 2) {
+    const Measured m = trials.Theirs(peer::MujocoIntegrator::kRk4, substeps);
+    if (substeps == 2) rk4_cost_s = m.wall_time_s;
+    points.push_back(Point("mujoco_rk4", trials.Timestep(substeps), m, reference_metrics, &worst));
+  }
+  *cross_check = CrossCheck(trials, reference, reference_metrics, &points, &worst);
+  for (int substeps = 1; substeps <= kEulerMaxSubsteps; substeps *= 2) {
+    const Measured m = trials.Theirs(peer::MujocoIntegrator::kEuler, substeps);
+    points.push_back(
+        Point("mujoco_euler", trials.Timestep(substeps), m, reference_metrics, &worst));
+    if (worst < kEulerSmallRelativeError || m.wall_time_s > kEulerCostLimit * rk4_cost_s) break;
+  }
+  for (const int substeps : {1, 2, 4, 8}) {
+    points.push_back(Point("rk4", "substeps=" + std::to_string(substeps),
+                           trials.OurRk4(substeps, repeats), reference_metrics, &worst));
+  }
+  return points;
+}
+
+nlohmann::json RigidProvenance(const Options& options, const nlohmann::json& cross_check) {
+  nlohmann::json provenance = BuildProvenance();
+  provenance["repeats"] = options.common.repeats;
+  provenance["timing"] =
+      "median thread CPU time of a whole trial (TrialRunner::Run, "
+      "peer::MujocoTrialRunner::Run) [s]";
+  provenance["mujoco_version"] = mj_version();
+  provenance["mujoco_force_hold"] =
+      options.hold == peer::MujocoForceHold::kBodyFrame
+          ? "body: tau held in the vehicle frame, written at every evaluation (mjcb_control)"
+          : "generalized: qfrc_applied = T^-T tau held over the sample";
+  provenance["cross_check"] = cross_check;
+  provenance["mujoco_euler_stop"] = "halving from 10 ms until every relative error < " +
+                                    Shortest(kEulerSmallRelativeError) + " or a trial costs > " +
+                                    Shortest(kEulerCostLimit) + "x MuJoCo's RK4 at 5 ms";
+  return provenance;
+}
+
+int Main(int argc, char** argv) {
+  const Options options = ParseOptions(argc, argv);
+  const Trials trials(options);
   std::cerr << "reference: our rigid RK4 at " << kReferenceStep_s << " s\n";
-  const Measured reference = ours(
+  const Measured reference = trials.Ours(
       {"integrator.kind=rk4", "integrator.rk4.max_substep_s=" + Shortest(kReferenceStep_s)}, 1);
   if (!reference.result.ok) {
     std::cerr << "uvms_work_precision_rigid: the reference failed: "
               << reference.result.failure_reason << "\n";
     return 2;
   }
-  const nlohmann::json reference_metrics = Headline(reference.result.metrics);
-
-  nlohmann::json points = nlohmann::json::array();
-  double worst = 0.0;
-  const auto timestep = [&](int substeps) {
-    return "timestep_s=" + Shortest(sample_period_s / substeps);
-  };
-  double rk4_cost_s = 0.0;  // MuJoCo's RK4 at the study's 2 substeps
-  for (int substeps = 1; substeps <= kMaxRk4Substeps; substeps *= 2) {
-    const Measured m = theirs(peer::MujocoIntegrator::kRk4, substeps);
-    if (substeps == 2) rk4_cost_s = m.wall_time_s;
-    points.push_back(Point("mujoco_rk4", timestep(substeps), m, reference_metrics, &worst));
-  }
-  // The physics cross-check: MuJoCo's RK4 and ours at the same small steps, 1 ms and 0.05 ms.
-  nlohmann::json cross_check = nlohmann::json::object();
-  for (const int substeps : kCrossCheckSubsteps) {
-    const Measured m = theirs(peer::MujocoIntegrator::kRk4, substeps);
-    points.push_back(Point("mujoco_rk4", timestep(substeps), m, reference_metrics, &worst));
-    const Measured o = substeps == kReferenceSubsteps
-                           ? reference
-                           : ours(peer::Rk4Overrides(sample_period_s, substeps), 1);
-    nlohmann::json relative;
-    for (const char* name : kCompared) {
-      const double a = Headline(o.result.metrics)[name], b = Headline(m.result.metrics)[name];
-      relative[name] = std::abs(b - a) / std::abs(a);
-    }
-    cross_check[timestep(substeps)] = {{"ours", Headline(o.result.metrics)},
-                                       {"mujoco", Headline(m.result.metrics)},
-                                       {"relative_difference", relative}};
-  }
-  for (int substeps = 1; substeps <= kEulerMaxSubsteps; substeps *= 2) {
-    const Measured m = theirs(peer::MujocoIntegrator::kEuler, substeps);
-    points.push_back(Point("mujoco_euler", timestep(substeps), m, reference_metrics, &worst));
-    if (worst < kEulerSmallRelativeError || m.wall_time_s > kEulerCostLimit * rk4_cost_s) break;
-  }
-  for (const int substeps : {1, 2, 4, 8}) {
-    points.push_back(Point("rk4", "substeps=" + std::to_string(substeps),
-                           ours(peer::Rk4Overrides(sample_period_s, substeps), repeats),
-                           reference_metrics, &worst));
-  }
-
+  nlohmann::json cross_check;
+  const nlohmann::json points = Points(trials, reference, options.common.repeats, &cross_check);
   const nlohmann::json the_case = {
       {"name", std::string("paper_helix_rigid/") + kController + "/trial" + std::to_string(kTrial)},
       {"study", kStudyFile},
@@ -226,23 +267,10 @@ int Main(int argc, char** argv) {
        {{"family", "rk4"},
         {"setting", "max_substep_s=" + Shortest(kReferenceStep_s)},
         {"rhs_evaluations", reference.result.solver.rhs_evaluations},
-        {"metrics", reference_metrics}}},
+        {"metrics", Headline(reference.result.metrics)}}},
       {"points", points}};
-  nlohmann::json provenance = BuildProvenance();
-  provenance["repeats"] = repeats;
-  provenance["timing"] =
-      "median thread CPU time of a whole trial (TrialRunner::Run, "
-      "peer::MujocoTrialRunner::Run) [s]";
-  provenance["mujoco_version"] = mj_version();
-  provenance["mujoco_force_hold"] =
-      hold == peer::MujocoForceHold::kBodyFrame
-          ? "body: tau held in the vehicle frame, written at every evaluation (mjcb_control)"
-          : "generalized: qfrc_applied = T^-T tau held over the sample";
-  provenance["cross_check"] = cross_check;
-  provenance["mujoco_euler_stop"] = "halving from 10 ms until every relative error < " +
-                                    Shortest(kEulerSmallRelativeError) + " or a trial costs > " +
-                                    Shortest(kEulerCostLimit) + "x MuJoCo's RK4 at 5 ms";
-  return work_precision::WriteTable(out, nlohmann::json::array({the_case}), provenance,
+  return work_precision::WriteTable(options.common.out, nlohmann::json::array({the_case}),
+                                    RigidProvenance(options, cross_check),
                                     "uvms_work_precision_rigid");
 }
 
@@ -253,7 +281,7 @@ int main(int argc, char** argv) {
   try {
     return uvms::Main(argc, argv);
   } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
+    std::cerr << "uvms_work_precision_rigid: " << e.what() << "\n";
     return 2;
   }
 }

@@ -1,7 +1,8 @@
 #pragma once
 // What the two work-precision programs share (uvms_work_precision, uvms_work_precision_rigid):
-// the metrics compared with the reference, the thread CPU clock they time trials on, and the
-// writing of a uvmsbench.work_precision/1 table (results/work_precision.schema.json).
+// the metrics compared with the reference, the thread CPU clock they time trials on, their common
+// options (parsed by the programs' one parser, studies/scaleout/arguments.h) and the writing of a
+// uvmsbench.work_precision/1 table (results/work_precision.schema.json).
 
 #include <time.h>
 
@@ -13,6 +14,7 @@
 
 #include "controllers/registry.h"
 #include "studies/analysis/metrics.h"
+#include "studies/scaleout/arguments.h"
 
 namespace uvms::work_precision {
 
@@ -41,6 +43,18 @@ inline double ThreadCpuSeconds() {
   timespec now{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+/// The options both programs take: `--out FILE` (default `default_out`) and `--repeats N`
+/// (N >= 1, default 3). The program takes its own options from `args` before ExpectNoneLeft.
+struct CommonOptions {
+  std::string out;
+  int repeats = 3;
+};
+inline CommonOptions ParseCommonOptions(Arguments& args, const std::string& default_out) {
+  CommonOptions options{.out = args.Option("--out").value_or(default_out)};
+  options.repeats = static_cast<int>(args.Integer("--repeats", {.lower = 1}).value_or(3));
+  return options;
 }
 
 /// Writes {"schema": "uvmsbench.work_precision/1", "cases", "provenance"} to `path`; the exit

@@ -1,6 +1,7 @@
 # uvmsbench_python: the Python package `uvmsbench` (docs/python.md), a pybind11 module on top of
-# uvms_cli plus the pure-Python parts in uvmsbench/. Built for Debian's /usr/bin/python3, whose
-# numpy the module's arrays need; the package lands in <build>/python/uvmsbench, so
+# the campaign libraries (uvms_scaleout, uvms_tuning; never the command line) plus the
+# pure-Python parts in uvmsbench/. Built for Debian's /usr/bin/python3, whose numpy the module's
+# arrays need; the package lands in <build>/python/uvmsbench, so
 # PYTHONPATH=<build>/python imports it.
 set(UVMS_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
   "The Python interpreter the module is built for (Debian's, with numpy)")
@@ -11,7 +12,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 
 set(uvms_python_package ${PROJECT_BINARY_DIR}/python/uvmsbench)
 pybind11_add_module(uvmsbench_python module.cc python_controller.cc)
-target_link_libraries(uvmsbench_python PRIVATE uvms_cli)
+target_link_libraries(uvmsbench_python PRIVATE uvms_tuning uvms_scaleout)
 set_target_properties(uvmsbench_python PROPERTIES
   OUTPUT_NAME _uvmsbench
   LIBRARY_OUTPUT_DIRECTORY ${uvms_python_package})

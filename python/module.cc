@@ -1,13 +1,18 @@
 // The compiled core of the Python package `uvmsbench` (python/uvmsbench/__init__.py wraps it;
 // docs/python.md is the API). It binds the model, the registry with its Python controllers,
-// one trial with its trace, the `run` and `tune` commands exactly as the CLI runs them, and a
-// trial stepped from outside (the environment of python/uvmsbench/env.py).
+// one trial with its trace, a campaign and a tuning through the libraries the CLI calls
+// (studies/scaleout/campaign.h, studies/tuning/tune_campaign.h), and a trial stepped from outside
+// (the environment of python/uvmsbench/env.py). Ctrl-C stops a call within a second and raises
+// KeyboardInterrupt, after the campaign has written what it finished (Interruptible).
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <pybind11_json/pybind11_json.hpp>
@@ -22,10 +27,13 @@
 #include "python/numpy_conversions.h"
 #include "python/python_controller.h"
 #include "studies/analysis/metric_names.h"
-#include "studies/cli/commands.h"
+#include "studies/scaleout/campaign.h"
 #include "studies/scaleout/monte_carlo.h"
+#include "studies/scaleout/parallel.h"
+#include "studies/simulation/interrupt.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
+#include "studies/tuning/tune_campaign.h"
 
 namespace py = pybind11;
 
@@ -42,6 +50,27 @@ struct ModuleRegistry {
 ModuleRegistry& Registry() {
   static ModuleRegistry* registry = new ModuleRegistry();  // never destroyed: Python objects
   return *registry;                                        // outlive static destructors
+}
+
+// Runs work with the GIL released and, on Python's main thread, SIGINT as a stop request
+// (ScopedInterruptHandler): the work stops at its next check (between samples of a trial, within
+// a second), a campaign writes what it finished, and the call raises KeyboardInterrupt once
+// Python's own handler is back. Elsewhere Python does not see signals, and neither does the
+// work: the handler is the main thread's to install.
+template <typename Work>
+auto Interruptible(Work&& work) {
+  const py::module_ threading = py::module_::import("threading");
+  const bool main_thread = threading.attr("current_thread")().is(threading.attr("main_thread")());
+  std::optional<ScopedInterruptHandler> handler;
+  if (main_thread) handler.emplace();
+  try {
+    py::gil_scoped_release release;
+    return work();
+  } catch (const Interrupted&) {
+    handler.reset();
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
 }
 
 int NumDof(const ModelHandle& m) { return m.model->num_dof(); }
@@ -119,11 +148,8 @@ py::dict Simulate(const py::object& study_input, const std::optional<std::string
   const std::size_t index = controller ? study.ControllerIndex(*controller) : 0;
   const TrialRunner runner(study, registry);
   TrialRecording recording;
-  TrialResult result;
-  {
-    py::gil_scoped_release release;  // a Python controller takes it back at every step
-    result = runner.Run(index, trial, &recording);
-  }
+  // A Python controller takes the GIL back at every step.
+  const TrialResult result = Interruptible([&] { return runner.Run(index, trial, &recording); });
   const DofVocabulary dofs = study.Vocabulary();
   py::dict out = py::cast(TrialRow(study, dofs, result));
   out["trace"] = TraceDict(recording);
@@ -131,15 +157,42 @@ py::dict Simulate(const py::object& study_input, const std::optional<std::string
   return out;
 }
 
-// A CLI command run in process with the module's registry; the GIL is released while it runs.
-int RunCommand(const std::string& command, const std::vector<std::string>& arguments) {
-  cli::Arguments args(arguments);
+// A campaign through the library, as `uvmsbench run` runs it; messages are the "wrote" and
+// "interrupted" lines, for an output the caller named.
+void RunCampaignFromPython(const std::string& study, const std::string& out,
+                           std::optional<int> threads, const std::vector<std::string>& overrides,
+                           bool resume, const std::optional<std::string>& checkpoint,
+                           bool messages) {
   const ModuleRegistry& r = Registry();
-  const cli::Program program{.registry = r.registry, .plugins = r.plugins};
-  py::gil_scoped_release release;
-  if (command == "run") return cli::RunRunCommand(args, program);
-  if (command == "tune") return cli::RunTuneCommand(args, program);
-  throw std::invalid_argument("unknown command " + command);
+  CampaignOptions options{.study_path = study,
+                          .overrides = overrides,
+                          .out_path = out,
+                          .checkpoint_path = checkpoint,
+                          .threads = threads.value_or(parallel::DefaultThreads()),
+                          .resume = resume,
+                          .progress = isatty(STDERR_FILENO) != 0,
+                          .messages = messages ? &std::cerr : nullptr,
+                          .plugins = r.plugins};
+  Interruptible([&] { return RunCampaign(options, r.registry); });
+}
+
+// A tuning through the library, as `uvmsbench tune --quiet` runs it.
+void RunTuneFromPython(const std::string& tune_file, const std::string& out,
+                       std::optional<int> threads, bool pareto, bool resume,
+                       const std::optional<std::string>& checkpoint, bool messages) {
+  const ModuleRegistry& r = Registry();
+  tuning::TuneCampaignOptions options{.tune_path = tune_file,
+                                      .out_path = out,
+                                      .checkpoint_path = checkpoint,
+                                      .threads = threads.value_or(parallel::DefaultThreads()),
+                                      .pareto = pareto,
+                                      .resume = resume,
+                                      .messages = messages ? &std::cerr : nullptr,
+                                      .plugins = r.plugins};
+  Interruptible([&] {
+    tuning::RunTuneCampaign(options, r.registry);
+    return 0;
+  });
 }
 
 DofVector ParameterDefault(const py::handle& value, const std::string& name) {
@@ -207,6 +260,12 @@ class Episode {
           const std::optional<std::string>& base_dir) {
     StudyInput input = ReadStudyInput(study_input, base_dir);
     ApplyOverrides(&input.document, overrides);
+    // The policy outside drives the plant, so the study's controllers are never built: a list
+    // naming a plugin not loaded here, or gains for another arm, must not refuse the study. One
+    // built-in with its defaults stands in for them (ParseStudy asks for one).
+    if (input.document.is_object()) {
+      input.document["controllers"] = nlohmann::json::array({{{"name", "pid"}}});
+    }
     study_ = std::make_unique<Study>(ParseStudy(input.document, input.source, Registry().registry));
     if (trial < 0) {
       throw InputError(
@@ -254,22 +313,8 @@ class Episode {
   std::optional<TrialResult> result_;
 };
 
-}  // namespace
-}  // namespace uvms::python
-
-PYBIND11_MODULE(_uvmsbench, m) {
-  using namespace uvms;          // NOLINT: the bindings name every type of the library
-  using namespace uvms::python;  // NOLINT
-  m.doc() = "uvmsbench's compiled core; use the package uvmsbench (docs/python.md).";
-  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      input_error(e.what());
-    }
-  });
-
+// The model and the reference type.
+void BindModel(py::module_& m) {
   py::class_<Reference>(m, "Reference",
                         "The desired trajectory at one instant, ordered like xi [m, rad].")
       .def_property_readonly("xi_d", [](const Reference& r) { return ToNumpy(r.xi_d); })
@@ -338,7 +383,10 @@ PYBIND11_MODULE(_uvmsbench, m) {
             return h.model->PotentialEnergy(Arg(xi, h, "xi"));
           },
           py::arg("xi"));
+}
 
+// The free functions: kinematics, the registry, one trial, a campaign and a tuning.
+void BindFunctions(py::module_& m) {
   m.def(
       "kinematic_jacobian",
       [](const py::object& xi) {
@@ -369,8 +417,17 @@ PYBIND11_MODULE(_uvmsbench, m) {
       py::arg("path"));
   m.def("simulate", &Simulate, py::arg("study"), py::arg("controller") = py::none(),
         py::arg("trial") = 0, py::arg("overrides") = py::dict(), py::arg("base_dir") = py::none());
-  m.def("run_command", &RunCommand, py::arg("command"), py::arg("arguments"));
+  m.def("run_campaign", &RunCampaignFromPython, py::arg("study"), py::arg("out"),
+        py::arg("threads") = py::none(), py::arg("overrides") = std::vector<std::string>{},
+        py::arg("resume") = false, py::arg("checkpoint") = py::none(),
+        py::arg("messages") = false);
+  m.def("tune_campaign", &RunTuneFromPython, py::arg("tune_file"), py::arg("out"),
+        py::arg("threads") = py::none(), py::arg("pareto") = false, py::arg("resume") = false,
+        py::arg("checkpoint") = py::none(), py::arg("messages") = false);
+}
 
+// A trial stepped from outside.
+void BindEpisode(py::module_& m) {
   py::class_<Episode>(m, "Episode", "One trial of a study, stepped one control sample at a time.")
       .def(py::init<const py::object&, std::int64_t, const py::dict&,
                     const std::optional<std::string>&>(),
@@ -404,4 +461,24 @@ PYBIND11_MODULE(_uvmsbench, m) {
       .def("apply", &Episode::Apply, py::arg("tau"))
       .def("result", &Episode::Result)
       .def("trace", &Episode::Trace);
+}
+
+}  // namespace
+}  // namespace uvms::python
+
+PYBIND11_MODULE(_uvmsbench, m) {
+  using namespace uvms;          // NOLINT: the bindings name every type of the library
+  using namespace uvms::python;  // NOLINT
+  m.doc() = "uvmsbench's compiled core; use the package uvmsbench (docs/python.md).";
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    }
+  });
+  BindModel(m);
+  BindFunctions(m);
+  BindEpisode(m);
 }

@@ -65,25 +65,46 @@ def simulate(study, controller=None, trial=0, overrides=None, base_dir=None):
                                dict(overrides or {}), base_dir)
 
 
-def run(study, threads=None, overrides=None, base_dir=None):
+def run(study, threads=None, overrides=None, base_dir=None, out=None, resume=False,
+        checkpoint=None):
     """Every controller of a study on every trial: the result table as a dict, the same JSON
     `uvmsbench run STUDY --out FILE` writes (docs/results.md). threads defaults to the CLI's
-    (every core); the table is the same on any number."""
-    arguments = ["--set=" + _assignment(k, v) for k, v in (overrides or {}).items()]
-    if threads is not None:
-        arguments += ["--threads", str(int(threads))]
-    return _command("run", study, arguments, base_dir)
+    (every core); the table is the same on any number.
+
+    out: also keep the table in this file, with the checkpoint of finished trials beside it
+    (OUT.checkpoint.jsonl, or `checkpoint`) until the table is complete. Ctrl-C stops the run
+    within a second and raises KeyboardInterrupt, as the CLI stops: the checkpoint stays, and
+    `out` holds a table marked "complete": false; the same call with resume=True continues."""
+    assignments = [_assignment(k, v) for k, v in (overrides or {}).items()]
+
+    def campaign(path, table):
+        _uvmsbench.run_campaign(path, table, threads=_threads(threads), overrides=assignments,
+                                resume=bool(resume), checkpoint=_path(checkpoint),
+                                messages=out is not None)
+
+    return _campaign(campaign, study, base_dir, out)
 
 
-def tune(tune_file, threads=None, pareto=False, base_dir=None):
+def tune(tune_file, threads=None, pareto=False, base_dir=None, out=None, resume=False,
+         checkpoint=None):
     """Gain tuning as `uvmsbench tune TUNE --out FILE` runs it (docs/tuning.md): the tune table
-    as a dict. tune_file is a path or a dict (its "study" resolved against base_dir)."""
-    arguments = ["--quiet"]
-    if threads is not None:
-        arguments += ["--threads", str(int(threads))]
-    if pareto:
-        arguments.append("--pareto")
-    return _command("tune", tune_file, arguments, base_dir)
+    as a dict. tune_file is a path or a dict (its "study" resolved against base_dir). out,
+    resume and checkpoint, and Ctrl-C, as for run()."""
+
+    def campaign(path, table):
+        _uvmsbench.tune_campaign(path, table, threads=_threads(threads), pareto=bool(pareto),
+                                 resume=bool(resume), checkpoint=_path(checkpoint),
+                                 messages=out is not None)
+
+    return _campaign(campaign, tune_file, base_dir, out)
+
+
+def _threads(threads):
+    return None if threads is None else int(threads)
+
+
+def _path(path):
+    return None if path is None else os.fspath(path)
 
 
 def _study_argument(study):
@@ -94,9 +115,10 @@ def _assignment(key, value):
     return f"{key}={json.dumps(value)}"
 
 
-def _command(command, document, arguments, base_dir):
-    """Runs a CLI command in process, its input written to a file when it is a dict (in
-    base_dir, so that relative paths resolve as for a file there) and its output read back."""
+def _campaign(campaign, document, base_dir, out):
+    """Runs campaign(input path, table path) in process, its input written to a file when it is
+    a dict (in base_dir, so that relative paths resolve as for a file there), and returns the
+    table it wrote: to `out`, or to a scratch folder removed afterwards."""
     with tempfile.TemporaryDirectory(prefix="uvmsbench-") as scratch:
         written = None
         try:
@@ -108,9 +130,9 @@ def _command(command, document, arguments, base_dir):
                 path = written
             else:
                 path = os.fspath(document)
-            out = os.path.join(scratch, command + ".json")
-            _uvmsbench.run_command(command, [path, "--out", out] + arguments)
-            with open(out) as f:
+            table = os.fspath(out) if out is not None else os.path.join(scratch, "table.json")
+            campaign(path, table)
+            with open(table) as f:
                 return json.load(f)
         finally:
             if written is not None:

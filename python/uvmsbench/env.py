@@ -27,8 +27,44 @@ import numpy as np
 from . import _uvmsbench
 
 
+class Box:
+    """A Gymnasium-style description of a real vector space (gymnasium.spaces.Box's fields,
+    without importing gymnasium): shape, dtype, low and high (arrays of that shape), and the
+    name of every entry."""
+
+    def __init__(self, names, low=-np.inf, high=np.inf):
+        self.names = list(names)
+        self.shape = (len(self.names),)
+        self.dtype = np.dtype(np.float64)
+        self.low = np.full(self.shape, low, dtype=self.dtype)
+        self.high = np.full(self.shape, high, dtype=self.dtype)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return (x.shape == self.shape and bool(np.all(np.isfinite(x)))
+                and bool(np.all(x >= self.low)) and bool(np.all(x <= self.high)))
+
+    def __repr__(self):
+        return f"Box({self.shape[0]}: {', '.join(self.names)})"
+
+
 class UvmsEnv:
-    """Episodes of a study's trials; see the module's docstring for the spaces and reward."""
+    """Episodes of a study's trials; see the module's docstring for the spaces and reward.
+
+    Only the study's plant, trials and disturbances are used: its `controllers` are not (the
+    policy outside is the controller), so a list naming a plugin that is not loaded, or gains
+    meant for another arm, does not refuse the study.
+
+    Attributes, for an arm of n joints (num_dof = 6 + n):
+      action_size       num_dof: tau = [F; W; tau_q] [N, N m], in the vehicle frame.
+      observation_size  5 num_dof: [xi_m, zeta_m, xi_d, xi_d_dot, xi_d_ddot], the measured state
+                        then the reference, named entry by entry in observation_names.
+      action_space, observation_space
+                        the same as Gymnasium-style Box descriptions (shape, dtype float64,
+                        low = -inf, high = inf, names); a study's saturation, if any, acts in
+                        the plant, not on the space.
+      dof_names, sample_period_s [s], num_dof.
+    """
 
     def __init__(self, study, overrides=None, base_dir=None, position_scale_m=0.01,
                  angle_scale_rad=math.radians(1.0), failure_reward=-100.0):
@@ -47,6 +83,8 @@ class UvmsEnv:
         self.observation_names = [f"{part}{name}" for part in
                                   ("xi_", "zeta_", "xi_d_", "xi_d_dot_", "xi_d_ddot_")
                                   for name in self.dof_names]
+        self.action_space = Box([f"tau_{name}" for name in self.dof_names])
+        self.observation_space = Box(self.observation_names)
         self._trial = None
 
     def evaluation_seeds(self):

@@ -1,6 +1,7 @@
-# uvms_cli: the commands of `uvmsbench`, one file each, with the argument parser and the
-# provenance every written table carries. The program is main.cc on top of it.
-add_library(uvms_cli command_line.cc provenance.cc list_command.cc model_command.cc
+# uvms_cli: the commands of `uvmsbench`, one file each: each parses its arguments and calls the
+# libraries (a campaign, studies/scaleout/campaign.h; a tuning, studies/tuning/tune_campaign.h).
+# The program is main.cc on top of it.
+add_library(uvms_cli list_command.cc model_command.cc
   simulate_command.cc run_command.cc bounds_command.cc tune_command.cc version.cc)
 target_link_libraries(uvms_cli PUBLIC uvms_tuning uvms_scaleout)
 # The commit `uvmsbench --version` prints, rewritten at every build when it changed.
@@ -12,11 +13,9 @@ add_custom_target(uvms_version_header
   COMMENT "uvmsbench: the commit for --version")
 add_dependencies(uvms_cli uvms_version_header)
 target_include_directories(uvms_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(uvms_cli PRIVATE
-  UVMS_VERSION="${PROJECT_VERSION}"
-  UVMS_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  UVMS_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
-  UVMS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")
+# --version's build line; the provenance of a table has its own (studies/scaleout/CMakeLists.txt).
+set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
+  "UVMS_VERSION=\"${PROJECT_VERSION}\";UVMS_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";UVMS_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
 add_executable(uvmsbench main.cc)
 target_link_libraries(uvmsbench PRIVATE uvms_cli)

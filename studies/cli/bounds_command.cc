@@ -8,6 +8,7 @@
 #include "plant/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/scaleout/bounds.h"
+#include "studies/scaleout/files.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/study.h"
 

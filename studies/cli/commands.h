@@ -6,9 +6,12 @@
 #include <vector>
 
 #include "controllers/registry.h"
-#include "studies/cli/command_line.h"
+#include "studies/scaleout/arguments.h"
 
 namespace uvms::cli {
+
+/// The programs' one parser (studies/scaleout/arguments.h), under the name the commands use.
+using uvms::Arguments;
 
 /// What every command may need from the program: the registry, with the plugins loaded into it
 /// (their files are part of a checkpoint's identity).
@@ -30,12 +33,16 @@ int RunListCommand(Arguments& args, const ControllerRegistry& registry);
 
 /// `uvmsbench simulate STUDY.json [--controller NAME] [--set key=value ...] [--trial I]
 ///  [--trace FILE.csv]`: one trial, its trace as CSV, a JSON summary on stdout.
-int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry);
+int RunSimulateCommand(Arguments& args, const Program& program);
 
 /// `uvmsbench run STUDY.json --out FILE.json [--threads N] [--set key=value ...] [--resume]
 ///  [--checkpoint FILE]`: every controller on trials 0..N-1, statistics, the result table; a
 /// checkpoint of finished trials (FILE.json.checkpoint.jsonl) until the table is complete.
 int RunRunCommand(Arguments& args, const Program& program);
+
+/// `uvmsbench summarize TABLE.json`: the summary `run` prints on a terminal, from a written
+/// table (SummaryText, studies/scaleout/campaign.h).
+int RunSummarizeCommand(Arguments& args);
 
 /// `uvmsbench bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value
 ///  ...]`: the matched-disturbance bound |d| and the noise level of s along the reference.

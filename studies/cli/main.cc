@@ -34,7 +34,10 @@ constexpr const char* kUsage =
     "        trials are spread over the ranks and the table is the same. Finished trials go to\n"
     "        a checkpoint (FILE.json.checkpoint.jsonl) until the table is written; after an\n"
     "        interruption (Ctrl-C, SIGTERM, a crash) --resume continues from it. With --rows\n"
-    "        the rows are streamed to ROWS.jsonl (JSON Lines) and the table names that file\n"
+    "        the rows are streamed to ROWS.jsonl (JSON Lines) and the table names that file. On a\n"
+    "        terminal, a summary follows: the tracking errors' means and CIs, the failures\n"
+    "  summarize TABLE.json\n"
+    "        that summary of a written result table\n"
     "  bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value ...]\n"
     "        the matched disturbance d = J Mhat^-1 (tau_true - tau_nominal) along the reference\n"
     "        (p50, p99, max of |d| per DOF) and the noise level of s: eps and phi design\n"
@@ -47,7 +50,7 @@ int main(int argc, char** argv) {
   uvms::parallel::MpiSession mpi(&argc, &argv);
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    uvms::cli::Arguments arguments(args);
+    uvms::Arguments arguments(args);
     if (arguments.Flag("--help") || arguments.Flag("-h") || args.empty()) {
       if (mpi.rank() == 0) std::cout << kUsage;
       return args.empty() ? 2 : 0;
@@ -64,13 +67,14 @@ int main(int argc, char** argv) {
     const std::optional<std::string> command = arguments.Positional();
     if (command == "model") return uvms::cli::RunModelCommand(arguments);
     if (command == "list") return uvms::cli::RunListCommand(arguments, registry);
-    if (command == "simulate") return uvms::cli::RunSimulateCommand(arguments, registry);
+    if (command == "simulate") return uvms::cli::RunSimulateCommand(arguments, program);
     if (command == "run") return uvms::cli::RunRunCommand(arguments, program);
+    if (command == "summarize") return uvms::cli::RunSummarizeCommand(arguments);
     if (command == "bounds") return uvms::cli::RunBoundsCommand(arguments, registry);
     if (command == "tune") return uvms::cli::RunTuneCommand(arguments, program);
     throw uvms::InputError(
         uvms::FormatInputError("command line", "command", command.value_or(""),
-                               "one of: model, list, simulate, run, bounds, tune"));
+                               "one of: model, list, simulate, run, summarize, bounds, tune"));
   } catch (const uvms::Interrupted& e) {
     // A stopped campaign: 128 + the signal, as a shell reports a process the signal ended.
     const int code = 128 + e.signal();

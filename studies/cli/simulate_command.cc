@@ -3,13 +3,15 @@
 
 #include "plant/input_error.h"
 #include "studies/cli/commands.h"
+#include "studies/scaleout/files.h"
 #include "studies/scaleout/monte_carlo.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"
 
 namespace uvms::cli {
 
-int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
+int RunSimulateCommand(Arguments& args, const Program& program) {
+  const ControllerRegistry& registry = program.registry;
   const std::optional<std::string> controller = args.Option("--controller");
   const std::vector<std::string> overrides = args.Repeated("--set");
   const std::int64_t trial = args.Integer("--trial", {.lower = 0}).value_or(0);
@@ -24,7 +26,13 @@ int RunSimulateCommand(Arguments& args, const ControllerRegistry& registry) {
   if (controller) SelectController(&document, *controller);
   for (const std::string& o : overrides) ApplyOverride(&document, o);
   const Study study = ParseStudy(document, *study_path, registry);
-  if (trace_path) CheckWritable(*trace_path);
+  if (trace_path) {
+    std::vector<NamedPath> inputs = {{"the study", *study_path},
+                                     {"the model file", study.resolved_model_path}};
+    for (const std::string& plugin : program.plugins) inputs.push_back({"the plugin", plugin});
+    CheckOutputsAreNotInputs(inputs, {{"--trace", *trace_path}});
+    CheckWritable(*trace_path);
+  }
   const std::size_t index = controller ? study.ControllerIndex(*controller) : 0;
   const TrialRunner runner(study, registry);
   TrialRecording recording;

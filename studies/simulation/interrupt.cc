@@ -27,6 +27,22 @@ void ThrowIfInterrupted() {
   if (const int signal = InterruptSignal(); signal != 0) throw Interrupted(signal);
 }
 
+void ClearInterrupt() noexcept { g_signal.store(0, std::memory_order_relaxed); }
+
+ScopedInterruptHandler::ScopedInterruptHandler() {
+  ClearInterrupt();
+  struct sigaction action {};
+  action.sa_handler = HandleStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, &previous_);
+}
+
+ScopedInterruptHandler::~ScopedInterruptHandler() {
+  sigaction(SIGINT, &previous_, nullptr);
+  ClearInterrupt();
+}
+
 void InstallInterruptHandlers() {
   struct sigaction action {};
   action.sa_handler = HandleStopSignal;

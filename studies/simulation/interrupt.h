@@ -6,6 +6,7 @@
 // the work notices it at its next check and unwinds with Interrupted, which the command line
 // turns into a table marked "complete": false and the exit code 128 + signal (130, 143).
 
+#include <csignal>
 #include <stdexcept>
 
 namespace uvms {
@@ -30,5 +31,25 @@ void ThrowIfInterrupted();
 /// Installs RequestInterrupt as the handler of SIGINT and SIGTERM. The first signal asks for a
 /// clean stop; a second one of the same kind ends the process at once (the default action).
 void InstallInterruptHandlers();
+/// Forgets a request (a host process that goes on after a stop, such as Python).
+void ClearInterrupt() noexcept;
+
+/// SIGINT as a stop request for the lifetime of the object, in a process that has its own
+/// handler (Python's raises KeyboardInterrupt, but only once the work returns to the
+/// interpreter, which a campaign with the GIL released never does). The constructor clears an
+/// earlier request and installs RequestInterrupt, the destructor puts the previous handler
+/// back and clears the request, so that the host sees the signal once, as the caller chooses to
+/// report it. Construct it on the thread the host handles signals on (Python's main thread); a
+/// second signal during the clean stop only repeats the request.
+class ScopedInterruptHandler {
+ public:
+  ScopedInterruptHandler();
+  ~ScopedInterruptHandler();
+  ScopedInterruptHandler(const ScopedInterruptHandler&) = delete;
+  ScopedInterruptHandler& operator=(const ScopedInterruptHandler&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
 
 }  // namespace uvms

@@ -4,8 +4,9 @@
 #   uvms_tuning_optimizer  optimizer.cc: NLopt over the unit box. Links NLopt alone, so that it
 #                          cannot reach the plant, the studies or JSON, and its tests link
 #                          nothing else.
-#   uvms_tuning            the search space, the cost, the tune file, the tuner and the report,
-#                          on top of the optimiser and the scale-out (simulation, MPI).
+#   uvms_tuning            the search space, the cost, the tune file, the tuner, the report and
+#                          the tuning campaign (checkpoint, stop, the tune table), on top of the
+#                          optimiser and the scale-out (simulation, MPI).
 #
 # The layers above the optimiser stay one target: each needs the next below it and all of them
 # the registry and the study, so a split would add targets without cutting a dependency.
@@ -15,7 +16,8 @@ target_include_directories(uvms_tuning_optimizer PUBLIC $<BUILD_INTERFACE:${UVMS
 target_compile_features(uvms_tuning_optimizer PUBLIC cxx_std_20)
 target_link_libraries(uvms_tuning_optimizer PUBLIC NLopt::nlopt)
 
-add_library(uvms_tuning search_space.cc cost.cc tune_file.cc tuner.cc report.cc)
+add_library(uvms_tuning search_space.cc cost.cc tune_file.cc tuner.cc report.cc
+  tune_campaign.cc)
 target_link_libraries(uvms_tuning PUBLIC uvms_tuning_optimizer uvms_scaleout)
 uvms_install_library(uvms_tuning_optimizer tuning_optimizer)
 uvms_install_library(uvms_tuning tuning)

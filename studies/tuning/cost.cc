@@ -44,16 +44,48 @@ CostModel::CostModel(CostSettings settings, std::vector<std::string> metrics,
   }
 }
 
-double CostModel::TrialCost(const TrialOutcome& trial) const {
-  if (!trial.ok) return settings_.failure_penalty;
+double CostModel::UncappedCost(const TrialOutcome& trial) const {
+  if (!trial.ok) return std::numeric_limits<double>::quiet_NaN();
   double j = 0.0;
   for (const auto& [i, scale] : weighted_) {
     const double m = trial.metrics[i];
-    // A metric the trial could not produce counts as a failure: the cost must stay finite.
-    if (!std::isfinite(m)) return settings_.failure_penalty;
+    if (!std::isfinite(m)) return std::numeric_limits<double>::quiet_NaN();
     j += scale * m;
   }
+  return j;
+}
+
+double CostModel::TrialCost(const TrialOutcome& trial) const {
+  const double j = UncappedCost(trial);
+  // A metric the trial could not produce counts as a failure: the cost must stay finite.
+  if (std::isnan(j)) return settings_.failure_penalty;
   return std::min(j, settings_.failure_penalty);
+}
+
+CostTally CostModel::Tally(const std::vector<TrialOutcome>& trials) const {
+  CostTally tally;
+  for (const TrialOutcome& t : trials) {
+    const double j = UncappedCost(t);
+    if (std::isnan(j)) {
+      ++tally.failed;
+    } else if (j >= settings_.failure_penalty) {
+      ++tally.capped;
+    }
+  }
+  return tally;
+}
+
+std::map<std::string, double> DefaultReferences(const CostSettings& settings,
+                                                const std::vector<std::string>& metrics,
+                                                const std::vector<TrialOutcome>& default_trials) {
+  std::map<std::string, double> references;
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    const auto given = settings.references.find(metrics[i]);
+    references[metrics[i]] = given != settings.references.end()
+                                 ? given->second
+                                 : MeanOfFinite(default_trials, i);
+  }
+  return references;
 }
 
 std::vector<double> CostModel::TrialCosts(const std::vector<TrialOutcome>& trials) const {

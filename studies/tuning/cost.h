@@ -75,6 +75,20 @@ struct TrialOutcome {
 /// Mean of metric i over the trials that did not fail and produced it; NaN if none did.
 double MeanOfFinite(const std::vector<TrialOutcome>& trials, std::size_t i);
 
+/// m_i,ref of every metric of `metrics`: the fixed reference of `settings`, else the mean over
+/// the default parameters' trials (MeanOfFinite; NaN where none produced it).
+std::map<std::string, double> DefaultReferences(const CostSettings& settings,
+                                                const std::vector<std::string>& metrics,
+                                                const std::vector<TrialOutcome>& default_trials);
+
+/// How the trial costs of a parameter set came about, for a person reading the progress: a
+/// failed trial (it failed, or lacked a weighted metric) and a capped one (it ran, but its sum
+/// reached failure_penalty, where J_t is capped) both cost failure_penalty, and are told apart.
+struct CostTally {
+  int failed = 0;
+  int capped = 0;
+};
+
 /// The cost of a parameter set from its trials: J_t per trial and J = mean_t J_t, with the
 /// constraint values g_j of the file comment.
 class CostModel {
@@ -87,8 +101,12 @@ class CostModel {
   double TrialCost(const TrialOutcome& trial) const;
   std::vector<double> TrialCosts(const std::vector<TrialOutcome>& trials) const;
   PointValue Value(const std::vector<TrialOutcome>& trials) const;
+  CostTally Tally(const std::vector<TrialOutcome>& trials) const;
+  const CostSettings& settings() const { return settings_; }
 
  private:
+  /// sum_i w_i m_i,t / m_i,ref before the cap; NaN for a failed trial or a missing metric.
+  double UncappedCost(const TrialOutcome& trial) const;
   CostSettings settings_;
   std::vector<std::string> metrics_;
   std::map<std::string, double> references_;

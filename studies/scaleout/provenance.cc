@@ -1,4 +1,4 @@
-#include "studies/cli/provenance.h"
+#include "studies/scaleout/provenance.h"
 
 #include <unistd.h>
 
