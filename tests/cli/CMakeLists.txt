@@ -5,7 +5,7 @@ uvms_add_test(trial_test SOURCES trial_test.cc LIBS uvms_cli uvms_test_support)
 set(UVMS_PYTHON /usr/bin/python3)
 set(UVMS_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py)
 foreach(case version model_command bad_input simulate_trace run_determinism run_rows replay
-    failed_trial plugin published_reproduces)
+    failed_trial plugin published_reproduces output_is_input summarize tune_infeasible)
   add_test(NAME cli.${case}
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case ${case}

@@ -347,6 +347,218 @@ def case_published_reproduces(a):
                   "scripts/run_studies.sh and commit it with the change")
 
 
+def file_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def refused_as_input(a, args, role, guarded):
+    """`uvmsbench ARGS` is refused with exit 2 and one line naming the input (`role`) before any
+    work, and every file of `guarded` is unchanged."""
+    before = {path: file_bytes(path) for path in guarded}
+    proc = run(a.binary, *args, expect=2)
+    lines = proc.stderr.strip().splitlines()
+    check(len(lines) == 1 and "expected a file other than " + role in lines[0] and
+          "(an output never overwrites an input)" in lines[0],
+          f"{' '.join(args)}: one line naming {role}: {proc.stderr!r}")
+    for path, content in before.items():
+        check(file_bytes(path) == content, f"{' '.join(args)}: {path} is unchanged")
+
+
+def case_output_is_input(a):
+    """Fault 5.2: no output path (run --out, --rows, --checkpoint; simulate --trace; tune --out,
+    --checkpoint) may be an input (the study, its model file, the tune file, the study it names,
+    a plugin), by device and inode: a second name or a link is the same file. Each pair is
+    refused with exit 2 and one line before any work; the input is left as it was."""
+    if not a.plugin:
+        sys.exit("FAIL: the example plugin was not built")
+    with tempfile.TemporaryDirectory() as tmp:
+        model = os.path.join(tmp, "model.json")
+        with open(model, "wb") as f:
+            f.write(file_bytes(os.path.join(a.source, "plant/models/paper_uvms.json")))
+        doc = json.load(open(os.path.join(a.source, MC_STUDY)))
+        doc.update(model="model.json", trials=1, duration_s=1.0, metrics={"transient_s": 0.5},
+                   controllers=["pid"])
+        study = os.path.join(tmp, "study.json")
+        json.dump(doc, open(study, "w"))
+        tune = json.load(open(os.path.join(a.source, "studies/tune_pid.json")))
+        tune["study"] = "study.json"
+        tune_file = os.path.join(tmp, "tune.json")
+        json.dump(tune, open(tune_file, "w"))
+        plugin = os.path.join(tmp, "plugin.so")
+        with open(plugin, "wb") as f:
+            f.write(file_bytes(a.plugin))
+        link = os.path.join(tmp, "link.json")
+        os.symlink(study, link)
+        hard = os.path.join(tmp, "hard.json")
+        os.link(study, hard)
+        other = os.path.join(tmp, "sub", "..", "study.json")  # another name, the same file
+        os.makedirs(os.path.join(tmp, "sub"))
+        out = os.path.join(tmp, "out.json")
+        guarded = [study, model, tune_file, plugin]
+        for args, role in [
+            (["run", study, "--out", study], "the study"),
+            (["run", study, "--out", link], "the study"),
+            (["run", study, "--out", hard], "the study"),
+            (["run", study, "--out", other], "the study"),
+            (["run", study, "--out", model], "the model file"),
+            (["run", study, "--out", out, "--rows", study], "the study"),
+            (["run", study, "--out", out, "--rows", model], "the model file"),
+            (["run", study, "--out", out, "--checkpoint", study], "the study"),
+            (["run", study, "--out", out, "--checkpoint", model], "the model file"),
+            (["--plugin", plugin, "run", study, "--out", plugin], "the plugin"),
+            (["--plugin", plugin, "run", study, "--out", out, "--rows", plugin], "the plugin"),
+            (["run", study, "--out", out, "--rows", out], "--out"),
+            (["run", study, "--out", out, "--checkpoint", out], "--out"),
+            (["simulate", study, "--trace", study], "the study"),
+            (["simulate", study, "--trace", model], "the model file"),
+            (["--plugin", plugin, "simulate", study, "--trace", plugin], "the plugin"),
+            (["tune", tune_file, "--out", tune_file], "the tune file"),
+            (["tune", tune_file, "--out", study], "the study"),
+            (["tune", tune_file, "--out", model], "the model file"),
+            (["tune", tune_file, "--out", out, "--checkpoint", tune_file], "the tune file"),
+            (["tune", tune_file, "--out", out, "--checkpoint", study], "the study"),
+            (["--plugin", plugin, "tune", tune_file, "--out", plugin], "the plugin"),
+        ]:
+            refused_as_input(a, args, role, guarded)
+        check(not os.path.exists(out), "nothing was written")
+        run(a.binary, "run", study, "--out", out)
+        check(json.load(open(out))["schema"] == "uvmsbench.result/1",
+              "a distinct output is still written")
+
+
+def run_on_terminal(binary, *args):
+    """`binary ARGS` with stdout on a pseudo-terminal: what a person at a terminal sees."""
+    import pty
+    master, slave = pty.openpty()
+    proc = subprocess.Popen([binary, *args], stdout=slave, stderr=subprocess.PIPE)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # EIO: the program closed the terminal
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    os.close(master)
+    proc.wait()
+    check(proc.returncode == 0, f"{' '.join(args)} on a terminal: {proc.stderr.read()!r}")
+    return b"".join(chunks).decode().replace("\r\n", "\n")
+
+
+def expected_summary_rows(table):
+    """What each controller's summary line must hold: its label, mean [ci_low, ci_high] of the
+    three tracking RMS errors at 3 significant digits, and the failures."""
+    rows = {}
+    for c in table["controllers"]:
+        cells = []
+        for m in ("rms_position_error_m", "rms_attitude_error_deg", "rms_joint_error_deg"):
+            s = c["statistics"][m]
+            cells.append(f"{s['mean']:.3g} [{s['ci_low']:.3g}, {s['ci_high']:.3g}]")
+        cells.append(f"{c['failed']} of {c['trials']} failed")
+        rows[c["label"]] = cells
+    return rows
+
+
+def check_summary(text, table, what):
+    lines = text.splitlines()
+    check(lines and lines[0].startswith("mean [95 % CI]"), f"{what}: a heading: {text!r}")
+    header = lines[1].split()
+    check(header == ["controller", "rms_position_error_m", "rms_attitude_error_deg",
+                     "rms_joint_error_deg", "trials"], f"{what}: the columns: {lines[1]!r}")
+    for label, cells in expected_summary_rows(table).items():
+        row = [l for l in lines[2:] if l.split()[:1] == [label]]
+        check(len(row) == 1, f"{what}: one line for {label}: {text!r}")
+        for cell in cells:
+            check(cell in row[0], f"{what}: {label}'s line holds {cell!r}: {row[0]!r}")
+
+
+def case_summarize(a):
+    """`uvmsbench summarize TABLE` prints each controller's tracking errors with their 95 % CIs
+    and its failures, from a table with inline rows or with a rows file; `run` prints the same
+    after writing when stdout is a terminal, and nothing more when it is not. An incomplete table
+    says how far it came; a file that is no result table is refused with exit 2."""
+    with tempfile.TemporaryDirectory() as tmp:
+        study = shortened_mc(a, tmp, trials=3)
+        inline, split = os.path.join(tmp, "inline.json"), os.path.join(tmp, "split.json")
+        piped = run(a.binary, "run", study, "--out", inline, "--threads", "2")
+        check(piped.stdout == "", f"run into a pipe prints no summary: {piped.stdout!r}")
+        table = json.load(open(inline))
+        summary = run(a.binary, "summarize", inline).stdout
+        check_summary(summary, table, "summarize")
+        on_terminal = run_on_terminal(a.binary, "run", study, "--out", split, "--threads", "2",
+                                      "--rows", os.path.join(tmp, "split.rows.jsonl"))
+        check(on_terminal.startswith(summary), f"run on a terminal prints the summary:\n"
+              f"{on_terminal}\nexpected\n{summary}")
+        with_rows = run(a.binary, "summarize", split).stdout
+        check(with_rows == summary + "rows in split.rows.jsonl (9 rows)\n",
+              f"a table with a rows file: the same summary, and its rows file: {with_rows!r}")
+
+        failing = json.load(open(study))
+        # Huge gains at a tiny rate: the sampled loop is unstable (case_failed_trial).
+        failing["controllers"] = [{"name": "ctc", "label": "ctc_unstable",
+                                   "params": {"kp": 1e4, "kd": 1e3}}, "pid"]
+        failing.update(control_rate_hz=2.0, duration_s=20.0, metrics={"transient_s": 5.0})
+        failing_study = os.path.join(tmp, "failing.json")
+        json.dump(failing, open(failing_study, "w"))
+        failed_out = os.path.join(tmp, "failed.json")
+        run(a.binary, "run", failing_study, "--out", failed_out, "--threads", "2")
+        failed_table = json.load(open(failed_out))
+        text = run(a.binary, "summarize", failed_out).stdout
+        check_summary(text, failed_table, "a failing controller")
+        first = failed_table["controllers"][0]
+        check(first["failed"] > 0, f"the unstable law fails: {first['failed']}")
+        reason = first["failures"][0]["reason"]
+        check(reason in text, f"the first failure's reason is shown: {text!r}")
+
+        incomplete = dict(schema="uvmsbench.result/1", complete=False,
+                          progress={"trials_finished": 4, "trials_total": 9,
+                                    "checkpoint": "x.checkpoint.jsonl"})
+        partial = os.path.join(tmp, "partial.json")
+        json.dump(incomplete, open(partial, "w"))
+        text = run(a.binary, "summarize", partial).stdout
+        check("incomplete, 4 of 9 trials finished" in text and "--resume" in text,
+              f"an incomplete table says how far it came: {text!r}")
+
+        proc = run(a.binary, "summarize", study, expect=2)
+        check(len(proc.stderr.strip().splitlines()) == 1 and "/schema" in proc.stderr and
+              "uvmsbench.result/1" in proc.stderr, f"a study is no table: {proc.stderr!r}")
+        proc = run(a.binary, "summarize", os.path.join(tmp, "missing.json"), expect=2)
+        check("missing.json" in proc.stderr, f"a missing table: {proc.stderr!r}")
+        run(a.binary, "summarize", expect=2)
+
+
+def case_tune_infeasible(a):
+    """`tune` says when its points, and its best, are infeasible, and by how much: each progress
+    line gives the summed normalised violation and the worst constraint's excess, and the end of
+    a tuning says that no evaluated point met the constraints."""
+    with tempfile.TemporaryDirectory() as tmp:
+        tune = {"schema": "uvmsbench.tune/1",
+                "study": os.path.join(a.source, "studies/compare_current.json"),
+                "study_overrides": {"duration_s": 6, "metrics.transient_s": 3},
+                "controller": "smc_eal", "parameters": ["eps"],
+                "cost": {"constraints": [{"metric": "rms_position_error_m", "max": 1e-9}]},
+                "training_trials": [0, 2], "validation_trials": [100, 102],
+                "algorithm": {"global": "GN_DIRECT_L", "local": "LN_BOBYQA",
+                              "global_evaluations": 2, "local_evaluations": 2}}
+        path = os.path.join(tmp, "tune.json")
+        json.dump(tune, open(path, "w"))
+        out = os.path.join(tmp, "out.json")
+        proc = run(a.binary, "tune", path, "--out", out, "--threads", "2")
+        lines = proc.stderr.splitlines()
+        evaluations = [l for l in lines if ": evaluation " in l]
+        check(evaluations, f"progress lines: {proc.stderr}")
+        for line in evaluations:
+            check(re.search(r"cost \S+ \(infeasible by [0-9.e+]+ \(rms_position_error_m "
+                            r"\+[0-9.e+]+ %\)\), best \S+ \(infeasible by", line) is not None,
+                  f"each evaluation says by how much it and the best are infeasible: {line!r}")
+        check(any("no evaluated point meets the constraints" in l for l in lines),
+              f"the end of the tuning says its best is infeasible: {proc.stderr}")
+        check(json.load(open(out))["schema"] == "uvmsbench.tune/1", "the table is written")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--binary", required=True)

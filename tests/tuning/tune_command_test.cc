@@ -1,5 +1,6 @@
 // `uvmsbench tune` as a user runs it: exit code 2 for bad input before any trial, and a small
-// real tuning whose output file has the documented layout.
+// real tuning whose output file has the documented layout; and how its progress lines say where
+// a point stands (DescribePoint, CostModel::Tally).
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -9,11 +10,52 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <string>
+
+#include "studies/tuning/cost.h"
+#include "studies/tuning/tune_campaign.h"
 
 namespace {
 
 using nlohmann::json;
+using uvms::tuning::CostModel;
+using uvms::tuning::CostSettings;
+using uvms::tuning::CostTally;
+using uvms::tuning::DescribePoint;
+using uvms::tuning::PointValue;
+using uvms::tuning::TrialOutcome;
+
+TEST(DescribePoint, SaysByHowMuchAPointIsInfeasibleAndWhichConstraintIsWorst) {
+  EXPECT_EQ(DescribePoint(PointValue{.cost = 1.0, .excess = {-0.5, 0.0}}, {"a", "b"}, {}), "");
+  const PointValue infeasible{.cost = 2.0, .excess = {0.05, -0.3, 0.125}};
+  EXPECT_EQ(DescribePoint(infeasible, {"a", "b", "c (max)"}, {}),
+            "infeasible by 0.175 (c (max) +12.5 %)");
+  // Without a name per constraint (a Pareto sweep's own cost) only the sum.
+  EXPECT_EQ(DescribePoint(infeasible, {}, {}), "infeasible by 0.175");
+  EXPECT_EQ(DescribePoint(infeasible, {}, CostTally{.failed = 1, .capped = 2}),
+            "infeasible by 0.175, 1 failed, 2 capped");
+  EXPECT_EQ(DescribePoint(PointValue{.cost = 3.0}, {}, CostTally{.capped = 1}), "1 capped");
+}
+
+TEST(CostTally, TellsACappedTrialFromAFailedOne) {
+  CostSettings settings;
+  settings.weights = {{"m", 1.0}};
+  settings.failure_penalty = 10.0;
+  const CostModel model(settings, {"m"}, {{"m", 1.0}});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<TrialOutcome> trials = {
+      {.trial = 0, .ok = true, .metrics = {2.0}},     // J_t = 2
+      {.trial = 1, .ok = true, .metrics = {50.0}},    // 50, capped at 10
+      {.trial = 2, .ok = false, .metrics = {nan}},    // failed: 10
+      {.trial = 3, .ok = true, .metrics = {nan}},     // no metric: a failure, 10
+      {.trial = 4, .ok = true, .metrics = {10.0}}};   // exactly the cap: capped
+  const CostTally tally = model.Tally(trials);
+  EXPECT_EQ(tally.failed, 2);
+  EXPECT_EQ(tally.capped, 2);
+  // Both cost the penalty: the tally is what tells them apart.
+  EXPECT_EQ(model.TrialCosts(trials), (std::vector<double>{2.0, 10.0, 10.0, 10.0, 10.0}));
+}
 
 #ifdef UVMSBENCH_PATH
 
