@@ -1,6 +1,6 @@
 # The Python package's tests (python/, docs/python.md), one CTest test per pytest file, run by
 # Debian's python3-pytest on the package in the build tree.
-foreach(suite model controllers run env readme)
+foreach(suite model controllers run env readme interrupt)
   add_test(NAME python.${suite}
     COMMAND ${UVMS_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)

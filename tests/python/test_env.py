@@ -72,3 +72,24 @@ def test_a_diverging_policy_terminates_with_the_failure_reward():
     assert reward <= -50.0
     assert info["result"]["status"] == "failed"
     assert "sanity bound" in info["result"]["failure_reason"]
+
+
+def test_the_env_takes_a_study_whatever_its_controllers_and_describes_its_spaces():
+    """The environment never builds the study's controllers: a law of a plugin not loaded, or
+    gains another arm would need, do not refuse it; its spaces are described as Gymnasium's."""
+    study = short_study(duration_s=2.0, controllers=[{"name": "from_a_plugin_not_loaded"},
+                                                     {"name": "pid", "params": {"kp": [1, 2]}}])
+    with pytest.raises(uvmsbench.InputError):
+        uvmsbench.simulate(study, base_dir=str(STUDIES))
+    env = uvmsbench.UvmsEnv(study, base_dir=str(STUDIES))
+    observation, _ = env.reset(seed=0)
+    assert env.action_space.shape == (env.action_size,) == (8,)
+    assert env.observation_space.shape == (env.observation_size,) == observation.shape == (40,)
+    assert env.observation_space.names == env.observation_names
+    assert env.action_space.names[0] == "tau_" + env.dof_names[0]
+    assert env.observation_space.contains(observation)
+    assert not env.action_space.contains(np.zeros(3))
+    _, reward, terminated, _, _ = env.step(np.zeros(8))
+    assert math.isfinite(reward) and not terminated
+    assert "observation_size" in uvmsbench.UvmsEnv.__doc__
+    assert "action_size" in uvmsbench.UvmsEnv.__doc__

@@ -71,3 +71,13 @@ def test_a_python_controller_runs_in_a_study_and_is_tuned_like_a_built_in():
     assert tuned["controller"] == "py_pd"
     assert 1 <= len(tuned["evaluations"]) <= 5
     assert all(e["cost"] is not None for e in tuned["evaluations"])
+
+
+def test_run_from_python_prints_no_line_about_its_scratch_table(capfd):
+    """The table comes back as a dict: the scratch file it went through is no business of the
+    caller's, so no "wrote" line names it (with out=, the CLI's lines name that file)."""
+    study = short_study(duration_s=2.0, trials=1, controllers=["pid"])
+    table = uvmsbench.run(study, threads=1, base_dir=str(STUDIES))
+    assert table["schema"] == "uvmsbench.result/1"
+    captured = capfd.readouterr()
+    assert "wrote" not in captured.err and "wrote" not in captured.out, captured.err
