@@ -52,11 +52,18 @@ ModuleRegistry& Registry() {
   return *registry;                                        // outlive static destructors
 }
 
+// KeyboardInterrupt, once Python's own SIGINT handler is back.
+[[noreturn]] void RaiseKeyboardInterrupt(std::optional<ScopedInterruptHandler>* handler) {
+  handler->reset();
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
+}
+
 // Runs work with the GIL released and, on Python's main thread, SIGINT as a stop request
 // (ScopedInterruptHandler): the work stops at its next check (between samples of a trial, within
-// a second), a campaign writes what it finished, and the call raises KeyboardInterrupt once
-// Python's own handler is back. Elsewhere Python does not see signals, and neither does the
-// work: the handler is the main thread's to install.
+// a second), a campaign writes what it finished, and the call raises KeyboardInterrupt. A
+// Ctrl-C that came as the work was ending raises it too, so that no Ctrl-C is lost. Elsewhere
+// Python does not see signals, and neither does the work: the handler is the main thread's.
 template <typename Work>
 auto Interruptible(Work&& work) {
   const py::module_ threading = py::module_::import("threading");
@@ -64,12 +71,14 @@ auto Interruptible(Work&& work) {
   std::optional<ScopedInterruptHandler> handler;
   if (main_thread) handler.emplace();
   try {
-    py::gil_scoped_release release;
-    return work();
+    auto result = [&] {
+      py::gil_scoped_release release;
+      return work();
+    }();
+    if (handler && InterruptRequested()) RaiseKeyboardInterrupt(&handler);
+    return result;
   } catch (const Interrupted&) {
-    handler.reset();
-    PyErr_SetNone(PyExc_KeyboardInterrupt);
-    throw py::error_already_set();
+    RaiseKeyboardInterrupt(&handler);
   }
 }
 
@@ -167,6 +176,7 @@ void RunCampaignFromPython(const std::string& study, const std::string& out,
   CampaignOptions options{.study_path = study,
                           .overrides = overrides,
                           .out_path = out,
+                          .rows_path = std::nullopt,
                           .checkpoint_path = checkpoint,
                           .threads = threads.value_or(parallel::DefaultThreads()),
                           .resume = resume,
@@ -187,6 +197,7 @@ void RunTuneFromPython(const std::string& tune_file, const std::string& out,
                                       .threads = threads.value_or(parallel::DefaultThreads()),
                                       .pareto = pareto,
                                       .resume = resume,
+                                      .progress = nullptr,
                                       .messages = messages ? &std::cerr : nullptr,
                                       .plugins = r.plugins};
   Interruptible([&] {

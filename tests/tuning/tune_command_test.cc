@@ -35,7 +35,9 @@ TEST(DescribePoint, SaysByHowMuchAPointIsInfeasibleAndWhichConstraintIsWorst) {
   EXPECT_EQ(DescribePoint(infeasible, {}, {}), "infeasible by 0.175");
   EXPECT_EQ(DescribePoint(infeasible, {}, CostTally{.failed = 1, .capped = 2}),
             "infeasible by 0.175, 1 failed, 2 capped");
-  EXPECT_EQ(DescribePoint(PointValue{.cost = 3.0}, {}, CostTally{.capped = 1}), "1 capped");
+  EXPECT_EQ(DescribePoint(PointValue{.cost = 3.0, .excess = {}}, {},
+                          CostTally{.failed = 0, .capped = 1}),
+            "1 capped");
 }
 
 TEST(CostTally, TellsACappedTrialFromAFailedOne) {
@@ -44,12 +46,19 @@ TEST(CostTally, TellsACappedTrialFromAFailedOne) {
   settings.failure_penalty = 10.0;
   const CostModel model(settings, {"m"}, {{"m", 1.0}});
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto outcome = [](std::int64_t trial, bool ok, double m) {
+    TrialOutcome t;
+    t.trial = trial;
+    t.ok = ok;
+    t.metrics = {m};
+    return t;
+  };
   const std::vector<TrialOutcome> trials = {
-      {.trial = 0, .ok = true, .metrics = {2.0}},     // J_t = 2
-      {.trial = 1, .ok = true, .metrics = {50.0}},    // 50, capped at 10
-      {.trial = 2, .ok = false, .metrics = {nan}},    // failed: 10
-      {.trial = 3, .ok = true, .metrics = {nan}},     // no metric: a failure, 10
-      {.trial = 4, .ok = true, .metrics = {10.0}}};   // exactly the cap: capped
+      outcome(0, true, 2.0),    // J_t = 2
+      outcome(1, true, 50.0),   // 50, capped at 10
+      outcome(2, false, nan),   // failed: 10
+      outcome(3, true, nan),    // no metric: a failure, 10
+      outcome(4, true, 10.0)};  // exactly the cap: capped
   const CostTally tally = model.Tally(trials);
   EXPECT_EQ(tally.failed, 2);
   EXPECT_EQ(tally.capped, 2);
