@@ -9,3 +9,5 @@ foreach(suite model controllers run env readme interrupt)
     TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${UVMS_PYTHON_PACKAGE_DIR};UVMSBENCH_CLI=$<TARGET_FILE:uvmsbench>;UVMS_SOURCE_DIR=${UVMS_SOURCE_ROOT}")
 endforeach()
+# It times how fast a run stops after SIGINT (< 2 s) on both cores: never beside another test.
+set_tests_properties(python.interrupt PROPERTIES RUN_SERIAL TRUE)
