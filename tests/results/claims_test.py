@@ -14,7 +14,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.dont_write_bytecode = True
 sys.path[:0] = [HERE, os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts")]
 import fixtures  # noqa: E402
-import update_readme as ur  # noqa: E402
+from readme import claims, inputs  # noqa: E402
 
 SMC = {"c": [1.0] * 8, "eps": [0.05] * 8, "k": 20.0}
 GOOD = {"rms_position_error_m": 5e-4, "rms_attitude_error_deg": 0.05, "sliding_fraction_min": 0.95,
@@ -52,7 +52,7 @@ def current(eal=POOR, designed=GOOD, ctc_hf=0.01, trials=6):
 
 
 def verdicts(**tables):
-    return {c["id"]: c["verdict"] for c in ur.evaluate_claims(tables)}
+    return {c["id"]: c["verdict"] for c in claims.evaluate_claims(tables)}
 
 
 # --- (a) accurate tracking -----------------------------------------------------------------------
@@ -127,9 +127,9 @@ def test_reaching_time_many_trials_uses_the_paired_interval():
 
 
 def test_student_t_quantiles():
-    assert ur.t_quantile(0.975, 1) == pytest.approx(12.7062, abs=1e-3)
-    assert ur.t_quantile(0.975, 4) == pytest.approx(2.7764, abs=1e-4)
-    assert ur.t_quantile(0.975, 199) == pytest.approx(1.9720, abs=1e-4)
+    assert inputs.t_quantile(0.975, 1) == pytest.approx(12.7062, abs=1e-3)
+    assert inputs.t_quantile(0.975, 4) == pytest.approx(2.7764, abs=1e-4)
+    assert inputs.t_quantile(0.975, 199) == pytest.approx(1.9720, abs=1e-4)
 
 
 # --- (d) robustness ------------------------------------------------------------------------------
@@ -179,7 +179,7 @@ def test_absent_tables_are_not_tested():
 
 
 def test_section_prints_every_threshold():
-    text = "\n".join(ur.claims_section({"paper_helix": helix(), "compare_current": current(),
+    text = "\n".join(claims.claims_section({"paper_helix": helix(), "compare_current": current(),
                                         "compare_tuned": tuned()}))
     for needle in ("### The paper's claims, tested", "< 0.001 m", "< 0.1 deg", "≥ 0.9", "< 0.5 deg",
                    "max(2 × `ctc`'s mean in the same study, 0.01)", "| (e) better accuracy",

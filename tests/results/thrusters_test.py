@@ -24,7 +24,8 @@ sys.dont_write_bytecode = True
 sys.path[:0] = [HERE, os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts")]
 import fixtures  # noqa: E402
 import plot_results as pr  # noqa: E402
-import update_readme as ur  # noqa: E402
+from readme import figures, formatting, inputs, splicing  # noqa: E402
+from readme.thrusters import times_text  # noqa: E402
 
 SMC = {"c": [1.0] * 8, "eps": [0.05] * 8, "k": 20.0}
 CONTROLLERS = [("smc_eal", SMC), ("smc_bl", dict(SMC, phi=0.01)), ("pid", {})]
@@ -188,7 +189,7 @@ def readme_inputs(tmp_path, thruster_rms=THRUSTER_RMS, scales=SCALES, with_twin=
 
 
 def test_thruster_studies_grouped_apart(tmp_path):
-    text = ur.build_section(readme_inputs(tmp_path))
+    text = splicing.build_section(readme_inputs(tmp_path))
     heads = ["### Under disturbance", "#### compare_current", "### Without disturbance",
              "#### paper_helix\n", "### At the thruster level", "#### paper_helix_thrusters",
              "#### paper_helix against paper_helix_thrusters", "#### bluerov2_helix"]
@@ -199,7 +200,7 @@ def test_thruster_studies_grouped_apart(tmp_path):
 
 
 def test_thruster_metrics_table_power_only_when_present(tmp_path):
-    text = ur.build_section(readme_inputs(tmp_path))
+    text = splicing.build_section(readme_inputs(tmp_path))
     own = text[text.find("#### paper_helix_thrusters"):text.find("#### paper_helix against")]
     blue = text[text.find("#### bluerov2_helix"):text.find("### Published files")]
     assert "| controller | thrust TV/s [N/s]³ | thrust reversals [1/s]³ | time at a limit [-]⁴ |" in own
@@ -209,7 +210,7 @@ def test_thruster_metrics_table_power_only_when_present(tmp_path):
 
 
 def test_comparison_table_and_sentence(tmp_path):
-    text = ur.build_section(readme_inputs(tmp_path))
+    text = splicing.build_section(readme_inputs(tmp_path))
     assert ("| controller | RMS position error [m], forces → thrusters | TV(τ)/s [N/s], forces → "
             "thrusters | high-frequency fraction, forces → thrusters | thrust TV/s [N/s] | "
             "thrust reversals [1/s] | time at a limit [-] |") in text
@@ -226,7 +227,7 @@ def test_comparison_table_and_sentence(tmp_path):
 def test_sentence_all_rising_unchanged_and_more(tmp_path):
     rms = {"smc_eal": 1.001e-3, "smc_bl": 2.4e-3, "pid": 3.9e-3}
     scales = {"smc_eal": 3.0, "smc_bl": 1.0, "pid": 3.0}
-    text = ur.build_section(readme_inputs(tmp_path, thruster_rms=rms, scales=scales))
+    text = splicing.build_section(readme_inputs(tmp_path, thruster_rms=rms, scales=scales))
     assert "| `smc_eal` | 0.00100 → 0.00100 (+0.10 %) |" in text
     assert ("the RMS position error rose for 2 of the 3 controllers, by 20 % (`smc_bl`) to 30 % "
             "(`pid`) and stayed within 0.5 % for `smc_eal`; `smc_eal`'s thrusts vary 3.0 times "
@@ -235,7 +236,7 @@ def test_sentence_all_rising_unchanged_and_more(tmp_path):
 
 
 def test_no_comparison_without_the_twin(tmp_path, capsys):
-    text = ur.build_section(readme_inputs(tmp_path, with_twin=False))
+    text = splicing.build_section(readme_inputs(tmp_path, with_twin=False))
     assert "### At the thruster level" in text
     assert "against paper_helix_thrusters" not in text
     assert "From paper_helix" not in text
@@ -243,25 +244,25 @@ def test_no_comparison_without_the_twin(tmp_path, capsys):
 
 
 def test_times_text_and_change_text():
-    assert ur.times_text(1.0, 2.0, "vary", "vary as much") == "vary 2.0 times less"
-    assert ur.times_text(3.0, 2.0, "vary", "vary as much") == "vary 1.5 times more"
-    assert ur.times_text(2.0, 2.001, "vary", "vary as much") == "vary as much"
-    assert ur.times_text(None, 2.0, "vary", "vary as much") is None
-    assert ur.times_text(0.0, 2.0, "vary", "vary as much") is None
-    assert ur.times_text(1.0, 9.99, "vary", "vary as much") == "vary 10 times less"
-    assert ur.change_text(0.0) == "0 %" and ur.change_text(-0.25) == "−25 %"
-    assert ur.change_text(-0.0999999) == "−10 %" and ur.change_text(0.000999) == "+0.10 %"
+    assert times_text(1.0, 2.0, "vary", "vary as much") == "vary 2.0 times less"
+    assert times_text(3.0, 2.0, "vary", "vary as much") == "vary 1.5 times more"
+    assert times_text(2.0, 2.001, "vary", "vary as much") == "vary as much"
+    assert times_text(None, 2.0, "vary", "vary as much") is None
+    assert times_text(0.0, 2.0, "vary", "vary as much") is None
+    assert times_text(1.0, 9.99, "vary", "vary as much") == "vary 10 times less"
+    assert formatting.change_text(0.0) == "0 %" and formatting.change_text(-0.25) == "−25 %"
+    assert formatting.change_text(-0.0999999) == "−10 %" and formatting.change_text(0.000999) == "+0.10 %"
 
 
 def test_orders_and_figures_list_the_thruster_studies(tmp_path):
-    assert ur.STUDY_ORDER[-2:] == ["paper_helix_thrusters", "bluerov2_helix"]
-    suffixes = [s for s, _ in ur.FIGURES]
+    assert inputs.STUDY_ORDER[-2:] == ["paper_helix_thrusters", "bluerov2_helix"]
+    suffixes = [s for s, _ in figures.FIGURES]
     assert suffixes[-2:] == ["thrusts", "thruster_metrics"]
     folder = tmp_path / "figures"
     folder.mkdir()
     for name in ("bluerov2_helix_thrusts.png", "bluerov2_helix_thruster_metrics.png"):
         (folder / name).write_bytes(b"")
-    lines = ur.figures_section(str(folder), ["bluerov2_helix"], str(tmp_path))
+    lines = figures.figures_section(str(folder), ["bluerov2_helix"], str(tmp_path))
     assert "**bluerov2_helix: thrust of each thruster over time, smc_eal against smc_bl, with a " \
            "zoom; the thruster limits dashed**" in lines
     assert "![bluerov2_helix: thruster metrics across controllers: thrust variation, reversals, " \
@@ -273,10 +274,10 @@ def test_readme_check_with_thruster_tables(tmp_path):
     args = readme_inputs(tmp_path)
     argv = ["--readme", args.readme, "--results", args.results, "--traces", args.traces,
             "--figures", args.figures]
-    assert ur.main(argv) == 0
-    assert ur.main(argv + ["--check"]) == 0
+    assert splicing.main(argv) == 0
+    assert splicing.main(argv + ["--check"]) == 0
     with open(args.readme, encoding="utf-8") as f:
         text = f.read()
     with open(args.readme, "w", encoding="utf-8") as f:
         f.write(text.replace("(+50 %)", "(+51 %)"))
-    assert ur.main(argv + ["--check"]) == 1
+    assert splicing.main(argv + ["--check"]) == 1

@@ -152,14 +152,14 @@ def test_dof_and_input_tables():
 
 def test_the_scripts_labels_are_unchanged():
     import plot_results
-    import update_readme
+    from readme import tuning
     assert plot_results.TAU_LABEL == ["$F_x$ [N]", "$F_y$ [N]", "$F_z$ [N]", "$W_x$ [N m]",
                                       "$W_y$ [N m]", "$W_z$ [N m]", r"$\tau_1$ [N m]",
                                       r"$\tau_2$ [N m]"]
     assert plot_results.S_UNIT == ["m/s"] * 3 + ["rad/s"] * 5
-    assert update_readme.TAU[0] == ("tau_Fx_N", "F_x", "N")
-    assert update_readme.TAU[3] == ("tau_Wx_N_m", "W_x", "N m")
-    assert update_readme.TAU[7] == ("tau_tau2_N_m", "τ_2", "N m")
+    assert tuning.TAU[0] == ("tau_Fx_N", "F_x", "N")
+    assert tuning.TAU[3] == ("tau_Wx_N_m", "W_x", "N m")
+    assert tuning.TAU[7] == ("tau_tau2_N_m", "τ_2", "N m")
 
 
 # --- tables --------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ and compare_tuned.json, and each published tracking metric m (RMS position, atti
 error, TV(tau)/s, mean-square input), the mean of late_m (the tracking window started
 metrics.robustness_shift_s later) must differ from the mean of m by less than the 95 % CI
 half-width of m's mean, or by less than 2 % of |mean(m)|. An absent table is skipped; none
-present is a failure. The checker itself (update_readme.window_robustness, which also writes the
+present is a failure. The checker itself (readme.tables.window_robustness, which also writes the
 README's robustness line) is tested on fixture tables that pass and that fail.
 UVMS_RESULTS=DIR checks the tables of another folder.
 """
@@ -24,7 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.dont_write_bytecode = True
 sys.path[:0] = [HERE, os.path.join(ROOT, "scripts")]
 import fixtures  # noqa: E402
-from update_readme import window_robustness  # noqa: E402
+from readme.tables import window_robustness  # noqa: E402
 
 RESULTS = os.environ.get("UVMS_RESULTS", os.path.join(ROOT, "results"))
 PUBLISHED = ["paper_helix", "paper_helix_reaching", "paper_helix_1khz", "compare_current",
