@@ -1,29 +1,31 @@
 #!/usr/bin/python3
-"""Writes README.md's results section from the result tables, tune tables and traces.
+"""Writes the generated sections of README.md and docs/results.md from the result tables, tune
+tables, traces and benchmarks.
 
-    update_readme.py [--readme README.md] [--results results] [--traces results/traces]
-                     [--figures results/figures] [--reference smc_eal] [--check]
+    update_readme.py [--readme README.md] [--page docs/results.md] [--results results]
+                     [--traces results/traces] [--figures results/figures]
+                     [--benchmarks results/benchmarks/uvms_benchmarks.json]
+                     [--reference smc_eal] [--check]
 
-Rewrites what lies between the markers
+In each file it rewrites what lies between the markers
 
     <!-- results:begin -->
     <!-- results:end -->
 
-and nothing else; without markers it appends a "## Results" section holding them. The section
-(docs/results.md shows it): "The paper's claims, tested", one row per claim with a verdict
-computed from the tables by the rules in CLAIMS below; then each result table, the studies
-under disturbance first (compare_tuned, compare_current, compare_current_noise), then those
-without (paper_helix, paper_helix_reaching, paper_helix_1khz), each with a tracking-phase table, a transient-phase
-table, the window-robustness check and the paired differences against the study's first
-controller; the studies at the thruster level (docs/actuation.md) apart, under "At the thruster
-level": each with its thruster metrics, then each <s>_thrusters against its generalised-force
-twin <s> per controller, with one sentence computed from both tables; the switching amplitude
-of the reference controller on paper_helix, from its trace;
-one row per tuned controller; the published files; the figures that exist. A table that is
-absent is skipped with a note on stderr.
+and nothing else; a file without them gets them appended, under "## Results" (README) or
+"## Published results" (the page). README's section is the front page's: the verdict of every
+claim of the seed paper, computed from the tables by the rules of scripts/readme/claims.py, the
+tuned-against-tuned tracking table and the ratios to MuJoCo. The page's (docs/results.md shows
+it) holds the rest: the claims' detail; each result table, the studies under disturbance first
+(compare_tuned, compare_current, compare_current_noise), then those without, each with its
+tracking- and transient-phase tables, the window-robustness check and the paired differences
+against the reference controller; the studies at the thruster level apart; the switching
+amplitude of the reference controller on paper_helix, from its trace; one row per tuned
+controller; the published files; the figures that exist. A table that is absent is skipped with
+a note on stderr. The code is the package scripts/readme/ beside this file.
 
-Deterministic: the same inputs give the same README bytes (no dates, sorted inputs, fixed number
-formatting). --check writes nothing and exits 1 if the README is not up to date. Standard
+Deterministic: the same inputs give the same bytes (no dates, sorted inputs, fixed number
+formatting). --check writes nothing and exits 1 if either file is not up to date. Standard
 library only.
 """
 

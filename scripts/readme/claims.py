@@ -258,7 +258,9 @@ def evaluate_claims(tables, rules=CLAIMS):
     return out
 
 
-def claims_section(tables):
+def claims_section(tables, details_link=None):
+    """README's part: the verdict of every claim, one row each; `details_link` names the page
+    that holds the detail (the per-rival table of claim (e))."""
     lines = ["### The paper's claims, tested", "",
              "Computed by `scripts/update_readme.py` from the tables, by the rules in its `CLAIMS` "
              "list: a rule holds when the whole 95 % confidence interval lies on the good side of "
@@ -267,9 +269,21 @@ def claims_section(tables):
              "tested in several cases \"holds only\" in those where it holds.", "",
              "| claim | study, metric | measured, mean [95 % CI] | rule | verdict |",
              "|---|---|---|---|---|"]
-    details = []
-    for c in evaluate_claims(tables):
+    claims = evaluate_claims(tables)
+    for c in claims:
         lines.append(f"| ({c['id']}) {c['claim']} | {c['where']} | {'<br>'.join(c['measured'])} | "
                      f"{c['rule']} | **{c['verdict']}** |")
-        details += c["detail"]
-    return lines + [""] + details
+    lines.append("")
+    if details_link and any(c["detail"] for c in claims):
+        lines += [f"Each claim's detail: [{details_link}]({details_link}#the-claims-in-detail).", ""]
+    return lines
+
+
+def claims_details(tables):
+    """The results page's part: the detail of the claims that have one."""
+    details = [line for c in evaluate_claims(tables) for line in c["detail"]]
+    if not details:
+        return []
+    return ["### The claims in detail", "",
+            "The verdicts, with the rules, are in the README's \"The paper's claims, tested\".",
+            ""] + details

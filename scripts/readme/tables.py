@@ -132,6 +132,17 @@ def robustness_line(doc):
             f"95 % CI half-width and {100 * ROBUST_RELATIVE:g} %: {shown}{more}.")
 
 
+def tracking_table(doc, columns):
+    """The tracking phase's table: one row per controller, the failed trials last."""
+    lines = ["| controller | " + " | ".join(h for _, h in columns) + " | failed |",
+             "|---|" + "---:|" * len(columns) + "---:|"]
+    for entry in doc["controllers"]:
+        cells = [stat_cell(entry, m) for m, _ in columns]
+        lines.append(f"| {controller_cell(entry)} | " + " | ".join(cells)
+                     + f" | {entry['failed']}/{entry['trials']} |")
+    return lines
+
+
 def study_section(doc, path, readme_dir, reference, level="####"):
     study = doc["study"]
     trials = study["trials"]
@@ -149,13 +160,7 @@ def study_section(doc, path, readme_dir, reference, level="####"):
               f"Table: [`{rel(path, readme_dir)}`]({rel(path, readme_dir)}), commit {commit}.", ""]
     windows_line = window_text(doc)
     columns = tracking_columns(doc)
-    lines += [f"Tracking phase ({windows_line}):", ""]
-    lines.append("| controller | " + " | ".join(h for _, h in columns) + " | failed |")
-    lines.append("|---|" + "---:|" * len(columns) + "---:|")
-    for entry in doc["controllers"]:
-        cells = [stat_cell(entry, m) for m, _ in columns]
-        lines.append(f"| {controller_cell(entry)} | " + " | ".join(cells)
-                     + f" | {entry['failed']}/{entry['trials']} |")
+    lines += [f"Tracking phase ({windows_line}):", ""] + tracking_table(doc, columns)
     lines += ["", f"Transient phase ({windows_line}):", ""]
     lines.append("| controller | " + " | ".join(h for _, h, _ in TRANSIENT) + " |")
     lines.append("|---|" + "---:|" * len(TRANSIENT))

@@ -179,9 +179,13 @@ def test_absent_tables_are_not_tested():
 
 
 def test_section_prints_every_threshold():
-    text = "\n".join(claims.claims_section({"paper_helix": helix(), "compare_current": current(),
-                                        "compare_tuned": tuned()}))
+    tables = {"paper_helix": helix(), "compare_current": current(), "compare_tuned": tuned()}
+    text = "\n".join(claims.claims_section(tables, "docs/results.md"))
     for needle in ("### The paper's claims, tested", "< 0.001 m", "< 0.1 deg", "≥ 0.9", "< 0.5 deg",
                    "max(2 × `ctc`'s mean in the same study, 0.01)", "| (e) better accuracy",
-                   "| `pid_tuned` |", "**holds**"):
+                   "**holds**", "[docs/results.md](docs/results.md#the-claims-in-detail)"):
         assert needle in text, needle
+    # The detail of claim (e), one row per rival, is on the results page.
+    detail = "\n".join(claims.claims_details(tables))
+    assert detail.startswith("### The claims in detail") and "| `pid_tuned` |" in detail
+    assert "| `pid_tuned` |" not in text

@@ -183,13 +183,20 @@ def readme_inputs(tmp_path, thruster_rms=THRUSTER_RMS, scales=SCALES, with_twin=
                         fixtures.thruster_table("bluerov2_helix", trials=3, fail=None,
                                                 controllers=CONTROLLERS, disturbed=True,
                                                 model="../plant/models/bluerov2_heavy.json"))
-    return argparse.Namespace(readme=str(tmp_path / "README.md"), results=str(results),
+    return argparse.Namespace(readme=str(tmp_path / "README.md"),
+                              page=str(tmp_path / "docs" / "results.md"), results=str(results),
                               traces=str(tmp_path / "no_traces"),
-                              figures=str(tmp_path / "no_figures"), reference="smc_eal")
+                              figures=str(tmp_path / "no_figures"),
+                              benchmarks=str(tmp_path / "no_benchmarks.json"), reference="smc_eal")
+
+
+def page_text(args):
+    """The results page's generated section (the per-study tables are there, not in README)."""
+    return splicing.build_sections(args)[1]
 
 
 def test_thruster_studies_grouped_apart(tmp_path):
-    text = splicing.build_section(readme_inputs(tmp_path))
+    text = page_text(readme_inputs(tmp_path))
     heads = ["### Under disturbance", "#### compare_current", "### Without disturbance",
              "#### paper_helix\n", "### At the thruster level", "#### paper_helix_thrusters",
              "#### paper_helix against paper_helix_thrusters", "#### bluerov2_helix"]
@@ -200,7 +207,7 @@ def test_thruster_studies_grouped_apart(tmp_path):
 
 
 def test_thruster_metrics_table_power_only_when_present(tmp_path):
-    text = splicing.build_section(readme_inputs(tmp_path))
+    text = page_text(readme_inputs(tmp_path))
     own = text[text.find("#### paper_helix_thrusters"):text.find("#### paper_helix against")]
     blue = text[text.find("#### bluerov2_helix"):text.find("### Published files")]
     assert "| controller | thrust TV/s [N/s]³ | thrust reversals [1/s]³ | time at a limit [-]⁴ |" in own
@@ -210,7 +217,7 @@ def test_thruster_metrics_table_power_only_when_present(tmp_path):
 
 
 def test_comparison_table_and_sentence(tmp_path):
-    text = splicing.build_section(readme_inputs(tmp_path))
+    text = page_text(readme_inputs(tmp_path))
     assert ("| controller | RMS position error [m], forces → thrusters | TV(τ)/s [N/s], forces → "
             "thrusters | high-frequency fraction, forces → thrusters | thrust TV/s [N/s] | "
             "thrust reversals [1/s] | time at a limit [-] |") in text
@@ -227,7 +234,7 @@ def test_comparison_table_and_sentence(tmp_path):
 def test_sentence_all_rising_unchanged_and_more(tmp_path):
     rms = {"smc_eal": 1.001e-3, "smc_bl": 2.4e-3, "pid": 3.9e-3}
     scales = {"smc_eal": 3.0, "smc_bl": 1.0, "pid": 3.0}
-    text = splicing.build_section(readme_inputs(tmp_path, thruster_rms=rms, scales=scales))
+    text = page_text(readme_inputs(tmp_path, thruster_rms=rms, scales=scales))
     assert "| `smc_eal` | 0.00100 → 0.00100 (+0.10 %) |" in text
     assert ("the RMS position error rose for 2 of the 3 controllers, by 20 % (`smc_bl`) to 30 % "
             "(`pid`) and stayed within 0.5 % for `smc_eal`; `smc_eal`'s thrusts vary 3.0 times "
@@ -236,7 +243,7 @@ def test_sentence_all_rising_unchanged_and_more(tmp_path):
 
 
 def test_no_comparison_without_the_twin(tmp_path, capsys):
-    text = splicing.build_section(readme_inputs(tmp_path, with_twin=False))
+    text = page_text(readme_inputs(tmp_path, with_twin=False))
     assert "### At the thruster level" in text
     assert "against paper_helix_thrusters" not in text
     assert "From paper_helix" not in text
@@ -274,10 +281,13 @@ def test_readme_check_with_thruster_tables(tmp_path):
     args = readme_inputs(tmp_path)
     argv = ["--readme", args.readme, "--results", args.results, "--traces", args.traces,
             "--figures", args.figures]
+    assert splicing.main(argv) == 0  # README and, beside it, docs/results.md
+    assert splicing.main(argv + ["--check"]) == 0
+    with open(args.page, encoding="utf-8") as f:
+        text = f.read()
+    assert "(+50 %)" in text
+    with open(args.page, "w", encoding="utf-8") as f:
+        f.write(text.replace("(+50 %)", "(+51 %)"))
+    assert splicing.main(argv + ["--check"]) == 1  # a stale page is noticed
     assert splicing.main(argv) == 0
     assert splicing.main(argv + ["--check"]) == 0
-    with open(args.readme, encoding="utf-8") as f:
-        text = f.read()
-    with open(args.readme, "w", encoding="utf-8") as f:
-        f.write(text.replace("(+50 %)", "(+51 %)"))
-    assert splicing.main(argv + ["--check"]) == 1

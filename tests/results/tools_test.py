@@ -4,9 +4,9 @@
     tools_test.py SOURCE_ROOT
 
 plot_results.py must write every expected PNG, byte-identical on a second run and without a
-software tag; update_readme.py must rewrite only the marked section, byte-identically on a
-second run, append a section when the markers are missing, and --check must notice a stale
-README.
+software tag; update_readme.py must rewrite only the marked sections of README and of the
+results page beside it (docs/results.md), each with its own part, byte-identically on a second
+run, append a section when the markers are missing, and --check must notice either file stale.
 """
 
 import filecmp
@@ -81,20 +81,39 @@ def main():
         shutil.rmtree(os.path.join(results, "figures_again"))
 
         readme = os.path.join(tmp, "README.md")
+        page = os.path.join(tmp, "docs", "results.md")
+        os.makedirs(os.path.dirname(page))
         before, after = "# Project\n\nIntro.\n\n## Results\n\n", "\n\n## Later\n\nKept.\n"
+        page_before, page_after = "# Results\n\n## Published results\n\n", "\n"
         with open(readme, "w", encoding="utf-8") as f:
             f.write(before + "<!-- results:begin -->\nold text\n<!-- results:end -->" + after)
+        with open(page, "w", encoding="utf-8") as f:
+            f.write(page_before + "<!-- results:begin -->\nold page\n<!-- results:end -->" + page_after)
         args = ["--readme", readme, "--results", results, "--traces", traces,
                 "--figures", os.path.join(results, "figures")]
         code, err = run(README, *args)
         check("update_readme exit 0", code == 0, err)
         with open(readme, encoding="utf-8") as f:
             first = f.read()
-        check("text outside the markers kept", first.startswith(before) and first.endswith(after))
-        check("old section replaced", "old text" not in first)
-        for needle in ("### paper_helix", "| `smc_eal` |", "| `pid` |", "| `ctc` |", "1/3 |",
-                       "### The paper's claims, tested", "| (a) accurate tracking |",
+        with open(page, encoding="utf-8") as f:
+            first_page = f.read()
+        check("text outside the markers kept", first.startswith(before) and first.endswith(after)
+              and first_page.startswith(page_before) and first_page.endswith(page_after))
+        check("old sections replaced", "old text" not in first and "old page" not in first_page)
+        # README: the front page's claims and headline, and the way to the page.
+        for needle in ("### The paper's claims, tested", "| (a) accurate tracking |",
                        "| (e) better accuracy than the alternatives under disturbances |",
+                       "### Tuned against tuned", "| `smc_eal_tuned` (smc_eal) |",
+                       "[compare_tuned](docs/results.md#compare_tuned)",
+                       "(docs/results.md#the-claims-in-detail)", "[docs/results.md](docs/results.md)",
+                       "scripts/update_readme.py"):
+            check(f"README has {needle!r}", needle in first)
+        for needle in ("### paper_helix", "#### compare_current", "Paired differences",
+                       "### Figures", "### Published files"):
+            check(f"README lacks {needle!r} (it is on the page)", needle not in first)
+        # The page: every study's tables, the tunings, the files and the figures.
+        for needle in ("### paper_helix", "| `smc_eal` |", "| `pid` |", "| `ctc` |", "1/3 |",
+                       "### The claims in detail", "| rival |",
                        "Tracking phase (transient t < 0.5 s; tracking t ≥ 0.5 s; robustness check: "
                        "window from 1.5 s):", "Transient phase (transient t < 0.5 s;",
                        "| mean-square input (1/T)∫‖τ‖²dt [N²]¹ | failed |", "| `pid` | — |",
@@ -103,34 +122,41 @@ def main():
                        "Paired differences `smc_eal_tuned` − rival",
                        "### Chattering of `smc_eal` on paper_helix", "| F_x |",
                        "### Tuning: default against tuned", "| 0–1 / 100–101 |",
-                       "| [`smc_eal`](results/tune_smc_eal.json) |",
+                       "| [`smc_eal`](../results/tune_smc_eal.json) |",
                        "No tune table yet for `smc_cr`, `smc_bl`, `smc_pr`, `smc_sta`, `pid` and `ctc`.",
                        "`paper_helix_1khz.json`, `compare_current_noise.json`",
                        "Paired differences `smc_eal` − rival",
-                       "(results/figures/paper_helix_trajectory_3d.png)", "(results/paper_helix.json)",
-                       "scripts/update_readme.py"):
-            check(f"README has {needle!r}", needle in first)
-        order = [first.find(h) for h in ("### The paper's claims, tested", "### Under disturbance",
-                                         "#### compare_tuned", "#### compare_current",
-                                         "### Without disturbance", "#### paper_helix",
-                                         "### Tuning: default against tuned")]
+                       "(../results/figures/paper_helix_trajectory_3d.png)",
+                       "(../results/paper_helix.json)", "scripts/update_readme.py"):
+            check(f"page has {needle!r}", needle in first_page)
+        check("the page has no verdict table", "| claim | study, metric |" not in first_page)
+        order = [first_page.find(h) for h in ("### The claims in detail", "### Under disturbance",
+                                              "#### compare_tuned", "#### compare_current",
+                                              "### Without disturbance", "#### paper_helix",
+                                              "### Tuning: default against tuned")]
         check("sections in order: claims, under disturbance (compare_tuned first), no disturbance",
               -1 not in order and order == sorted(order), str(order))
         code, _ = run(README, *args)
         with open(readme, encoding="utf-8") as f:
             check("README byte-identical on a second run", f.read() == first)
+        with open(page, encoding="utf-8") as f:
+            check("page byte-identical on a second run", f.read() == first_page)
         code, _ = run(README, *args, "--check")
         check("--check passes when up to date", code == 0)
-        with open(readme, "a", encoding="utf-8") as f:
-            f.write("x")
-        with open(readme, encoding="utf-8") as f:
-            text = f.read()
-        with open(readme, "w", encoding="utf-8") as f:
-            f.write(text.replace("| `pid` |", "| `PID` |"))
-        code, _ = run(README, *args, "--check")
-        check("--check fails when stale", code == 1)
+        for stale, old, new in ((readme, "| `smc_eal_tuned` (smc_eal) |", "| `SMC` |"),
+                                (page, "| `pid` |", "| `PID` |")):
+            with open(stale, encoding="utf-8") as f:
+                text = f.read()
+            with open(stale, "w", encoding="utf-8") as f:
+                f.write(text.replace(old, new))
+            code, err = run(README, *args, "--check")
+            check(f"--check fails when {os.path.basename(stale)} is stale",
+                  code == 1 and stale in err, err)
+            with open(stale, "w", encoding="utf-8") as f:
+                f.write(text)
 
-        bare = os.path.join(tmp, "BARE.md")
+        bare = os.path.join(tmp, "bare", "BARE.md")
+        os.makedirs(os.path.dirname(bare))
         with open(bare, "w", encoding="utf-8") as f:
             f.write("# Bare\n")
         run(README, "--readme", bare, "--results", results, "--traces", traces,
@@ -140,6 +166,10 @@ def main():
         check("markers appended under ## Results when missing",
               text.startswith("# Bare\n\n## Results\n\n<!-- results:begin -->") and
               text.rstrip().endswith("<!-- results:end -->"))
+        bare_page = os.path.join(tmp, "bare", "docs", "results.md")
+        text = open(bare_page, encoding="utf-8").read() if os.path.isfile(bare_page) else ""
+        check("the page written beside it, under ## Published results",
+              text.startswith("## Published results\n\n<!-- results:begin -->"), text[:80])
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return fixtures.report(failures)
