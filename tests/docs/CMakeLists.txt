@@ -11,3 +11,11 @@ add_test(NAME docs.code_blocks
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_blocks_test.py ${uvms_docs_args})
 set_tests_properties(docs.code_blocks PROPERTIES LABELS docs TIMEOUT 300
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+
+# README's and docs/results.md's generated sections are current: update_readme.py --check on the
+# published tables, with the paper_helix trace written by the built program into a scratch root.
+add_test(NAME docs.generated_current
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/generated_test.py
+          --source ${UVMS_SOURCE_ROOT} --build ${PROJECT_BINARY_DIR})
+set_tests_properties(docs.generated_current PROPERTIES LABELS docs TIMEOUT 300
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
