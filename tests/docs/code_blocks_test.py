@@ -18,7 +18,8 @@ How a block is checked comes from a marker on the line before its fence,
 - `excerpt PATH`: the block is a run of whole lines of PATH.
 - `names PATH`: every name the block declares or calls (`name(`) occurs in PATH (a summary of
   a header's interface).
-- `synopsis SCRIPT`: every `--option` of the block is in `SCRIPT --help`.
+- `synopsis PROGRAM`: every `--option` of the block is in `PROGRAM --help` (a script, or
+  `build/...` a program of the build tree).
 - `schema SCHEMA`: the JSON block is valid against schemas/SCHEMA (python3-jsonschema).
 - `study-fragment`: the JSON members replace those of studies/paper_helix.json, and
   `uvmsbench simulate` runs the study for a second.
@@ -31,7 +32,8 @@ How a block is checked comes from a marker on the line before its fence,
 - `illustrative REASON`: not code (equations, a sample of messages or of a file's shape); the
   reason is required.
 
-A block with neither marker nor a checkable language fails, naming its file and line. The
+A block with neither marker nor a checkable language fails, naming its file and line, and so
+does an indented code block outside a list (it cannot carry a marker). The
 pages' relative links are checked too: each names a file of the repository and, after `#`, a
 heading of the page it names (GitHub's anchors), so a moved section cannot leave a dead link.
 """
@@ -70,6 +72,8 @@ NOT_RUN = [
     (r"^/usr/bin/python3 scripts/validate_results\.py results$", "a minute; the CTest test "
      "results_schema_published runs this very command"),
     (r"^uptime", "advice on the machine's load"),
+    (r"^scripts/benchmark_ratios\.py", "reads the benchmark JSON that the line before writes"),
+    (r"^(valgrind|callgrind_annotate) ", "a profile, minutes under valgrind"),
 ]
 # (pattern, what is appended): the same command on a shorter study (2 trials of 2 s, the
 # metrics' windows fitted to them).
@@ -129,7 +133,7 @@ class Checker:
     # --- the kinds -------------------------------------------------------------------------
 
     def check_sh(self, where, text, _args):
-        for line in text.splitlines():
+        for line in text.replace("\\\n", " ").splitlines():  # a command continued with \
             command = line.split("  #")[0].strip()
             if not command or command.startswith("#"):
                 continue
@@ -194,7 +198,9 @@ class Checker:
             self.fail(where, f"names not in {args}: {', '.join(missing)}")
 
     def check_synopsis(self, where, text, args):
-        p = subprocess.run([os.path.join(self.source, args), "--help"], capture_output=True,
+        program = (os.path.join(self.build, args[len("build/"):]) if args.startswith("build/")
+                   else os.path.join(self.source, args))
+        p = subprocess.run([program, "--help"], capture_output=True,
                            text=True, env=self.env(), timeout=60)
         options = sorted(set(re.findall(r"--[a-z][\w-]*", text)))
         missing = [o for o in options if o not in p.stdout]
@@ -284,6 +290,23 @@ def slug(heading):
     return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
 
 
+def indented_blocks(path):
+    """Lines that open an indented code block outside a list (Markdown's other code block,
+    which cannot carry a marker): each must be a fenced block."""
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    out, fenced = [], False
+    for i, line in enumerate(lines):
+        if line.startswith("```"):
+            fenced = not fenced
+        if fenced or not line.startswith("    ") or not line.strip() or i == 0 or lines[i - 1]:
+            continue
+        previous = next((p for p in reversed(lines[:i]) if p.strip()), "")
+        if not re.match(r"\s*([-*+]|\d+\.)\s|\s", previous):
+            out.append(i + 1)
+    return out
+
+
 def check_links(source, pages):
     """[(page, link, what is wrong)] of the relative links outside code blocks."""
     texts = {}
@@ -328,6 +351,9 @@ def main():
                 checker.check(f"{page}:{line}", language, kind, margs, text)
     finally:
         shutil.rmtree(checker.root, ignore_errors=True)
+    for page in pages:
+        for line in indented_blocks(os.path.join(source, page)):
+            checker.fail(f"{page}:{line}", "an indented code block: fence it (```) and mark it")
     for page, target, why in check_links(source, pages):
         checker.fail(page, f"link ({target}): {why}")
     for note in checker.notes:
