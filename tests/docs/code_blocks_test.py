@@ -29,6 +29,7 @@ How a block is checked comes from a marker on the line before its fence,
   (`uvms_install_library` in a CMakeLists.txt).
 - `tree`: every folder the block names (`name/` at the start of a line, indented under its
   parent) exists.
+- `not-run REASON`: a script that is not run here, with the reason (a campaign, a profile).
 - `illustrative REASON`: not code (equations, a sample of messages or of a file's shape); the
   reason is required.
 
@@ -48,7 +49,7 @@ import sys
 import tempfile
 import time
 
-FENCE = re.compile(r"^```(\S*)\n(.*?)^```\n", re.S | re.M)
+FENCE = re.compile(r"^( *)```(\S*)\n(.*?)^\1```\n", re.S | re.M)  # at any indentation (in a list)
 MARKER = re.compile(r"<!-- doc-test: (\S+)\s*(.*?) -->\n$")
 ROOT_ENTRIES = ["benchmarks", "cmake", "controllers", "integrators", "plant", "python", "results",
                 "schemas", "scripts", "studies", "tests", "CMakeLists.txt"]
@@ -93,7 +94,10 @@ def blocks(path):
         before = text[:m.start()].splitlines(keepends=True)
         marker = MARKER.search(before[-1]) if before else None
         kind, args = (marker.group(1).rstrip(":"), marker.group(2)) if marker else (None, "")
-        out.append((line, m.group(1), kind, args, m.group(2)))
+        indent = len(m.group(1))
+        body = "".join(l[indent:] if l.startswith(m.group(1)) else l.lstrip(" ")
+                       for l in m.group(3).splitlines(keepends=True))
+        out.append((line, m.group(2), kind, args, body))
     return out
 
 
@@ -270,6 +274,11 @@ class Checker:
         if missing or not exported:
             self.fail(where, f"uvmsbench::{missing} not exported (uvms_install_library)")
 
+    def check_not_run(self, where, _text, args):
+        if not args:
+            self.fail(where, "not-run without a reason")
+        self.notes.append(f"{where}: not run ({args})")
+
     def check_illustrative(self, where, _text, args):
         if not args:
             self.fail(where, "illustrative without a reason")
@@ -290,19 +299,27 @@ def slug(heading):
     return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
 
 
+def content_indent(line):
+    """Where a line's text starts: after a list marker for a list item."""
+    m = re.match(r"( *)([-*+]|\d+\.) +", line)
+    return len(m.group(0)) if m else len(line) - len(line.lstrip(" "))
+
+
 def indented_blocks(path):
-    """Lines that open an indented code block outside a list (Markdown's other code block,
-    which cannot carry a marker): each must be a fenced block."""
+    """Lines that open an indented code block (Markdown's other code block, which cannot carry a
+    marker; in a list, 4 columns past the item's text): each must be a fenced block."""
     with open(path, encoding="utf-8") as f:
         lines = f.read().split("\n")
-    out, fenced = [], False
+    out, fence = [], None
     for i, line in enumerate(lines):
-        if line.startswith("```"):
-            fenced = not fenced
-        if fenced or not line.startswith("    ") or not line.strip() or i == 0 or lines[i - 1]:
+        stripped = line.lstrip(" ")
+        if stripped.startswith("```"):
+            fence = None if fence is not None else len(line) - len(stripped)
             continue
-        previous = next((p for p in reversed(lines[:i]) if p.strip()), "")
-        if not re.match(r"\s*([-*+]|\d+\.)\s|\s", previous):
+        if fence is not None or not stripped or i == 0 or lines[i - 1].strip():
+            continue
+        previous = next((p for p in reversed(lines[:i]) if p.strip()), None)
+        if previous is not None and len(line) - len(stripped) >= content_indent(previous) + 4:
             out.append(i + 1)
     return out
 
