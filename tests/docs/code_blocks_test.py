@@ -29,6 +29,10 @@ How a block is checked comes from a marker on the line before its fence,
   (`uvms_install_library` in a CMakeLists.txt).
 - `tree`: every folder the block names (`name/` at the start of a line, indented under its
   parent) exists.
+- `refusals BASE [key=value ...]`: each line `FILE: /pointer: value: expected ...` is
+  reproduced: BASE (a study or tune file) with the value at the pointer ("missing": deleted) is
+  written as FILE and `uvmsbench run` (or `tune`) must exit 2 printing the line ("..." in
+  the line stands for any text). A line of another form is noted, not reproduced.
 - `not-run REASON`: a script that is not run here, with the reason (a campaign, a profile).
 - `illustrative REASON`: not code (equations, a sample of messages or of a file's shape); the
   reason is required.
@@ -84,6 +88,18 @@ SHORTENED = [(r"uvmsbench (run|bounds) studies/compare_current\.json", SHORT),
              (r"uvmsbench simulate studies/paper_helix\.json", SHORT)]
 
 
+def set_pointer(doc, pointer, value, delete=False):
+    """Sets (or deletes) the member at a JSON pointer, creating a missing last key."""
+    *parents, last = pointer.strip("/").split("/")
+    for key in parents:
+        doc = doc[int(key)] if isinstance(doc, list) else doc[key]
+    key = int(last) if isinstance(doc, list) else last
+    if delete:
+        del doc[key]
+    else:
+        doc[key] = value
+
+
 def blocks(path):
     """[(line, language, marker kind, marker args, text)] of a Markdown file."""
     with open(path, encoding="utf-8") as f:
@@ -107,8 +123,12 @@ class Checker:
         self.failures, self.notes, self.counts = [], [], {}
         self.root = tempfile.mkdtemp(prefix="uvms_docs_")
         for name in ROOT_ENTRIES:
-            if os.path.exists(os.path.join(source, name)):
+            if name != "studies" and os.path.exists(os.path.join(source, name)):
                 os.symlink(os.path.join(source, name), os.path.join(self.root, name))
+        os.makedirs(os.path.join(self.root, "studies"))  # links, and room for a refused file
+        for name in os.listdir(os.path.join(source, "studies")):
+            os.symlink(os.path.join(source, "studies", name),
+                       os.path.join(self.root, "studies", name))
         os.symlink(build, os.path.join(self.root, "build"))
         self.uvmsbench = os.path.join(build, "studies", "uvmsbench")
         try:
@@ -273,6 +293,45 @@ class Checker:
         missing = sorted(set(re.findall(r"uvmsbench::(\w+)", text)) - exported)
         if missing or not exported:
             self.fail(where, f"uvmsbench::{missing} not exported (uvms_install_library)")
+
+    def check_refusals(self, where, text, args):
+        base, *sets = args.split()
+        reproduced = 0
+        for line in text.splitlines():
+            parts = line.split(": ", 3)
+            if len(parts) < 4 or not parts[1].startswith("/") or parts[1] == "/" \
+                    or not parts[3].startswith("expected"):
+                self.notes.append(f"{where}: not reproduced (not FILE: /pointer: value): {line}")
+                continue
+            target, pointer, value = parts[:3]
+            doc = json.loads(self.read(base))
+            for assignment in sets:
+                key, _, v = assignment.partition("=")
+                set_pointer(doc, "/" + key.replace(".", "/"), json.loads(v))
+            try:
+                set_pointer(doc, pointer, None if value == "missing" else json.loads(value),
+                            delete=value == "missing")
+            except (ValueError, KeyError, IndexError, TypeError):
+                self.notes.append(f"{where}: not reproduced (value or path): {line}")
+                continue
+            if "model" in doc and not os.path.isabs(doc["model"]):
+                doc["model"] = os.path.normpath(os.path.join(self.source, os.path.dirname(base),
+                                                             doc["model"]))
+            path = os.path.join(self.root, target)
+            with open(path, "w", encoding="utf-8") as f:
+                json.dump(doc, f)
+            command = ([self.uvmsbench, "tune", target, "--out", "tuned.json"]
+                       if doc.get("schema") == "uvmsbench.tune/1"
+                       else [self.uvmsbench, "run", target, "--out", "table.json"])
+            p = subprocess.run(command, cwd=self.root, capture_output=True, text=True, timeout=60)
+            os.unlink(path)
+            pattern = ".*".join(re.escape(piece) for piece in line.split("..."))
+            if p.returncode != 2 or not re.search(pattern, p.stderr):
+                self.fail(where, f"{' '.join(command[1:])} exited {p.returncode}, printing "
+                          f"{p.stderr.strip()!r}, not {line!r}")
+            reproduced += 1
+        if not reproduced:
+            self.fail(where, "no refusal of the block reproduced")
 
     def check_not_run(self, where, _text, args):
         if not args:
