@@ -2,7 +2,12 @@
 # (tests/docs/code_blocks_test.py says how each kind is checked): the shell commands from a
 # scratch folder laid out as the repository's root, the Python blocks with the built package,
 # the JSON blocks against the schemas or read by the program, the C++ and CMake blocks against
-# the files they copy. Nothing is built or written in the source tree.
+# the files they copy. Nothing is built or written in the source tree. Of the plain build only,
+# like tests/install: the docs are a user's path, and the sanitizer step would re-run studies
+# that the Release step runs already.
+if(UVMS_SANITIZE)
+  return()
+endif()
 set(uvms_docs_args --source ${UVMS_SOURCE_ROOT} --build ${PROJECT_BINARY_DIR})
 if(TARGET uvmsbench_python)
   list(APPEND uvms_docs_args --python ${UVMS_PYTHON_PACKAGE_DIR})

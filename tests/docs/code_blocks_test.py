@@ -64,7 +64,8 @@ NOT_RUN = [
     (r"^scripts/test\.sh", "the whole suite, of which this test is one"),
     (r"^(cmake|cd build|cpack)\b", "builds, installs or packages; CTest runs on a built tree, and "
      "`ctest -L install` installs, packages and builds the plugin out of the tree"),
-    (r"^/opt/uvmsbench/", "an installed uvmsbench; `ctest -L install` runs it from its own prefix"),
+    (r"^/opt/uvmsbench/|^PYTHONPATH=~/uvms", "an installed uvmsbench; `ctest -L install` runs it "
+     "from its own prefix"),
     (r"uvmsbench tune ", "a tuning takes minutes; tests/tuning and tests/cli run `tune` on small "
      "tune files"),
     (r"^build/benchmarks/", "the benchmarks take minutes; scripts/run_studies.sh runs them"),
