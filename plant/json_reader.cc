@@ -91,9 +91,72 @@ std::string ShortReason(std::string reason) {
   return reason;
 }
 
-// Parses `text`, refusing malformed JSON with one InputError naming the place: "line L, column
-// C" (1-based, columns in bytes), or only the column when `with_line` is false.
+// "line L, column C" of byte `offset` of `text` (1-based, columns in bytes), or only "column C"
+// when `with_line` is false.
+std::string PlaceOf(std::string_view text, std::size_t offset, bool with_line) {
+  offset = std::min(offset, text.size());
+  const std::size_t line =
+      1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
+  const std::size_t line_start = offset == 0 ? 0 : text.rfind('\n', offset - 1);
+  const std::size_t column =
+      line_start == std::string_view::npos || offset == 0 ? offset + 1 : offset - line_start;
+  return with_line ? "line " + std::to_string(line) + ", column " + std::to_string(column)
+                   : "column " + std::to_string(column);
+}
+
+// How deep `text` nests, in one pass over its bytes: brackets count outside strings only, a
+// string runs to its first unescaped quote. `first_too_deep` is the offset of the bracket that
+// opens level kMaxJsonDepth + 1, npos when none does.
+struct Nesting {
+  int deepest = 0;
+  std::size_t first_too_deep = std::string_view::npos;
+};
+
+Nesting ScanNesting(std::string_view text) {
+  Nesting out;
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+      if (depth > kMaxJsonDepth && out.first_too_deep == std::string_view::npos) {
+        out.first_too_deep = i;
+      }
+      out.deepest = std::max(out.deepest, depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return out;
+}
+
+// Refuses text whose arrays and objects nest deeper than kMaxJsonDepth, before any json is
+// built from it, naming the deepest level and the place where the limit was first passed: the
+// character a reader has to look at.
+void CheckDepth(std::string_view text, const std::string& source, bool with_line) {
+  const Nesting nesting = ScanNesting(text);
+  if (nesting.first_too_deep == std::string_view::npos) return;
+  throw InputError(FormatInputError(
+      source, "",
+      std::to_string(nesting.deepest) + " levels of nested arrays/objects (level " +
+          std::to_string(kMaxJsonDepth + 1) + " at " +
+          PlaceOf(text, nesting.first_too_deep, with_line) + ")",
+      "at most " + std::to_string(kMaxJsonDepth) + " levels of nested arrays/objects"));
+}
+
+// Parses `text`, refusing nesting deeper than kMaxJsonDepth and malformed JSON with one
+// InputError naming the place (PlaceOf).
 json Parse(const std::string& text, const std::string& source, bool with_line) {
+  CheckDepth(text, source, with_line);
   try {
     return json::parse(text);
   } catch (const json::exception&) {
@@ -105,15 +168,7 @@ json Parse(const std::string& text, const std::string& source, bool with_line) {
     // json::parse refused what its own SAX pass accepts: never seen, but the refusal stands.
     throw InputError(FormatInputError(source, "", "not JSON", "valid JSON"));
   }
-  const std::size_t offset = std::min(locator.offset(), text.size());
-  const std::size_t line =
-      1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
-  const std::size_t line_start = offset == 0 ? 0 : text.rfind('\n', offset - 1);
-  const std::size_t column =
-      line_start == std::string::npos || offset == 0 ? offset + 1 : offset - line_start;
-  const std::string place =
-      with_line ? "line " + std::to_string(line) + ", column " + std::to_string(column)
-                : "column " + std::to_string(column);
+  const std::string place = PlaceOf(text, locator.offset(), with_line);
   throw InputError(FormatInputError(source, "", "not JSON at " + place,
                                     "valid JSON (" + ShortReason(locator.reason()) + ")"));
 }
@@ -469,6 +524,13 @@ json ReadJsonFile(const std::string& path, std::string_view what) {
 json ParseJsonText(const std::string& text, const std::string& source) {
   // A one-line text (the usual `--set` value) needs only the column.
   return Parse(text, source, /*with_line=*/text.find('\n') != std::string::npos);
+}
+
+int JsonNestingDepth(std::string_view text) { return ScanNesting(text).deepest; }
+
+json ParseJsonTextOrDiscarded(std::string_view text, const std::string& source) {
+  CheckDepth(text, source, /*with_line=*/text.find('\n') != std::string_view::npos);
+  return json::parse(text, nullptr, /*allow_exceptions=*/false);
 }
 
 void CheckNumber(double value, const Range& range, const std::string& source,

@@ -240,17 +240,39 @@ class JsonReader {
   std::string pointer_;
 };
 
+/// The deepest nesting of arrays and objects any JSON input may have. The deepest input the
+/// project ships nests 6 levels (a model's inertia matrix: the numbers of
+/// /links/0/inertia/value/0 sit in 6 arrays and objects; a study, a tune file or a checkpoint
+/// line holds at most 5), so 64 leaves every legitimate input ten times the room it needs. A
+/// deeper document is refused before it is built: nlohmann's parser is iterative, but copying,
+/// comparing and dumping a json recurse once per level, and 100,000 nested arrays overflow the
+/// stack. 64 levels of those frames are a few kilobytes, safe on any thread's stack, under the
+/// sanitizers too.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// The deepest nesting of arrays and objects in `text` (0 for a scalar), found without building
+/// a document: brackets count outside strings only. For a caller that must stay clear of deep
+/// documents itself (the fuzzers' structure-aware mutator).
+int JsonNestingDepth(std::string_view text);
+
 /// Reads and parses one JSON file. Refuses an unreadable file ("FILE: /: unreadable (REASON):
 /// expected `what`", REASON the system's, e.g. "No such file or directory", "Is a directory")
 /// and malformed JSON with its line and column ("FILE: /: not JSON at line L, column
 /// C: expected valid JSON (REASON)", columns in bytes), numbers out of double range included
-/// (placed at their first character).
+/// (placed at their first character). A document nested deeper than kMaxJsonDepth is refused
+/// ("FILE: /: 100000 levels of nested arrays/objects (level 65 at line L, column C): expected
+/// at most 64 levels of nested arrays/objects").
 nlohmann::json ReadJsonFile(const std::string& path, std::string_view what);
 
 /// Parses JSON text given on the command line or in a string (`--set`, `--state`); `source`
 /// names it in messages, which give only the column ("not JSON at column C") unless the text
 /// spans lines.
 nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
+
+/// ParseJsonText for a reader that handles text which is not JSON itself (a checkpoint's torn
+/// last line): such text gives a discarded value (is_discarded()) instead of a refusal. Nesting
+/// deeper than kMaxJsonDepth is still refused, as InputError.
+nlohmann::json ParseJsonTextOrDiscarded(std::string_view text, const std::string& source);
 
 /// Checks a value built in code against a range, with the same message as a JSON read:
 /// "SOURCE: POINTER: VALUE: expected RANGE".

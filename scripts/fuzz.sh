@@ -41,7 +41,14 @@ dicts="$build_dir/fuzz/dicts"
 /usr/bin/python3 "$root/tests/fuzz/make_dict.py" --check ||
   echo "fuzz.sh: note: the committed dictionaries are older than the parsers (fuzzing uses fresh ones)"
 
-declare -A max_len=([study]=16384 [tune]=8192 [model]=32768)
+# 128 KiB for every target: room for 65,536 levels of nested arrays ("[" and "]" each, 2 bytes a
+# level). A recursive json dump overflows the 8 MiB stack at about 12,400 levels in this build
+# (clang -O1, ASan and UBSan; 25 KB of input) and at 52,356 in the Release build (issue 28,
+# measured), so the old 16 KiB of study and 8 KiB of tune could never show that crash. The
+# readers refuse more than 64 levels (plant/json_reader.h), which a few hundred bytes reach; the
+# length is there so that a JSON path that bypasses that limit still shows as a crash. The seeds
+# are at most 34 KB; libFuzzer grows inputs only as far as they add coverage.
+declare -A max_len=([study]=131072 [tune]=131072 [model]=131072)
 status=0
 summary=()
 for target in $targets; do

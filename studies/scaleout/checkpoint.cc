@@ -79,9 +79,11 @@ void CheckHeader(const std::string& path, const json& header, const CheckpointId
 }
 
 // The items after the header, up to the first line that is torn (no newline: killed during its
-// write) or unreadable; `*good_length` is where that line starts.
+// write) or unreadable; `*good_length` is where that line starts. A line nested deeper than
+// kMaxJsonDepth is no torn write but a damaged file: refused, naming `path` and the line.
 template <typename Visit>
-void ForEachItem(const std::string& text, std::size_t* good_length, const Visit& visit) {
+void ForEachItem(const std::string& text, const std::string& path, std::size_t* good_length,
+                 const Visit& visit) {
   std::size_t start = text.find('\n');
   if (start == std::string::npos) {
     *good_length = 0;
@@ -92,9 +94,8 @@ void ForEachItem(const std::string& text, std::size_t* good_length, const Visit&
   while (start < text.size()) {
     const std::size_t end = text.find('\n', start);
     if (end == std::string::npos) break;
-    const json item = json::parse(text.begin() + static_cast<std::ptrdiff_t>(start),
-                                  text.begin() + static_cast<std::ptrdiff_t>(end), nullptr,
-                                  /*allow_exceptions=*/false);
+    const json item = ParseJsonTextOrDiscarded(std::string_view(text).substr(start, end - start),
+                                               path + ": line " + std::to_string(line));
     if (!item.is_object() || !item.contains("map") || !item["map"].is_number_integer() ||
         !item.contains("item") || !item["item"].is_number_integer() || !item.contains("tag") ||
         !item["tag"].is_string() || !item.contains("result") || !item["result"].is_string()) {
@@ -205,9 +206,10 @@ std::unique_ptr<Checkpoint> Checkpoint::Open(const std::string& path,
   if (exists) {
     const std::string text = ReadWholeFile(path);
     const std::size_t first_end = text.find('\n');
-    const json header = json::parse(text.substr(0, first_end), nullptr, false);
+    const json header =
+        ParseJsonTextOrDiscarded(std::string_view(text).substr(0, first_end), path + ": line 1");
     CheckHeader(path, header, identity);
-    ForEachItem(text, &good_length, [&](const json& item, std::int64_t) {
+    ForEachItem(text, path, &good_length, [&](const json& item, std::int64_t) {
       items[{item["map"].get<std::int64_t>(), item["item"].get<std::int64_t>()}] =
           Item{item["tag"].get<std::string>(), DecodeBase64(item["result"].get<std::string>())};
     });
@@ -275,7 +277,7 @@ void Checkpoint::Record(std::int64_t map, std::int64_t item, std::string_view re
 std::map<std::int64_t, std::string> Checkpoint::ReadMap(std::int64_t map) const {
   std::map<std::int64_t, std::string> out;
   std::size_t good_length = 0;
-  ForEachItem(ReadWholeFile(path_), &good_length, [&](const json& item, std::int64_t) {
+  ForEachItem(ReadWholeFile(path_), path_, &good_length, [&](const json& item, std::int64_t) {
     if (item["map"].get<std::int64_t>() == map) {
       out[item["item"].get<std::int64_t>()] = DecodeBase64(item["result"].get<std::string>());
     }

@@ -33,7 +33,9 @@ std::string TrialOutcomeToBytes(const TrialOutcome& outcome) {
 }
 
 TrialOutcome TrialOutcomeFromBytes(const std::string& bytes, std::int64_t trial) {
-  const json row = json::parse(bytes);
+  // The bytes come back from the checkpoint file too, which is an input like any other.
+  const json row =
+      ParseJsonText(bytes, "the checkpoint's result of trial " + std::to_string(trial));
   TrialOutcome outcome{.trial = trial,
                        .ok = row.at("ok").get<bool>(),
                        .failure_reason = row.at("reason").get<std::string>(),

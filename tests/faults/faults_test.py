@@ -244,6 +244,60 @@ def case_plugin_non_std_exception(a):
         check_counted(table, "fault_throw_non_std", [row])
 
 
+def nested(levels):
+    return "[" * levels + "]" * levels
+
+
+def check_too_deep(proc, source, levels):
+    """One line on stderr, naming `source` and the depth, and nothing on stdout."""
+    err = proc.stderr
+    check(err.count("\n") == 1 and proc.stdout == "", f"one line, nothing on stdout: {err!r}")
+    expected = (f"uvmsbench: {source}: /: {levels} levels of nested arrays/objects (level 65 at ")
+    check(err.startswith(expected), f"starts with {expected!r}: {err!r}")
+    check(err.endswith("): expected at most 64 levels of nested arrays/objects\n"),
+          f"says what was expected: {err!r}")
+
+
+def case_deep_json_inputs(a):
+    """Every JSON input nested 100,000 levels deep (60,000 on the command line, whose argument
+    cannot exceed 128 KiB) is refused with exit 2 and one line. Before issue 28 each crashed the
+    program with SIGSEGV: nlohmann's parser is iterative, but copying, comparing and dumping a
+    json recurse once per level."""
+    deep = nested(100000)
+    with tempfile.TemporaryDirectory() as tmp:
+        def write(name, text):
+            path = os.path.join(tmp, name)
+            with open(path, "w") as f:
+                f.write(text)
+            return path
+
+        out = os.path.join(tmp, "out.json")
+        study = write("study.json", '{"controllers": ' + deep + "}")
+        check_too_deep(run(a, "run", study, "--out", out, expect=2), study, 100001)
+        # The paper's model with its vehicle nested: every key is known, so that only the
+        # depth can refuse it.
+        with open(os.path.join(a.source, MODEL)) as f:
+            paper = json.load(f)
+        paper["vehicle"] = "@@"
+        model = write("model.json", json.dumps(paper).replace('"@@"', deep))
+        check_too_deep(run(a, "model", "--model", model, "--urdf", expect=2), model, 100001)
+        study_with_model = write("with_model.json",
+                                 json.dumps({"model": model, "controllers": ["smc_eal"]}))
+        check_too_deep(run(a, "run", study_with_model, "--out", out, expect=2), model, 100001)
+        tune = write("tune.json", '{"schema": "uvmsbench.tune/1", "study": ' + deep + "}")
+        check_too_deep(run(a, "tune", tune, "--out", out, expect=2), tune, 100001)
+        good = write_study(a, tmp, HELIX, duration_s=1.0, metrics={"transient_s": 0.5},
+                           controllers=["smc_eal"])
+        check_too_deep(run(a, "run", good, "--out", out, "--set", "controllers=" + nested(60000),
+                           expect=2), "--set controllers", 60000)
+        check_too_deep(run(a, "model", "--model", os.path.join(a.source, MODEL), "--state",
+                           nested(60000), expect=2), "--state", 60000)
+        checkpoint = write("checkpoint.jsonl", deep + "\n")
+        check_too_deep(run(a, "run", good, "--out", out, "--checkpoint", checkpoint, "--resume",
+                           expect=2), checkpoint + ": line 1", 100000)
+        check(not os.path.exists(out), "nothing was written")
+
+
 def case_non_finite_torque(a):
     """A plugin's law returns a NaN torque from 1 s on: the trial ends at that sample, names the
     non-finite torque, and never hands the NaN to the integrator."""

@@ -7,6 +7,12 @@
 // subtree moved elsewhere) and write it back; the fourth is libFuzzer's own byte mutation with
 // the -dict tokens, which reaches truncated and malformed JSON and numbers out of double range
 // that a written-back document never holds.
+//
+// Documents are kept clear of the depth at which copying, walking or dumping a json (all
+// recursive) would overflow this mutator's own stack: an input nested deeper than
+// kMutableDepth only gets byte mutations. One edit in nine wraps a value in about
+// uvms::kMaxJsonDepth arrays or objects, so that both sides of the readers' depth limit are
+// tried (issue 28: 100,000 nested arrays crashed the program).
 
 #include <algorithm>
 #include <cmath>
@@ -20,12 +26,16 @@
 #include <string>
 #include <vector>
 
+#include "plant/json_reader.h"
+
 extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
 
 namespace {
 
 using nlohmann::json;
 using Random = std::minstd_rand;
+
+constexpr int kMutableDepth = 4 * uvms::kMaxJsonDepth;
 
 // Keys and strings seen in any input so far: the vocabulary of the format (the seeds hold every
 // key of it). Bounded, so that a long run's memory stays flat.
@@ -182,10 +192,19 @@ void MutateOnce(json* document, Random& rng) {
   json& node = *nodes[Below(rng, nodes.size())];
   // A copy of any node, taken before `node` changes (it may be an ancestor of it).
   const json other = *nodes[Below(rng, nodes.size())];
-  switch (Below(rng, 8)) {
+  switch (Below(rng, 9)) {
     case 0:
       node = RandomValue(rng);
       break;
+    case 8: {  // nested about as deep as the readers allow, on either side of the limit
+      const std::size_t levels = uvms::kMaxJsonDepth - 8 + Below(rng, 17);
+      const bool objects = Below(rng, 2) == 0;
+      for (std::size_t i = 0; i < levels; ++i) {
+        node = objects ? json::object({{AnyWord(rng), std::move(node)}})
+                       : json::array({std::move(node)});
+      }
+      break;
+    }
     case 1:
       node = node.is_number() ? TweakNumber(node, rng) : RandomValue(rng);
       break;
@@ -249,6 +268,8 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
                                           unsigned int seed) {
   Random rng(seed);
   if (Below(rng, 4) == 0) return LLVMFuzzerMutate(data, size, max_size);
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  if (uvms::JsonNestingDepth(bytes) > kMutableDepth) return LLVMFuzzerMutate(data, size, max_size);
   json document = json::parse(data, data + size, nullptr, /*allow_exceptions=*/false);
   if (document.is_discarded()) return LLVMFuzzerMutate(data, size, max_size);
   Harvest(document);

@@ -45,6 +45,11 @@ JSON_TOKENS = [
     "1e-400", "18446744073709551616", "-9223372036854775809", "NaN", "Infinity", "\"\\u0000\"",
     "\"\\ud800\"", "\"\\uDFFF\"", "/*", "//",
 ]
+# Runs of nesting (issue 28: 100,000 nested arrays crashed the program; the readers refuse more
+# than kMaxJsonDepth = 64 levels, plant/json_reader.h). libFuzzer keeps dictionary words of at
+# most 64 bytes, so one insertion into any array or object passes the limit, and a few reach the
+# depths at which a reader without it would overflow the stack.
+NESTING_TOKENS = ["[" * 64, "]" * 64, "{\"a\":" * 12, "}" * 64, "[{\"a\":" * 9, "[[[[[[[[", "]]]]]]]]"]
 
 STRING_LITERAL = re.compile(r'"((?:[^"\\\n]|\\.)*)"')
 # A key, an enum value or a unit: identifier-like words, at most three of them.
@@ -102,7 +107,7 @@ def dictionary(target):
     words = sorted(source_words(SOURCES[target]) | corpus_words(target))
     lines = [f"# libFuzzer dictionary of the {target} fuzz target: made by tests/fuzz/make_dict.py,"
              " do not edit."]
-    lines += [f'"{escape(token)}"' for token in JSON_TOKENS]
+    lines += [f'"{escape(token)}"' for token in JSON_TOKENS + NESTING_TOKENS]
     lines += [f'"{escape(json.dumps(word))}"' for word in words]
     return "\n".join(lines) + "\n"
 

@@ -488,5 +488,77 @@ TEST(ParseJsonTextTest, RawNewlineInAStringIsPlacedAtTheNewline) {
             "\\u000A or \\n; last read: '\"ab<U+000A>')");
 }
 
+// Issue 28: a study whose "controllers" was 100,000 nested arrays crashed the program (a stack
+// overflow: the parser is iterative, but copying, comparing and dumping a json recurse).
+
+std::string Nested(int levels, std::string_view inner = "1") {
+  return std::string(static_cast<std::size_t>(levels), '[') + std::string(inner) +
+         std::string(static_cast<std::size_t>(levels), ']');
+}
+
+TEST(JsonDepthTest, TheLimitIsFarAboveEveryShippedInput) {
+  // The deepest shipped input nests 6 levels (a model's inertia matrix).
+  EXPECT_GE(kMaxJsonDepth, 10 * 6);
+}
+
+TEST(JsonDepthTest, UpToTheLimitIsRead) {
+  const json doc = ParseJsonText(Nested(kMaxJsonDepth), "--set");
+  const json* node = &doc;
+  int levels = 0;
+  while (node->is_array()) {
+    node = &(*node)[0];
+    ++levels;
+  }
+  EXPECT_EQ(levels, kMaxJsonDepth);
+  // Objects count as arrays do.
+  std::string objects;
+  for (int i = 0; i < kMaxJsonDepth; ++i) objects += "{\"a\":";
+  objects += "1" + std::string(kMaxJsonDepth, '}');
+  EXPECT_NO_THROW(ParseJsonText(objects, "--set"));
+}
+
+TEST(JsonDepthTest, OneLevelMoreIsRefusedWithThePlace) {
+  EXPECT_EQ(ErrorOf([] { ParseJsonText(Nested(kMaxJsonDepth + 1), "--set controllers"); }),
+            "--set controllers: /: 65 levels of nested arrays/objects (level 65 at column 65): "
+            "expected at most 64 levels of nested arrays/objects");
+  // Arrays and objects mixed, on the second line of a file: the deepest level is counted
+  // through the whole text, the place is where the limit was first passed.
+  std::string text = "{\"controllers\":\n  ";
+  for (int i = 0; i < 50; ++i) text += "[{\"x\": ";
+  text += "1";
+  for (int i = 0; i < 50; ++i) text += "}]";
+  text += "}\n";
+  const std::string path = WriteTempFile("deep.json", text);
+  EXPECT_EQ(ErrorOf([&] { ReadJsonFile(path, "a study file"); }),
+            path + ": /: 101 levels of nested arrays/objects (level 65 at line 2, column " +
+                std::to_string(4 + 7 * 31) +
+                "): expected at most 64 levels of nested arrays/objects");
+}
+
+TEST(JsonDepthTest, TheCrashingInputIsRefusedBeforeItIsBuilt) {
+  const std::string path =
+      WriteTempFile("very_deep.json", "{\"controllers\": " + Nested(100000) + "}");
+  EXPECT_EQ(ErrorOf([&] { ReadJsonFile(path, "a study file"); }),
+            path + ": /: 100001 levels of nested arrays/objects (level 65 at line 1, column " +
+                std::to_string(17 + 63) + "): expected at most 64 levels of nested arrays/objects");
+}
+
+TEST(JsonDepthTest, BracketsInsideStringsDoNotCount) {
+  const std::string brackets(200, '[');
+  const json doc = ParseJsonText(R"({"a": ")" + brackets + R"(\"[{", "b": [1]})", "--state");
+  EXPECT_EQ(doc["a"], brackets + "\"[{");
+  EXPECT_EQ(JsonNestingDepth(R"({"a": ")" + brackets + R"("})"), 1);
+  EXPECT_EQ(JsonNestingDepth("3"), 0);
+  EXPECT_EQ(JsonNestingDepth(Nested(1000)), 1000);
+}
+
+TEST(JsonDepthTest, TheLenientParseStillRefusesDepth) {
+  EXPECT_TRUE(ParseJsonTextOrDiscarded("{\"a\": tru", "checkpoint").is_discarded());
+  EXPECT_EQ(ParseJsonTextOrDiscarded("{\"a\": [1]}", "checkpoint"), json::parse(R"({"a": [1]})"));
+  EXPECT_EQ(ErrorOf([] { ParseJsonTextOrDiscarded(Nested(70), "ckpt.jsonl: line 2"); }),
+            "ckpt.jsonl: line 2: /: 70 levels of nested arrays/objects (level 65 at column 65): "
+            "expected at most 64 levels of nested arrays/objects");
+}
+
 }  // namespace
 }  // namespace uvms

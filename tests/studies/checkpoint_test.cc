@@ -134,6 +134,28 @@ TEST_F(CheckpointTest, DropsATornLastLineAndAppendsAfterTheGoodOnes) {
   EXPECT_EQ(again->resumed_items(), 3);
 }
 
+// Issue 28: every JSON input is read with the depth limit, the checkpoint's lines too. A line
+// nested too deep is no torn write (which is dropped) but a damaged file: refused, with its line.
+TEST_F(CheckpointTest, RefusesALineNestedTooDeep) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  std::ofstream(path_, std::ios::binary) << deep << "\n";
+  const std::string refusal =
+      ": /: 100000 levels of nested arrays/objects (level 65 at column "
+      "65): expected at most 64 levels of nested arrays/objects";
+  EXPECT_EQ(Message([&] { Checkpoint::Open(path_, Identity(), true); }),
+            path_ + ": line 1" + refusal);
+  std::filesystem::remove(path_);
+  {
+    auto checkpoint = Checkpoint::Open(path_, Identity(), false);
+    checkpoint->Record(checkpoint->BeginMap("t"), 0, "zero");
+  }
+  const std::string good = Text();
+  std::ofstream(path_, std::ios::binary | std::ios::app) << deep << "\n";
+  EXPECT_EQ(Message([&] { Checkpoint::Open(path_, Identity(), true); }),
+            path_ + ": line 3" + refusal);
+  EXPECT_EQ(Text().substr(0, good.size()), good) << "nothing was cut";
+}
+
 TEST_F(CheckpointTest, DistributedMapComputesOnlyWhatTheCheckpointLacks) {
   std::atomic<int> computed{0};
   const auto work = [&](std::int64_t i) {
