@@ -518,6 +518,14 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
   ValidateTrace(trace);
   CheckMetricsOptions(options, "metrics options");
   const Window w = MakeWindow(trace, options.transient_s, options.tracking_duration_s);
+  // A fixed-length window must end inside the trace, or its metrics would cover a shorter span
+  // than the options say. ParseStudy refuses such a study; options built in code meet it here.
+  const double h0 = trace.t[1] - trace.t[0];
+  Require(options.tracking_duration_s <= 0.0 ||
+              w.start + options.tracking_duration_s <= trace.t.back() + 1e-6 * h0,
+          "the tracking window of " + FormatNumber(options.tracking_duration_s) + " s from " +
+              FormatNumber(w.start) + " s runs past the trace's end at " +
+              FormatNumber(trace.t.back()) + " s");
 
   TrialMetrics m;
   m.window_start_s = w.start;

@@ -200,6 +200,39 @@ std::string ResolveModelPath(const std::string& model, const std::string& source
   return (fs::path(source).parent_path() / path).lexically_normal().string();
 }
 
+// The metric windows must lie inside the trial: the transient phase must end before the trial
+// does, or the tracking window is empty, and a tracking window of fixed length, and the one
+// robustness_shift_s later, must end by the trial's last sample, or the metrics would cover a
+// window cut short without a word (studies/analysis/metrics.cc measures what the trace holds).
+// A window starts at the first sample at or after transient_s, as MakeWindow places it.
+void CheckMetricsWindows(const Study& study) {
+  const MetricsOptions& m = study.metrics;
+  CheckNumber(m.transient_s,
+              Range{.lower = 0.0, .upper = study.duration_s, .upper_open = true, .unit = "s"},
+              study.source, "/metrics/transient_s");
+  if (m.tracking_duration_s <= 0.0) return;  // open-ended: runs to the trial's end
+  const double rate = study.control_rate_hz;
+  const double tolerance = 1e-6 / rate;  // MakeWindow's, a millionth of a sample period
+  const double first = std::ceil(m.transient_s * rate - 1e-6) / rate;
+  const double last = static_cast<double>(study.num_samples() - 1) / rate;
+  const double room = last - first;
+  if (m.tracking_duration_s > room + tolerance) {
+    throw InputError(FormatInputError(
+        study.source, "/metrics/tracking_duration_s", FormatNumber(m.tracking_duration_s),
+        "a window that fits in the trial, at most duration_s - transient_s = " +
+            FormatNumber(room) + " [s], or 0 to run it to the trial's end"));
+  }
+  if (m.robustness_shift_s > 0.0 &&
+      m.tracking_duration_s + m.robustness_shift_s > room + tolerance) {
+    throw InputError(FormatInputError(
+        study.source, "/metrics/robustness_shift_s", FormatNumber(m.robustness_shift_s),
+        "a later window that fits in the trial too, at most duration_s - transient_s - "
+        "tracking_duration_s = " +
+            FormatNumber(std::max(0.0, room - m.tracking_duration_s)) +
+            " [s], or 0 to turn the check off"));
+  }
+}
+
 // The limits above that span several keys, checked once the study is read.
 void CheckSizes(const Study& study, const JsonReader& in) {
   const std::string& source = study.source;
@@ -330,10 +363,7 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
   study.actuation = ParseActuation(in, study.plant);
   study.sanity = ParseSanity(in);
   study.metrics = MetricsOptionsFromJson(ObjectOrEmpty(in, "metrics"), source, "/metrics");
-  // The transient phase must end before the trial does, or the tracking window is empty.
-  CheckNumber(study.metrics.transient_s,
-              Range{.lower = 0.0, .upper = study.duration_s, .upper_open = true, .unit = "s"},
-              source, "/metrics/transient_s");
+  CheckMetricsWindows(study);
   study.controllers = ParseControllers(in, registry, dofs);
   study.trials = in.Integer("trials", study.trials, {.lower = 1, .upper = 1000000});
   study.first_trial =

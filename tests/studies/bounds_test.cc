@@ -227,6 +227,7 @@ nlohmann::json SmallStudy() {
   doc["model"] = DefaultModelPath();
   doc["duration_s"] = 3.0;
   doc["metrics"]["transient_s"] = 1.0;
+  doc["metrics"]["tracking_duration_s"] = 0.0;  // the study's 50 s window: to the trial's end
   doc["trials"] = 4;
   doc["controllers"] = {{{"name", "smc_eal"}, {"params", {{"c", 2.0}}}},
                         {{"name", "smc_bl"}, {"label", "bl"}},

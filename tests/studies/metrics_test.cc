@@ -602,6 +602,19 @@ TEST(MetricsTest, WholePeriodWindowsMakeTheLateWindowAgree) {
   EXPECT_NEAR(m.late.rms_position_error_m, 0.1 / std::sqrt(2.0), 1e-7);
   EXPECT_NEAR(m.position_error.rms, 0.1 / std::sqrt(2.0), 1e-7);
   EXPECT_NEAR(m.late.tv_total_per_s, m.tv_total_per_s, 1e-6 * m.tv_total_per_s);
+  // The window itself must fit (issue 28: it was cut to what the trace held, silently).
+  MetricsOptions too_long = options;
+  too_long.tracking_duration_s = 28.0;
+  try {
+    ComputeMetrics(trace, too_long);
+    ADD_FAILURE() << "a 28 s window from 3 s in a 30 s trace was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "ComputeMetrics: the tracking window of 28 s from 3 s runs past the trace's end "
+                 "at 30 s");
+  }
+  too_long.tracking_duration_s = 27.0;  // ends at the last sample: fits
+  EXPECT_NEAR(ComputeMetrics(trace, too_long).window_duration_s, 27.0, 1e-9);
   // The late window must fit whole: a shift that runs past the trace leaves it NaN.
   options.robustness_shift_s = 20.0;
   EXPECT_TRUE(std::isnan(ComputeMetrics(trace, options).late.rms_position_error_m));

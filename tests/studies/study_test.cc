@@ -429,6 +429,40 @@ TEST_F(StudyAnywhereTest, AControllerEntryIsANameOrAnObject) {
                 "smc_cr, smc_eal, smc_pr, smc_sta; did you mean \"smc_eal\"?");
 }
 
+// Issue 28: a tracking window longer than the trial leaves after the transient was measured over
+// what was left, without a word (50 s in a 2 s trial gave metrics over 1 s).
+TEST_F(StudyAnywhereTest, MetricWindowsMustFitInTheTrial) {
+  const auto with = [](json metrics) {
+    return json{{"duration_s", 2}, {"controllers", {"smc_eal"}}, {"metrics", std::move(metrics)}};
+  };
+  EXPECT_EQ(Refusal(with({{"transient_s", 1}, {"tracking_duration_s", 50}})),
+            Source() +
+                ": /metrics/tracking_duration_s: 50: expected a window that fits in the "
+                "trial, at most duration_s - transient_s = 1 [s], or 0 to run it to the "
+                "trial's end");
+  EXPECT_EQ(Refusal(with({{"transient_s", 0.5}, {"tracking_duration_s", 1}})),
+            Source() +
+                ": /metrics/robustness_shift_s: 10: expected a later window that fits "
+                "in the trial too, at most duration_s - transient_s - tracking_duration_s "
+                "= 0.5 [s], or 0 to turn the check off");
+  // A window that ends at the last sample fits, the later one too; open-ended ones always do.
+  EXPECT_NO_THROW(
+      Load(with({{"transient_s", 1}, {"tracking_duration_s", 1}, {"robustness_shift_s", 0}})));
+  EXPECT_NO_THROW(
+      Load(with({{"transient_s", 0.5}, {"tracking_duration_s", 1}, {"robustness_shift_s", 0.5}})));
+  EXPECT_NO_THROW(Load(with({{"transient_s", 1.5}})));
+  // The window starts at the first sample at or after transient_s: at 3 Hz, 1 s after 0.5 s
+  // starts at 2/3 s and would end past the trial's last sample at 2 s.
+  json off_grid =
+      with({{"transient_s", 0.5}, {"tracking_duration_s", 1.5}, {"robustness_shift_s", 0}});
+  off_grid["control_rate_hz"] = 3;
+  EXPECT_EQ(Refusal(off_grid),
+            Source() +
+                ": /metrics/tracking_duration_s: 1.5: expected a window that fits in "
+                "the trial, at most duration_s - transient_s = " +
+                FormatNumber(2.0 - 2.0 / 3.0) + " [s], or 0 to run it to the trial's end");
+}
+
 TEST_F(StudyAnywhereTest, SizesBeyondTheLimitsAreRefusedWithTheirKeys) {
   const json one = {"smc_eal"};
   EXPECT_EQ(Refusal({{"duration_s", 10001}, {"controllers", one}}),

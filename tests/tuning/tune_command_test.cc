@@ -31,7 +31,9 @@ class TuneCommand : public ::testing::Test {
   static json Tune() {
     return {{"schema", "uvmsbench.tune/1"},
             {"study", std::string(UVMS_SOURCE_DIR) + "/studies/compare_current.json"},
-            {"study_overrides", {{"duration_s", 6}, {"metrics.transient_s", 3}}},
+            // The study's 50 s tracking window does not fit in 6 s: it runs to the trial's end.
+            {"study_overrides",
+             {{"duration_s", 6}, {"metrics.transient_s", 3}, {"metrics.tracking_duration_s", 0}}},
             {"controller", "smc_eal"},
             {"parameters", {"eps"}},
             {"training_trials", {0, 2}},

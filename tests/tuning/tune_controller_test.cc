@@ -282,6 +282,7 @@ TEST(TuneControllerOnThePlant, ChatteringAloneDrivesEpsToItsLowerBound) {
   json doc = ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/paper_helix.json", "a study");
   doc["duration_s"] = 6.0;
   doc["metrics"]["transient_s"] = 3.0;
+  doc["metrics"]["tracking_duration_s"] = 0.0;  // the study's 50 s window: to the trial's end
   const Study study =
       ParseStudy(doc, std::string(UVMS_SOURCE_DIR) + "/studies/test.json", registry);
 

@@ -31,7 +31,9 @@ const std::string& kSource = test_support::kTuneSource;
 json ValidTune() {
   return {{"schema", "uvmsbench.tune/1"},
           {"study", "compare_current.json"},
-          {"study_overrides", {{"duration_s", 20}, {"metrics.transient_s", 5}}},
+          // The study's 50 s tracking window does not fit in 20 s: it runs to the trial's end.
+          {"study_overrides",
+           {{"duration_s", 20}, {"metrics.transient_s", 5}, {"metrics.tracking_duration_s", 0}}},
           {"controller", "smc_eal"},
           {"parameters", {"eps", "c", "k"}},
           {"training_trials", {0, 8}},
