@@ -126,8 +126,16 @@ std::unique_ptr<Controller> ControllerRegistry::Create(std::string_view name,
     throw std::invalid_argument("ControllerRegistry::Create: the nominal model is null");
   }
   const DofVocabulary dofs = DofVocabulary::Of(nominal->parameters());
-  return entry.factory(ResolveParameters(name, params, dofs, source, json_path),
-                       std::move(nominal));
+  const nlohmann::json resolved = ResolveParameters(name, params, dofs, source, json_path);
+  const std::string threw = "the factory of '" + entry.name + "' threw: ";
+  try {
+    return entry.factory(resolved, std::move(nominal));
+  } catch (const std::exception& e) {
+    throw ControllerConstructionError(threw + e.what());
+  } catch (...) {
+    // A plugin may throw anything; it is still the law's failure.
+    throw ControllerConstructionError(threw + "an exception that is not a std::exception");
+  }
 }
 
 nlohmann::json DescribeRegistry(const ControllerRegistry& registry, int num_dof) {

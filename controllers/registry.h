@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,15 @@
 #include "plant/uvms_model.h"
 
 namespace uvms {
+
+/// What Create() throws when a factory (a law's constructor, a plugin's or Python's) throws:
+/// the factory's message, after "the factory of 'NAME' threw: ". Not an InputError: the
+/// parameters were resolved and checked before the factory ran, so this is the law failing,
+/// and the trial loop records it as that law's failed trial while the campaign goes on.
+class ControllerConstructionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// One registered controller.
 struct ControllerEntry {
@@ -72,7 +82,8 @@ class ControllerRegistry {
 
   /// A new controller `name` with `params` and the nominal model, whose DOFs size the per-DOF
   /// parameters. Throws InputError for an unknown name or bad parameters,
-  /// std::invalid_argument for a null model.
+  /// std::invalid_argument for a null model (each before the factory runs), and
+  /// ControllerConstructionError for anything the factory throws.
   std::unique_ptr<Controller> Create(std::string_view name, const nlohmann::json& params,
                                      std::shared_ptr<const UvmsModel> nominal,
                                      const std::string& source = "",

@@ -136,9 +136,23 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
   const std::shared_ptr<const UvmsModel> nominal =
       study_.realism.mismatch_enabled ? std::make_shared<const UvmsModel>(NominalParameters(trial))
                                       : plant_;
-  const std::unique_ptr<Controller> controller =
-      registry_.Create(spec.name, spec.params, nominal, study_.source,
-                       "/controllers/" + std::to_string(controller_index) + "/params");
+  std::unique_ptr<Controller> controller;
+  try {
+    controller = registry_.Create(spec.name, spec.params, nominal, study_.source,
+                                  "/controllers/" + std::to_string(controller_index) + "/params");
+  } catch (const ControllerConstructionError& e) {
+    // The law could not be built for this trial: its failure, recorded like a Python factory's
+    // (which fails at the first step), while the campaign goes on.
+    TrialResult result;
+    result.controller = controller_index;
+    result.trial = trial;
+    result.ok = false;
+    result.failure_reason = std::string("controller: ") + e.what();
+    result.failure_time_s = 0.0;
+    result.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
   TrialRecording local;
   TrialRecording& rec = recording != nullptr ? *recording : local;
   TrialStepper stepper(*this, trial, &rec, recording != nullptr);

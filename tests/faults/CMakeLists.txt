@@ -17,8 +17,9 @@ set(UVMS_FAULTS_ARGUMENTS
   --plugin throwing_registration=$<TARGET_FILE:uvms_fault_throwing_registration_plugin>)
 
 foreach(case divergence solver_failure euler_singularity plugin_controller_exception
-    plugin_non_std_exception non_finite_torque plugin_throws_every_step plugin_refused
-    plugin_refusal_says_what_was_expected deep_json_inputs)
+    plugin_non_std_exception plugin_constructor_exception non_finite_torque
+    plugin_throws_every_step plugin_refused plugin_refusal_says_what_was_expected
+    deep_json_inputs)
   add_test(NAME faults.${case}
     COMMAND /usr/bin/python3 ${UVMS_FAULTS_TEST} ${UVMS_FAULTS_ARGUMENTS} --case ${case})
   set_tests_properties(faults.${case} PROPERTIES TIMEOUT ${uvms_faults_timeout})

@@ -244,6 +244,38 @@ def case_plugin_non_std_exception(a):
         check_counted(table, "fault_throw_non_std", [row])
 
 
+def case_plugin_constructor_exception(a):
+    """A plugin whose constructor throws fails only its own law's trials, each a failed row with
+    the reason, while the campaign goes on to exit 0 with the other laws' rows ok: the semantics
+    of a Python factory that raises. Before issue 28 the exception ended the whole campaign
+    (exit 1, no table)."""
+    trials = 2
+    reason = ("controller: the factory of 'fault_throw_construct' threw: fault_throw_construct: "
+              "the constructor throws on purpose")  # tests/plugins/fault_controller.h
+    with tempfile.TemporaryDirectory() as tmp:
+        study = write_study(a, tmp, MONTE_CARLO, trials=trials, duration_s=2.0,
+                            metrics={"transient_s": 0.5},
+                            controllers=["smc_eal", "fault_throw_construct"])
+        table = run_table(a, study, os.path.join(tmp, "table.json"),
+                          plugins=[a.plugins["throw"]], threads=2)
+        failed = rows_of(table, "fault_throw_construct")
+        check(len(failed) == trials, f"{trials} rows of fault_throw_construct: {failed}")
+        for row in failed:
+            check_failed_row(row, 2.0)
+            check(row["failure_reason"] == reason, f"the factory's reason: {row['failure_reason']!r}")
+            check(row["failure_time_s"] == 0.0, f"before the first step: {row['failure_time_s']}")
+            check(row["solver"]["advances"] == 0, f"nothing integrated: {row['solver']}")
+        check_counted(table, "fault_throw_construct", failed)
+        for row in rows_of(table, "smc_eal"):
+            check_ok_row(row)
+        check_counted(table, "smc_eal", [])
+        # `simulate` runs the one trial and reports it failed the same way.
+        out = json.loads(run(a, "simulate", study, "--controller", "fault_throw_construct",
+                             plugins=[a.plugins["throw"]]).stdout)
+        check(out["status"] == "failed" and out["failure_reason"] == reason,
+              f"simulate reports the failed trial: {out}")
+
+
 def nested(levels):
     return "[" * levels + "]" * levels
 

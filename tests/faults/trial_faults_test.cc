@@ -33,6 +33,8 @@ ControllerRegistry RegistryWithFaults() {
                                                    "throws a const char* from fault_from_s on"));
   registry.Add(
       MakeFaultEntry<Fault::kNonFiniteTorque>("fault_nan", "NaN tau from fault_from_s on"));
+  registry.Add(MakeFaultEntry<Fault::kThrowInConstructor>("fault_throw_construct",
+                                                          "the constructor throws"));
   return registry;
 }
 
@@ -116,6 +118,34 @@ TEST(TrialFaultTest, AnExceptionOfAnyTypeFailsTheTrial) {
   EXPECT_NE(run.result.failure_reason.find("exception"), std::string::npos)
       << run.result.failure_reason;
   ExpectEndedAtTheFault(run);
+}
+
+// Issue 28: a law whose constructor throws failed the whole campaign (the exception left
+// Run()), where a Python factory that raises fails only its own trials. The factory's failure is
+// the trial's, before its first sample: nothing recorded, nothing integrated.
+TEST(TrialFaultTest, AConstructorExceptionFailsTheTrialBeforeItsFirstSample) {
+  FaultRun run;
+  ASSERT_NO_THROW(run = RunFault("fault_throw_construct"));
+  EXPECT_FALSE(run.result.ok);
+  EXPECT_EQ(run.result.failure_reason,
+            std::string("controller: the factory of 'fault_throw_construct' threw: ") +
+                fault_plugins::kConstructorThrowMessage);
+  EXPECT_EQ(run.result.failure_time_s, 0.0);
+  EXPECT_EQ(run.result.trial, 0);
+  EXPECT_EQ(run.result.controller, 0u);
+  EXPECT_EQ(run.recording.trace.size(), 0u);
+  EXPECT_EQ(run.result.solver.advances, 0);
+  for (const auto& [name, value] : ScalarMetrics(run.result.metrics, run.dofs)) {
+    EXPECT_TRUE(std::isnan(value)) << name << " = " << value;
+  }
+}
+
+// Bad parameters stay bad input, refused as at parse time, not a failed trial.
+TEST(TrialFaultTest, BadParametersAtTrialTimeAreStillInputErrors) {
+  const ControllerRegistry registry = RegistryWithFaults();
+  Study study = FaultStudy("fault_throw", registry);
+  study.controllers[0].params["fault_from_s"] = -1.0;
+  EXPECT_THROW(TrialRunner(study, registry).Run(0, 0), InputError);
 }
 
 }  // namespace

@@ -20,13 +20,18 @@ namespace uvms::fault_plugins {
 
 /// What the controller does from fault_from_s on.
 enum class Fault {
-  kThrow,            ///< Step() throws std::runtime_error(kThrowMessage)
-  kThrowNonStd,      ///< Step() throws kNonStdThrowMessage itself, a const char*
-  kNonFiniteTorque,  ///< DoStep() returns a tau whose every entry is NaN
+  kThrow,               ///< Step() throws std::runtime_error(kThrowMessage)
+  kThrowNonStd,         ///< Step() throws kNonStdThrowMessage itself, a const char*
+  kNonFiniteTorque,     ///< DoStep() returns a tau whose every entry is NaN
+  kThrowInConstructor,  ///< the constructor throws std::runtime_error(kConstructorThrowMessage)
 };
 
 /// The what() of the kThrow fault, which the trial must record verbatim.
 inline constexpr const char* kThrowMessage = "fault_throw: Step throws on purpose";
+/// The what() of the kThrowInConstructor fault: every trial of the law fails before its first
+/// step, with this in its reason.
+inline constexpr const char* kConstructorThrowMessage =
+    "fault_throw_construct: the constructor throws on purpose";
 /// What the kThrowNonStd fault throws: a bare string, as hand-written C++ sometimes does, which
 /// no catch of std::exception sees.
 inline constexpr const char* kNonStdThrowMessage = "fault_throw_non_std: a bare string";
@@ -62,7 +67,11 @@ class FaultController final : public Controller {
  public:
   FaultController(const FaultParameters& parameters, std::shared_ptr<const UvmsModel> nominal)
       : Controller(nominal),
-        parameters_(CheckedParameters(parameters, NumDofOf(nominal), "fault controller")) {}
+        parameters_(CheckedParameters(parameters, NumDofOf(nominal), "fault controller")) {
+    if constexpr (kFault == Fault::kThrowInConstructor) {
+      throw std::runtime_error(kConstructorThrowMessage);
+    }
+  }
 
  private:
   DofVector DoStep(double t, double /*dt*/, const PlantState& measured,
