@@ -99,6 +99,11 @@ const ControllerEntry& ControllerRegistry::Find(std::string_view name) const {
                                     "one of: " + Joined(names) + DidYouMean(name, known)));
 }
 
+std::string UnknownControllerHint(std::string_view name, std::span<const std::string_view> known) {
+  const std::string near = DidYouMean(name, known);
+  return near.empty() ? "; a plugin's controller? load it with --plugin LIB.so" : near;
+}
+
 std::vector<std::string> ControllerRegistry::Names() const {
   std::vector<std::string> names;
   for (const ControllerEntry& entry : entries_) names.push_back(entry.name);

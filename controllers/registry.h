@@ -93,6 +93,11 @@ class ControllerRegistry {
   std::vector<ControllerEntry> entries_;
 };
 
+/// The tail of the refusal of an unknown controller name, after "expected one of: ...":
+/// DidYouMean's suggestion when a known name is near, else the reminder that a plugin's law
+/// exists only once its library is loaded.
+std::string UnknownControllerHint(std::string_view name, std::span<const std::string_view> known);
+
 /// The registry as `uvmsbench list --json` prints it: an array of
 /// {name, summary, params: [{name, unit, default, lower, upper, per_dof, log_scale, tunable,
 /// meaning}]}, sorted by name. "default" is a number when every DOF shares it, else an array

@@ -167,6 +167,12 @@ std::vector<ControllerSpec> ParseControllers(const JsonReader& study,
                               ? JsonReader(bare, study.source(), path, kControllerKeys)
                               : study.Element("controllers", i, kControllerKeys);
     ControllerSpec spec;
+    const json& name = in.Required("name");
+    if (name.is_string() && !registry.Contains(name.get_ref<const std::string&>())) {
+      in.Fail("name", name,
+              "one of: " + JoinNames(known) +
+                  UnknownControllerHint(name.get_ref<const std::string&>(), known));
+    }
     spec.name = in.Enum("name", known);
     spec.label = in.String("label", "");
     if (spec.label.empty()) spec.label = spec.name;  // "" has always meant the name
@@ -198,6 +204,25 @@ std::string ResolveModelPath(const std::string& model, const std::string& source
   const fs::path path(model);
   if (path.is_absolute()) return model;
   return (fs::path(source).parent_path() / path).lexically_normal().string();
+}
+
+// An explicit model is relative to the study's folder; the default is found wherever the
+// study is. A relative model that is not there is refused at "model", saying where the path led:
+// a path written relative to the working directory is the usual mistake.
+void ReadModelPath(const JsonReader& in, Study* study) {
+  study->model_path = in.String("model", std::string(kDefaultModel));
+  if (!in.Has("model")) {
+    study->resolved_model_path = FindDefaultModel(in.source());
+    return;
+  }
+  study->resolved_model_path = ResolveModelPath(study->model_path, in.source());
+  std::error_code error;
+  if (std::filesystem::path(study->model_path).is_relative() &&
+      !std::filesystem::exists(study->resolved_model_path, error)) {
+    in.Fail("model", study->model_path,
+            "a model file; a relative path is resolved relative to the study's folder, here to " +
+                study->resolved_model_path + ", which does not exist");
+  }
 }
 
 // The metric windows must lie inside the trial: the transient phase must end before the trial
@@ -341,11 +366,7 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
   in.Enum("schema", "uvmsbench.study/1", kSchemas);
   study.name = in.String("name", std::filesystem::path(source).stem().string());
   study.description = in.String("description", "");
-  // An explicit model is relative to the study's folder; the default is found wherever the
-  // study is.
-  study.model_path = in.String("model", std::string(kDefaultModel));
-  study.resolved_model_path =
-      in.Has("model") ? ResolveModelPath(study.model_path, source) : FindDefaultModel(source);
+  ReadModelPath(in, &study);
   // The model file's own refusal names that file and the place in it.
   study.plant = LoadModelParameters(study.resolved_model_path);
   study.duration_s = in.Number("duration_s", study.duration_s, Range::Closed(1e-3, 1e5, "s"));

@@ -1,7 +1,9 @@
 #include "studies/tuning/search_space.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 #include <utility>
@@ -76,15 +78,26 @@ SearchVariable GroupVariable(const ParameterDescription& d, const DofGroup& grou
   v.baseline = lead < 0 ? 0.0 : base[lead];
   v.lower = -std::numeric_limits<double>::infinity();
   v.upper = std::numeric_limits<double>::infinity();
+  // The DOFs that set v's bounds, for the message when they leave no room.
+  int lower_from = -1;
+  int upper_from = -1;
+  const auto narrow = [&](int i, double dof_lower, double dof_upper) {
+    if (dof_lower > v.lower) {
+      v.lower = dof_lower;
+      lower_from = i;
+    }
+    if (dof_upper < v.upper) {
+      v.upper = dof_upper;
+      upper_from = i;
+    }
+  };
   for (int i : group.dofs) {
     const double r = lead < 0 ? 1.0 : base[i] / base[lead];
     v.ratio[i] = i == lead ? 1.0 : r;
     if (v.ratio[i] > 0.0) {
-      v.lower = std::max(v.lower, lower / v.ratio[i]);
-      v.upper = std::min(v.upper, upper / v.ratio[i]);
+      narrow(i, lower / v.ratio[i], upper / v.ratio[i]);
     } else if (v.ratio[i] < 0.0) {
-      v.lower = std::max(v.lower, upper / v.ratio[i]);
-      v.upper = std::min(v.upper, lower / v.ratio[i]);
+      narrow(i, upper / v.ratio[i], lower / v.ratio[i]);
     } else if (lower > 0.0 || upper < 0.0) {
       Refuse(source, pointer, d.name,
              "bounds that include 0 for " + d.name + "[" + dofs.dof_names[i] +
@@ -92,9 +105,26 @@ SearchVariable GroupVariable(const ParameterDescription& d, const DofGroup& grou
     }
   }
   if (!(v.lower < v.upper)) {
+    // v is the lead DOF's value; DOF i holds v ratio_i, so each DOF's bounds divided by its
+    // ratio bound v, and the tightest of them cross.
+    // Four digits: the bounds are quotients, whose full digits would bury the point.
+    const auto shown = [](double x) {
+      std::array<char, 32> text{};
+      std::snprintf(text.data(), text.size(), "%.4g", x);
+      return std::string(text.data());
+    };
+    const std::string lead_name = d.name + "[" + dofs.dof_names[lead] + "]";
+    const auto asks = [&](int i, const char* relation, double bound) {
+      return dofs.dof_names[i] + " (baseline " + FormatNumber(base[i]) + ") needs " + lead_name +
+             " " + relation + " " + shown(bound);
+    };
     Refuse(source, pointer, d.name,
            "bounds that leave room for " + v.name +
-               " with the baseline's proportions between DOFs (or \"per_dof\": true)");
+               " with the baseline's proportions between DOFs (or \"per_dof\": true); [" +
+               FormatNumber(lower) + ", " + FormatNumber(upper) + "] on each DOF leaves " +
+               lead_name + " the range [" + shown(v.lower) + ", " + shown(v.upper) +
+               "], which is empty: " + asks(lower_from, ">=", v.lower) + ", " +
+               asks(upper_from, "<=", v.upper));
   }
   return v;
 }

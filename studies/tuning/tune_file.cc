@@ -208,7 +208,7 @@ std::vector<std::string> ReadControllers(const JsonReader& r, const ControllerRe
     if (!name.is_string() || !registry.Contains(name.get<std::string>())) {
       FailAt(r, pointer, name,
              "a registered controller: " + Join(registered) +
-                 (name.is_string() ? DidYouMean(name.get<std::string>(), known) : ""));
+                 (name.is_string() ? UnknownControllerHint(name.get<std::string>(), known) : ""));
     }
     if (std::find(controllers.begin(), controllers.end(), name.get<std::string>()) !=
         controllers.end()) {

@@ -406,9 +406,12 @@ TEST_F(StudyAnywhereTest, AnExplicitRelativeModelStaysRelativeToTheStudy) {
   const Study study = Load({{"model", "arm.json"}, {"controllers", {"smc_eal"}}});
   EXPECT_EQ(study.resolved_model_path, (folder_ / "arm.json").string());
   EXPECT_EQ(study.model_path, "arm.json");
+  // Missing, it is refused at the study's "model", saying where the relative path led.
   EXPECT_EQ(Refusal({{"model", "nope.json"}, {"controllers", {"smc_eal"}}}),
-            (folder_ / "nope.json").string() +
-                ": /: unreadable (No such file or directory): expected a readable model file");
+            Source() +
+                ": /model: \"nope.json\": expected a model file; a relative path is "
+                "resolved relative to the study's folder, here to " +
+                (folder_ / "nope.json").string() + ", which does not exist");
 }
 
 TEST_F(StudyAnywhereTest, AControllerEntryIsANameOrAnObject) {
@@ -427,6 +430,12 @@ TEST_F(StudyAnywhereTest, AControllerEntryIsANameOrAnObject) {
             Source() +
                 ": /controllers/0/name: \"smc_eall\": expected one of: ctc, pid, smc_bl, "
                 "smc_cr, smc_eal, smc_pr, smc_sta; did you mean \"smc_eal\"?");
+  // A name near none of them may be a plugin's, which exists only once its library is loaded.
+  EXPECT_EQ(Refusal({{"controllers", {"pd_gravity"}}}),
+            Source() +
+                ": /controllers/0/name: \"pd_gravity\": expected one of: ctc, pid, smc_bl, "
+                "smc_cr, smc_eal, smc_pr, smc_sta; a plugin's controller? load it with "
+                "--plugin LIB.so");
 }
 
 // Issue 28: a tracking window longer than the trial leaves after the transient was measured over

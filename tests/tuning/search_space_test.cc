@@ -121,10 +121,13 @@ TEST(SearchSpace, Refusals) {
   EXPECT_EQ(Refusal("smc_eal", {{"eps", {}, {}}, {"eps", {}, {}}}),
             at + "/1: \"eps\": expected each parameter once");
   // PID's default kp differs per DOF, so bounds that hold for surge need not leave room for
-  // the joints' kp in the same proportions.
+  // the joints' kp in the same proportions. The message shows the range they leave, and which
+  // DOFs close it (issue 28).
   EXPECT_EQ(Refusal("pid", {{"kp", 1000.0, 2000.0}}),
             at + "/0: \"kp\": expected bounds that leave room for kp with the baseline's "
-                 "proportions between DOFs (or \"per_dof\": true)");
+                 "proportions between DOFs (or \"per_dof\": true); [1000, 2000] on each DOF "
+                 "leaves kp[x] the range [4.667e+05, 424.2], which is empty: q1 (baseline 3) "
+                 "needs kp[x] >= 4.667e+05, z (baseline 6600) needs kp[x] <= 424.2");
 }
 
 TEST(SearchSpace, AZeroBaselineOnADofNeedsBoundsThatIncludeZero) {

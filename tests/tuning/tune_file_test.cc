@@ -257,7 +257,7 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
        "end <= 1099511627776"},
       {"unknown controller", [](json& d) { d["controller"] = "lqr"; },
        "/controller: \"lqr\": expected a registered controller: ctc, pid, smc_bl, smc_cr, "
-       "smc_eal, smc_pr, smc_sta"},
+       "smc_eal, smc_pr, smc_sta; a plugin's controller? load it with --plugin LIB.so"},
       {"both controller keys", [](json& d) { d["controllers"] = {"smc_eal"}; },
        "/controller: \"smc_eal\": expected exactly one of \"controller\": NAME or "
        "\"controllers\": [NAME, ...]"},
