@@ -82,6 +82,7 @@ BENCHMARK_CAPTURE(PaperTrial, rk4, std::string("rk4"))
 void MonteCarloThroughput(benchmark::State& state) {
   const Study study =
       LoadPublished("compare_current", {"trials=8", "duration_s=10", "metrics.transient_s=1",
+                                        "metrics.tracking_duration_s=0",
                                         "controllers=[\"smc_eal\",\"smc_bl\",\"pid\"]"});
   const int threads = static_cast<int>(state.range(0));
   std::size_t trials = 0;

@@ -149,6 +149,7 @@ def case_simulate_trace(a):
         fast = os.path.join(tmp, "f.csv")
         run(a.binary, "simulate", os.path.join(a.source, STUDY), "--controller", "smc_eal",
             "--set", "duration_s=1", "--set", "metrics.transient_s=0", "--set", "control_rate_hz=1000",
+            "--set", "metrics.tracking_duration_s=0",
             "--trace", fast)
         check(len(list(csv.DictReader(open(fast)))) == 1001, "1 kHz gives 1001 samples in 1 s")
 
@@ -262,7 +263,8 @@ def case_tune_mpi(a):
     with tempfile.TemporaryDirectory() as tmp:
         tune = json.load(open(os.path.join(a.source, "studies", "tune_smc_eal.json")))
         tune["study"] = os.path.join(a.source, "studies", "compare_current.json")
-        tune["study_overrides"] = {"duration_s": 6.0, "metrics.transient_s": 1.0}
+        tune["study_overrides"] = {"duration_s": 6.0, "metrics.transient_s": 1.0,
+                                   "metrics.tracking_duration_s": 0}
         tune["training_trials"] = [0, 3]
         tune["validation_trials"] = [100, 103]
         tune["algorithm"].update({"global": "none", "local_evaluations": 6})
@@ -326,7 +328,8 @@ def case_plugin(a):
                                                  "smc_pr", "smc_sta")][0]
     out = json.loads(run(a.binary, "--plugin", a.plugin, "simulate",
                          os.path.join(a.source, STUDY), "--controller", plugin_name, "--set",
-                         "duration_s=2", "--set", "metrics.transient_s=0").stdout)
+                         "duration_s=2", "--set", "metrics.transient_s=0", "--set",
+                         "metrics.tracking_duration_s=0").stdout)
     check(out["status"] == "ok", "the plugin controller runs a trial")
     run(a.binary, "--plugin", "/nonexistent.so", "list", expect=2)
 

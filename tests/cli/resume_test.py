@@ -31,7 +31,7 @@ MC_STUDY = "studies/compare_current.json"
 # 12 controllers x 6 trials of 30 s: about 3 s on 2 threads, long enough to interrupt.
 # The checkpoint machinery is under test, not the physics: the arm dry (no strips, no
 # Froude-Krylov) keeps each trial at the cost the sanitizer run's TIMEOUTs were measured with.
-SHORT = ["--set", "trials=6", "--set", "duration_s=30",
+SHORT = ["--set", "trials=6", "--set", "duration_s=30", "--set", "metrics.tracking_duration_s=0",
          "--set", "hydrodynamics.arm_strips=false", "--set", "hydrodynamics.froude_krylov=false"]
 
 
@@ -235,7 +235,8 @@ def case_identity(a):
                              "--resume", expect=2),
                          f"{ckpt}: /input: ", "the checkpoint of another study, model, seed")
         one_line_refusal(run(a, "run", MC_STUDY, "--out", out, "--set", "trials=7",
-                             "--set", "duration_s=30", "--resume", expect=2), f"{ckpt}: /input")
+                             "--set", "duration_s=30", "--set", "metrics.tracking_duration_s=0",
+                             "--resume", expect=2), f"{ckpt}: /input")
         if a.plugin:
             proc = subprocess.run([a.binary, "--plugin", a.plugin, "run", MC_STUDY, "--out", out,
                                    *SHORT, "--resume"], capture_output=True, text=True)
@@ -255,7 +256,8 @@ def case_identity(a):
 def small_tune(a, tmp):
     tune = json.load(open(os.path.join(a.source, "studies", "tune_smc_eal.json")))
     tune["study"] = os.path.join(a.source, "studies", "compare_current.json")
-    tune["study_overrides"] = {"duration_s": 8.0, "metrics.transient_s": 1.0}
+    tune["study_overrides"] = {"duration_s": 8.0, "metrics.transient_s": 1.0,
+                               "metrics.tracking_duration_s": 0}
     tune["training_trials"] = [0, 4]
     tune["validation_trials"] = [100, 104]
     tune["algorithm"].update({"global": "none", "local_evaluations": 14})
@@ -302,7 +304,7 @@ def case_mpi_failed_item(a):
             [a.mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2", a.binary,
              "--plugin", a.failing_plugin, "run", MC_STUDY, "--out", out, "--threads", "1",
              "--set", "controllers=[\"fails_on_rank_one\"]", "--set", "trials=4",
-             "--set", "duration_s=30"],
+             "--set", "duration_s=30", "--set", "metrics.tracking_duration_s=0"],
             capture_output=True, text=True, timeout=60)
         took = time.monotonic() - began
         check(proc.returncode == 1, f"exit {proc.returncode}, expected 1: {proc.stderr[-2000:]}")
