@@ -13,10 +13,11 @@ hydrodynamic forward dynamics <= 0.35 of mj_forward, every sliding-mode step <= 
 mj_inverse). Ratios of benchmarks timed separately are not formed: they move with the order the
 suite runs them in (docs/performance.md). With --check the exit status is 1 when a target is
 missed or no interleaved benchmark is found. With repetitions, the median aggregate is used.
-With --readme README.md the table of the ratios and of every benchmark's time is written into
-README between <!-- benchmarks:begin --> and <!-- benchmarks:end --> (appended under
-"## Performance" when the README has neither; exit status 2 and the README untouched when it has
-one alone or the two in the wrong order).
+With --readme docs/performance.md the table of the ratios and of every benchmark's time is
+written into that page between <!-- benchmarks:begin --> and <!-- benchmarks:end --> (appended
+under "## Performance" when the page has neither; exit status 2 and the page untouched when it
+has one alone or the two in the wrong order). README shows only the headline ratios
+(scripts/update_readme.py writes them).
 """
 
 import argparse
@@ -87,7 +88,8 @@ def main():
                         "shared machine) or real_time. The interleaved ratios are always the "
                         "thread's CPU time")
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
-    parser.add_argument("--readme", help="write the tables into this README between markers")
+    parser.add_argument("--readme", help="write the tables into this Markdown page between markers "
+                        "(docs/performance.md)")
     args = parser.parse_args()
 
     with (sys.stdin if args.json == "-" else open(args.json)) as f:
@@ -126,13 +128,14 @@ def format_ns(ns):
 
 
 def write_readme(readme, source, document, runs, ratios, field):
-    """Replaces the README's benchmark section with tables made from the JSON (appends it under
-    "## Performance" when the README has no markers)."""
+    """Replaces the page's benchmark section with tables made from the JSON (appends it under
+    "## Performance" when the page has no markers)."""
     context = document.get("context", {})
     rounds = {int(c.get("rounds", 0)) for _, _, _, c in ratios}
     calls = {int(c.get("calls_per_block", 0)) for _, _, _, c in ratios}
     lines = ["",
-             f"Written by `scripts/benchmark_ratios.py --readme README.md` from `{source}` "
+             "Written by `scripts/benchmark_ratios.py --readme docs/performance.md` "
+             f"from `{source}` "
              f"(Google Benchmark; {context.get('num_cpus', '?')} CPUs at "
              f"{context.get('mhz_per_cpu', '?')} MHz, load average "
              f"{', '.join(f'{x:.1f}' for x in context.get('load_avg', []))}). The ratios are "

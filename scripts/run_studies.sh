@@ -93,7 +93,7 @@ echo "== benchmarks" >&2
 "$build_dir/benchmarks/uvms_benchmarks" --benchmark_repetitions=3 \
   --benchmark_report_aggregates_only=true --benchmark_format=json \
   --benchmark_out=results/benchmarks/uvms_benchmarks.json --benchmark_out_format=json >/dev/null
-/usr/bin/python3 scripts/benchmark_ratios.py results/benchmarks/uvms_benchmarks.json --readme README.md
+/usr/bin/python3 scripts/benchmark_ratios.py results/benchmarks/uvms_benchmarks.json --readme docs/performance.md
 
 /usr/bin/python3 scripts/validate_results.py results
 /usr/bin/python3 scripts/plot_results.py --results results --traces results/traces \
