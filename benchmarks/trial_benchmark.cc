@@ -1,6 +1,6 @@
 // Per call: the plant's right-hand side, on the paper's 2-joint model and the 4-joint BlueROV2 +
 // Reach Alpha 5 ("PlantRightHandSide/<model>"). Per trial: the paper's 100 s case under CVODE and
-// RK4. Monte Carlo: trials per second on 1 and 2 threads (DESIGN.md section 8).
+// RK4. Monte Carlo: trials per second on 1 and 2 threads (docs/architecture.md#the-trial-loop).
 #include <benchmark/benchmark.h>
 
 #include <chrono>

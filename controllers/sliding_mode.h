@@ -20,7 +20,7 @@
 
 namespace uvms {
 
-/// The sliding-mode skeleton (seed paper eqs. 7-12, corrected as in DESIGN.md section 3):
+/// The sliding-mode skeleton (seed paper eqs. 7-12, corrected as in docs/controllers.md#the-laws):
 ///   e = xi_d - xi,  e_dot = xi_d_dot - J zeta,  s = c e + e_dot                  (eqs. 7-9)
 ///   xi_dd_ref = xi_d_ddot + c e_dot + r(s)                                     (eq. 12)
 ///   tau = ID_nominal(xi, zeta, J^-1 (xi_dd_ref - J_dot zeta))

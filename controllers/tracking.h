@@ -23,7 +23,7 @@ TrackingError ComputeTrackingError(const VehicleAttitude& attitude, const PlantS
                                    const Reference& reference);
 
 /// The torque that makes the nominal model accelerate at xi_ddot = xi_dd_ref, without forming
-/// M_xi (DESIGN.md section 3):
+/// M_xi (docs/controllers.md#the-laws):
 ///   zeta_dot_ref = J^-1 (xi_dd_ref - J_dot zeta),  tau = ID_nominal(xi, zeta, zeta_dot_ref),
 /// which equals the paper's M_xi xi_dd_ref + C_xi xi_dot + D_xi xi_dot + G_xi mapped by J^T.
 /// The nominal model sees no current: a controller does not know it.

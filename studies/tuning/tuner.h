@@ -1,5 +1,5 @@
 #pragma once
-// Gain tuning with NLopt (DESIGN.md section 6; docs/tuning.md is the user's guide).
+// Gain tuning with NLopt (docs/tuning.md: the method, the tune file and the output).
 //
 // A tune file names a study, the controller(s) to tune, the subset of their tunable parameters,
 // the cost, a training and a held-out validation range of trial indices, and the NLopt
