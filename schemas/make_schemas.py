@@ -650,7 +650,7 @@ def model_schema():
     return {"$schema": DRAFT, "$id": BASE + "model.schema.json",
             "title": "uvmsbench model file (uvmsbench.model/1)",
             "description": "A vehicle-manipulator model: every parameter with its unit and source "
-                           "(README \"Describing an arm\").",
+                           "(docs/model_files.md, \"Describing an arm\").",
             "type": "object", "properties": properties,
             "required": ["schema", "name", "gravity", "vehicle", "links"],
             "additionalProperties": False, "$defs": defs}
