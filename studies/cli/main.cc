@@ -45,7 +45,9 @@ constexpr const char* kUsage =
     "        the matched disturbance d = J Mhat^-1 (tau_true - tau_nominal) along the reference\n"
     "        (p50, p99, max of |d| per DOF) and the noise level of s: eps and phi design\n"
     "  tune TUNE.json --out FILE.json [--threads N] [--pareto] [--resume] [--checkpoint FILE]\n"
-    "        NLopt gain tuning over the registry's bounds\n";
+    "      [--quiet]\n"
+    "        NLopt gain tuning over the registry's bounds; a progress line per evaluation on\n"
+    "        stderr (its cost, and by how much it is infeasible), none with --quiet\n";
 
 }  // namespace
 
