@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job: installs missing packages, builds, runs the published studies and tunings, and
 # writes their tables (results/*.json), traces (results/traces/, not committed), figures
-# (results/figures/*.png) and the README's results section. Everything published is written
-# here, by the tooling, from the JSON tables.
+# (results/figures/*.png), README's and docs/results.md's generated sections and the benchmark
+# tables of docs/performance.md. Everything published is written here, by the tooling, from the
+# JSON tables.
 #
 #   UVMS_THREADS=N   threads per process (default: every core)
 #   UVMS_RANKS=R     run the Monte Carlo studies under `mpirun -np R` (same tables)
@@ -44,7 +45,7 @@ for study in paper_helix paper_helix_reaching paper_helix_1khz compare_current \
 done
 
 # compare_current again with the arm dry (its strips and Froude-Krylov off, the same trials and
-# gains): the README's "what the arm in water moved" (scripts/update_readme.py).
+# gains): docs/results.md's "What the arm in water moved" (scripts/update_readme.py).
 echo "== study compare_current_dry_arm" >&2
 "${launch[@]}" "$uvmsbench" run studies/compare_current.json --set name=compare_current_dry_arm \
   --set hydrodynamics.arm_strips=false --set hydrodynamics.froude_krylov=false \
@@ -100,4 +101,4 @@ echo "== benchmarks" >&2
   --out results/figures --quiet
 /usr/bin/python3 scripts/update_readme.py --readme README.md --results results \
   --traces results/traces --figures results/figures
-echo "results/ and README.md updated" >&2
+echo "results/, README.md, docs/results.md and docs/performance.md updated" >&2
