@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job: installs missing packages, builds, runs the published studies and tunings, and
 # writes their tables (results/*.json), traces (results/traces/, not committed), figures
-# (results/figures/*.png) and the README's results section. Everything published is written
-# here, by the tooling, from the JSON tables.
+# (results/figures/*.png), README's and docs/results.md's generated sections and the benchmark
+# tables of docs/performance.md. Everything published is written here, by the tooling, from the
+# JSON tables.
 #
 #   UVMS_THREADS=N   threads per process (default: every core)
 #   UVMS_RANKS=R     run the Monte Carlo studies under `mpirun -np R` (same tables)
@@ -44,7 +45,7 @@ for study in paper_helix paper_helix_reaching paper_helix_1khz compare_current \
 done
 
 # compare_current again with the arm dry (its strips and Froude-Krylov off, the same trials and
-# gains): the README's "what the arm in water moved" (scripts/update_readme.py).
+# gains): docs/results.md's "What the arm in water moved" (scripts/update_readme.py).
 echo "== study compare_current_dry_arm" >&2
 "${launch[@]}" "$uvmsbench" run studies/compare_current.json --set name=compare_current_dry_arm \
   --set hydrodynamics.arm_strips=false --set hydrodynamics.froude_krylov=false \
@@ -93,11 +94,11 @@ echo "== benchmarks" >&2
 "$build_dir/benchmarks/uvms_benchmarks" --benchmark_repetitions=3 \
   --benchmark_report_aggregates_only=true --benchmark_format=json \
   --benchmark_out=results/benchmarks/uvms_benchmarks.json --benchmark_out_format=json >/dev/null
-/usr/bin/python3 scripts/benchmark_ratios.py results/benchmarks/uvms_benchmarks.json --readme README.md
+/usr/bin/python3 scripts/benchmark_ratios.py results/benchmarks/uvms_benchmarks.json --readme docs/performance.md
 
 /usr/bin/python3 scripts/validate_results.py results
 /usr/bin/python3 scripts/plot_results.py --results results --traces results/traces \
   --out results/figures --quiet
 /usr/bin/python3 scripts/update_readme.py --readme README.md --results results \
   --traces results/traces --figures results/figures
-echo "results/ and README.md updated" >&2
+echo "results/, README.md, docs/results.md and docs/performance.md updated" >&2

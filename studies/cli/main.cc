@@ -35,14 +35,19 @@ constexpr const char* kUsage =
     "        a checkpoint (FILE.json.checkpoint.jsonl) until the table is written; after an\n"
     "        interruption (Ctrl-C, SIGTERM, a crash) --resume continues from it. With --rows\n"
     "        the rows are streamed to ROWS.jsonl (JSON Lines) and the table names that file. On a\n"
-    "        terminal, a summary follows: the tracking errors' means and CIs, the failures\n"
+    "        terminal, the summary of summarize follows\n"
     "  summarize TABLE.json\n"
-    "        that summary of a written result table\n"
+    "        per controller, the mean [95 % CI] of rms_position_error_m, rms_attitude_error_deg\n"
+    "        and rms_joint_error_deg over the trials that did not fail, and \"N of M failed\"\n"
+    "        with the first failure's trial, time and reason; the rows file of a table written\n"
+    "        with --rows; of an incomplete table, how many trials finished (continue: --resume)\n"
     "  bounds STUDY.json [--trials N] [--threads N] [--out FILE.json] [--set key=value ...]\n"
     "        the matched disturbance d = J Mhat^-1 (tau_true - tau_nominal) along the reference\n"
     "        (p50, p99, max of |d| per DOF) and the noise level of s: eps and phi design\n"
     "  tune TUNE.json --out FILE.json [--threads N] [--pareto] [--resume] [--checkpoint FILE]\n"
-    "        NLopt gain tuning over the registry's bounds\n";
+    "      [--quiet]\n"
+    "        NLopt gain tuning over the registry's bounds; a progress line per evaluation on\n"
+    "        stderr (its cost, and by how much it is infeasible), none with --quiet\n";
 
 }  // namespace
 
