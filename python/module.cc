@@ -22,6 +22,7 @@
 #include "controllers/plugin.h"
 #include "controllers/registry.h"
 #include "plant/input_error.h"
+#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/model_parameters.h"
 #include "python/numpy_conversions.h"
@@ -95,11 +96,38 @@ struct StudyInput {
   std::string source;
 };
 
+// A Python value as JSON. pybind11_json converts by recursion, so a value nested deeper than
+// the JSON reader's limit (kMaxJsonDepth, plant/json_reader.h) is refused first, by an iterative
+// walk, with the reader's message: the same input as a file and as a dict meets the same limit.
+nlohmann::json JsonFromPython(const py::handle& value, const std::string& source) {
+  std::vector<std::pair<py::handle, int>> pending{{value, 0}};
+  while (!pending.empty()) {
+    const auto [item, depth] = pending.back();
+    pending.pop_back();
+    const bool is_dict = py::isinstance<py::dict>(item);
+    if (!is_dict && !py::isinstance<py::list>(item) && !py::isinstance<py::tuple>(item)) continue;
+    if (depth + 1 > kMaxJsonDepth) {
+      throw InputError(FormatInputError(
+          source, "", "more than " + std::to_string(kMaxJsonDepth) + " levels of nested dicts/lists",
+          "at most " + std::to_string(kMaxJsonDepth) + " levels of nested arrays/objects"));
+    }
+    if (is_dict) {
+      for (const auto& entry : py::reinterpret_borrow<py::dict>(item)) {
+        pending.emplace_back(entry.second, depth + 1);
+      }
+    } else {
+      for (const py::handle element : item) pending.emplace_back(element, depth + 1);
+    }
+  }
+  return value.cast<nlohmann::json>();
+}
+
 StudyInput ReadStudyInput(const py::object& study, const std::optional<std::string>& base_dir) {
   if (py::isinstance<py::dict>(study)) {
     const std::filesystem::path base =
         base_dir ? std::filesystem::path(*base_dir) : std::filesystem::current_path();
-    return {study.cast<nlohmann::json>(), (base / "<study dict>").string()};
+    const std::string source = (base / "<study dict>").string();
+    return {JsonFromPython(study, source), source};
   }
   const std::string path = py::str(study).cast<std::string>();  // str or os.PathLike
   return {ReadStudyDocument(path), path};
@@ -107,7 +135,7 @@ StudyInput ReadStudyInput(const py::object& study, const std::optional<std::stri
 
 // --set key=value for one override, the value written as JSON.
 std::string Assignment(const std::string& key, const py::handle& value) {
-  return key + "=" + value.cast<nlohmann::json>().dump();
+  return key + "=" + JsonFromPython(value, "overrides[" + key + "]").dump();
 }
 
 void ApplyOverrides(nlohmann::json* document, const py::dict& overrides) {

@@ -81,3 +81,18 @@ def test_run_from_python_prints_no_line_about_its_scratch_table(capfd):
     assert table["schema"] == "uvmsbench.result/1"
     captured = capfd.readouterr()
     assert "wrote" not in captured.err and "wrote" not in captured.out, captured.err
+
+
+def test_a_dict_nested_past_the_json_limit_is_refused_not_a_crash():
+    # pybind11_json converts by recursion: 100,000 levels overflowed the stack (SIGSEGV) before
+    # the module walked the value first. Built in a loop: json.loads would hit Python's limit.
+    import pytest
+    deep = []
+    for _ in range(100_000):
+        deep = [deep]
+    study = short_study(controllers=deep)
+    with pytest.raises(uvmsbench.InputError, match="at most 64 levels of nested"):
+        uvmsbench.run(study, threads=1, base_dir=str(STUDIES))
+    with pytest.raises(uvmsbench.InputError, match=r"overrides\[controllers\].*at most 64 levels"):
+        uvmsbench.run(short_study(), threads=1, overrides={"controllers": deep},
+                      base_dir=str(STUDIES))

@@ -87,6 +87,9 @@ class Recorder : public JsonReaderObserver {
     const std::string_view root = UVMS_SOURCE_DIR;
     if (file.starts_with(root)) file.remove_prefix(root.size());
     while (file.starts_with("/")) file.remove_prefix(1);
+    // ccache with base_dir set gives the compiler relative names ("../plant/x.cc", from the
+    // build folder it ran in): what follows the leading "../" is the path in the source tree.
+    while (file.starts_with("../")) file.remove_prefix(3);
     return std::string(file);
   }
 
