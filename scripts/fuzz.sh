@@ -19,7 +19,9 @@ jobs=${UVMS_JOBS:-$(nproc)}
 # missing key read through a const operator[]) stay on, each one a finding. The fuzz targets
 # need nothing of MPI, MuJoCo, the tests or the benchmarks.
 start=$(date +%s)
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+generator=()
+[ -f "$build_dir/CMakeCache.txt" ] || generator=(-G Ninja)
+cmake -S "$root" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DUVMS_SANITIZE=fuzzer-no-link,address,undefined -DUVMS_BUILD_FUZZERS=ON \

@@ -6,7 +6,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ make ninja-build ccache pkg-config
   libeigen3-dev libsundials-dev libnlopt-dev libnlopt-cxx-dev nlohmann-json3-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   libmujoco-dev libqhull-dev  # libmujoco-dev's CMake config names libqhull_r headers

@@ -26,7 +26,9 @@ jobs=${UVMS_JOBS:-$(nproc)}
 # out-of-object access is an invalid address to it); the fuzz build (scripts/fuzz.sh) keeps all
 # of UBSan on the parsers.
 start=$(date +%s)
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+generator=()
+[ -f "$build_dir/CMakeCache.txt" ] || generator=(-G Ninja)
+cmake -S "$root" -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
@@ -59,10 +61,13 @@ export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_init_order=1:check_in
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
 export LSAN_OPTIONS="suppressions=$suppressions:print_suppressions=0"
 
-# The results tests (label "results") are Python over the published tables and run no compiled
-# code, so the sanitizers would see nothing in them; the plain suite has already run them.
+# Left out (docs/reliability.md, "What the sanitizer suite leaves out"): the results tests
+# (label "results"), Python over the published tables that runs no compiled code, and the
+# re-runs of whole published studies (label "published", cli.published_reproduces), which only
+# repeat, trial for trial, code paths the cli, resume and studies tests already run under the
+# sanitizers; the plain suite runs both.
 status=0
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 -LE '^results$' \
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 -LE '^(results|published)$' \
   "$@" || status=$?
 finished=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((finished - built)) s (ASan+UBSan, $build_dir)"

@@ -12,6 +12,9 @@ foreach(case version model_command bad_input simulate_trace run_determinism run_
       --plugin $<$<TARGET_EXISTS:uvms_example_controller_plugin>:$<TARGET_FILE:uvms_example_controller_plugin>>)
   set_tests_properties(cli.${case} PROPERTIES TIMEOUT ${uvms_cli_timeout})
 endforeach()
+# The re-run of the published paper_helix tables: the plain suite's; scripts/sanitize.sh leaves
+# it out (docs/reliability.md).
+set_tests_properties(cli.published_reproduces PROPERTIES LABELS published)
 if(UVMS_WITH_MPI)
   add_test(NAME cli.run_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
