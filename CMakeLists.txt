@@ -20,8 +20,6 @@ option(UVMS_WITH_MPI "Spread Monte Carlo trials over MPI ranks" ON)
 option(UVMS_CHECK_NO_MALLOC "Compile Eigen's run-time no-malloc check into every target" ON)
 option(UVMS_BUILD_PYTHON "Build the Python module uvmsbench (python/, pybind11)" ON)
 option(UVMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
-option(UVMS_PRECOMPILED_HEADERS
-  "Precompile Eigen, nlohmann_json, the standard headers and GoogleTest once per build" ON)
 option(UVMS_CCACHE "Compile through ccache when it is installed (its cache is outside the tree)" ON)
 # OFF, ON (= address,undefined) or a -fsanitize list for every target, e.g.
 # fuzzer-no-link,address,undefined for the libraries under the fuzzers (scripts/sanitize.sh).
@@ -31,15 +29,15 @@ set(UVMS_SANITIZE_SKIP "" CACHE STRING "Checks of UVMS_SANITIZE turned off again
 add_compile_options(-Wall -Wextra -Wpedantic)
 # ccache (Debian's package) keeps compiled objects in its own cache (~/.cache/ccache, or
 # CCACHE_DIR): an unchanged file is not compiled again after a header's edit is undone, a
-# branch switch or a new build folder. The sloppiness lets it cache the translation units that
-# use the precompiled headers (ccache's manual, "Precompiled headers").
+# branch switch or in a new build folder. Precompiled headers were measured and left out: they
+# cut GCC's parsing of a test file from 4.1 s to 1.3 s, but its template instantiation grew and
+# reading the 190 MB header cost as much again (32.0 s of CPU against 33.2 s without, for
+# tests/plant/dynamics_test.cc; docs/performance.md, "Build time").
 if(UVMS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(UVMS_CCACHE_PROGRAM ccache)
   if(UVMS_CCACHE_PROGRAM)
-    set(uvms_launcher env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        ${UVMS_CCACHE_PROGRAM})
-    set(CMAKE_C_COMPILER_LAUNCHER ${uvms_launcher})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${uvms_launcher})
+    set(CMAKE_C_COMPILER_LAUNCHER ${UVMS_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${UVMS_CCACHE_PROGRAM})
   endif()
 endif()
 if(UVMS_SANITIZE)
@@ -131,10 +129,6 @@ if(UVMS_BUILD_FUZZERS)
 endif()
 include(cmake/targets.cmake)
 uvms_collect_targets(${PROJECT_SOURCE_DIR} UVMS_ALL_TARGETS)
-if(UVMS_PRECOMPILED_HEADERS)
-  include(cmake/precompiled_headers.cmake)
-  uvms_use_precompiled_headers()
-endif()
 uvms_add_tests_target()
 
 # The package: config and version files for find_package(uvmsbench), and the data.

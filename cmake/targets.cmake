@@ -1,5 +1,5 @@
 # The project's own targets, collected after every add_subdirectory, for the settings and the
-# target lists that apply to all of them (precompiled_headers.cmake, uvms_tests).
+# target lists that apply to all of them (uvms_tests).
 
 # Every target of `directory` and below, depth first.
 function(uvms_collect_targets directory out)

@@ -1,1 +1,0 @@
-// The owner of the precompiled header the project's libraries reuse (cmake/precompiled_headers.cmake).
