@@ -459,97 +459,103 @@ Actuators::Actuators(const ModelParameters& model, const AllocationOptions& opti
   upper_.resize(m);
   realisations_.reserve(m + num_joints_);
   curves_.reserve(m);
-
-  // The realisation of one actuator's dynamics, its states placed after those before it.
-  const auto realise = [&](const ActuatorDynamics& dynamics, const std::string& who) {
-    if (const std::string why = ActuatorDynamicsProblem(dynamics); !why.empty()) {
-      Refuse("Actuators: " + who + ": dynamics: expected " + why);
-    }
-    Realisation r;
-    r.first_state = num_states_;
-    r.a.setZero();
-    r.c.setZero();
-    switch (dynamics.kind) {
-      case ActuatorDynamics::Kind::kNone:
-        break;
-      case ActuatorDynamics::Kind::kFirstOrder:
-        r.order = 1;
-        r.a[0] = 1.0 / dynamics.time_constant_s;
-        r.input_gain = 1.0 / dynamics.time_constant_s;
-        r.c[0] = 1.0;
-        r.d = 0.0;
-        break;
-      case ActuatorDynamics::Kind::kTransferFunction: {
-        const std::vector<double>& den = dynamics.denominator;
-        const std::vector<double>& num = dynamics.numerator;
-        const int k = static_cast<int>(den.size()) - 1;
-        // beta_0 .. beta_k: the numerator over a_0, padded to degree k.
-        std::array<double, kMaxActuatorOrder + 1> beta{};
-        const int offset = k + 1 - static_cast<int>(num.size());
-        for (std::size_t i = 0; i < num.size(); ++i) beta[offset + i] = num[i] / den[0];
-        r.order = k;
-        r.d = beta[0];
-        for (int i = 1; i <= k; ++i) {
-          r.a[i - 1] = den[i] / den[0];
-          r.c[i - 1] = beta[i] - r.d * r.a[i - 1];
-        }
-        break;
-      }
-    }
-    num_states_ += r.order;
-    realisations_.push_back(r);
-  };
-
-  for (int i = 0; i < m; ++i) {
-    const ThrusterParameters& t = model.thrusters[i];
-    const std::string who = ThrusterName(t, i);
-    if (!t.position_m.allFinite() || !t.direction.allFinite() ||
-        !(std::abs(t.direction.norm() - 1.0) <= 1e-9)) {
-      Refuse("Actuators: " + who +
-             ": expected a finite position [m] and a unit direction (|d| = 1 to 1e-9) [-]");
-    }
-    if (!(std::isfinite(t.min_thrust_N) && std::isfinite(t.max_thrust_N) && t.min_thrust_N <= 0.0 &&
-          t.max_thrust_N > 0.0)) {
-      Refuse("Actuators: " + who + ": thrust limits [" + FormatNumber(t.min_thrust_N) + ", " +
-             FormatNumber(t.max_thrust_N) + "]: expected finite min_thrust_N <= 0 < max_thrust_N");
-    }
-    lower_[i] = t.min_thrust_N;
-    upper_[i] = t.max_thrust_N;
-    if (!t.curve.empty()) {
-      bool increasing = t.curve.size() >= 2;
-      for (std::size_t k = 0; k < t.curve.size(); ++k) {
-        const ThrustCurvePoint& q = t.curve[k];
-        increasing = increasing && std::isfinite(q.thrust_N) && std::isfinite(q.command_V) &&
-                     std::isfinite(q.power_W) && (k == 0 || q.thrust_N > t.curve[k - 1].thrust_N);
-      }
-      if (!increasing) {
-        Refuse("Actuators: " + who +
-               ": curve: expected >= 2 finite points with strictly increasing thrust");
-      }
-    }
-    curves_.push_back(t.curve);
-    realise(t.dynamics, who);
-  }
+  for (int i = 0; i < m; ++i) AddThruster(model.thrusters[i], i);
   joint_limit_.setConstant(std::numeric_limits<double>::infinity());
   for (int j = 0; j < num_joints_; ++j) {
     if (model.joint_actuators.empty()) {
-      realise(ActuatorDynamics{}, "");
-      continue;
+      AddRealisation(ActuatorDynamics{}, "");
+    } else {
+      AddJointActuator(model.joint_actuators[j], j);
     }
-    const JointActuatorParameters& joint = model.joint_actuators[j];
-    const std::string who = "joint actuator " + std::to_string(j);
-    if (!(std::isfinite(joint.max_torque_Nm) && joint.max_torque_Nm > 0.0)) {
-      Refuse("Actuators: " + who + ": max_torque_Nm " + FormatNumber(joint.max_torque_Nm) +
-             ": expected a finite number > 0 [N m]");
-    }
-    if (joint.dynamics.kind == ActuatorDynamics::Kind::kTransferFunction) {
-      Refuse("Actuators: " + who + ": dynamics: expected none or a first-order lag");
-    }
-    joint_limit_[j] = joint.max_torque_Nm;
-    realise(joint.dynamics, who);
   }
+  FactorAllocation();
+}
 
+void Actuators::AddRealisation(const ActuatorDynamics& dynamics, const std::string& who) {
+  if (const std::string why = ActuatorDynamicsProblem(dynamics); !why.empty()) {
+    Refuse("Actuators: " + who + ": dynamics: expected " + why);
+  }
+  Realisation r;
+  r.first_state = num_states_;
+  r.a.setZero();
+  r.c.setZero();
+  switch (dynamics.kind) {
+    case ActuatorDynamics::Kind::kNone:
+      break;
+    case ActuatorDynamics::Kind::kFirstOrder:
+      r.order = 1;
+      r.a[0] = 1.0 / dynamics.time_constant_s;
+      r.input_gain = 1.0 / dynamics.time_constant_s;
+      r.c[0] = 1.0;
+      r.d = 0.0;
+      break;
+    case ActuatorDynamics::Kind::kTransferFunction: {
+      const std::vector<double>& den = dynamics.denominator;
+      const std::vector<double>& num = dynamics.numerator;
+      const int k = static_cast<int>(den.size()) - 1;
+      // beta_0 .. beta_k: the numerator over a_0, padded to degree k.
+      std::array<double, kMaxActuatorOrder + 1> beta{};
+      const int offset = k + 1 - static_cast<int>(num.size());
+      for (std::size_t i = 0; i < num.size(); ++i) beta[offset + i] = num[i] / den[0];
+      r.order = k;
+      r.d = beta[0];
+      for (int i = 1; i <= k; ++i) {
+        r.a[i - 1] = den[i] / den[0];
+        r.c[i - 1] = beta[i] - r.d * r.a[i - 1];
+      }
+      break;
+    }
+  }
+  num_states_ += r.order;
+  realisations_.push_back(r);
+}
+
+void Actuators::AddThruster(const ThrusterParameters& t, int i) {
+  const std::string who = ThrusterName(t, i);
+  if (!t.position_m.allFinite() || !t.direction.allFinite() ||
+      !(std::abs(t.direction.norm() - 1.0) <= 1e-9)) {
+    Refuse("Actuators: " + who +
+           ": expected a finite position [m] and a unit direction (|d| = 1 to 1e-9) [-]");
+  }
+  if (!(std::isfinite(t.min_thrust_N) && std::isfinite(t.max_thrust_N) && t.min_thrust_N <= 0.0 &&
+        t.max_thrust_N > 0.0)) {
+    Refuse("Actuators: " + who + ": thrust limits [" + FormatNumber(t.min_thrust_N) + ", " +
+           FormatNumber(t.max_thrust_N) + "]: expected finite min_thrust_N <= 0 < max_thrust_N");
+  }
+  lower_[i] = t.min_thrust_N;
+  upper_[i] = t.max_thrust_N;
+  if (!t.curve.empty()) {
+    bool increasing = t.curve.size() >= 2;
+    for (std::size_t k = 0; k < t.curve.size(); ++k) {
+      const ThrustCurvePoint& q = t.curve[k];
+      increasing = increasing && std::isfinite(q.thrust_N) && std::isfinite(q.command_V) &&
+                   std::isfinite(q.power_W) && (k == 0 || q.thrust_N > t.curve[k - 1].thrust_N);
+    }
+    if (!increasing) {
+      Refuse("Actuators: " + who +
+             ": curve: expected >= 2 finite points with strictly increasing thrust");
+    }
+  }
+  curves_.push_back(t.curve);
+  AddRealisation(t.dynamics, who);
+}
+
+void Actuators::AddJointActuator(const JointActuatorParameters& joint, int j) {
+  const std::string who = "joint actuator " + std::to_string(j);
+  if (!(std::isfinite(joint.max_torque_Nm) && joint.max_torque_Nm > 0.0)) {
+    Refuse("Actuators: " + who + ": max_torque_Nm " + FormatNumber(joint.max_torque_Nm) +
+           ": expected a finite number > 0 [N m]");
+  }
+  if (joint.dynamics.kind == ActuatorDynamics::Kind::kTransferFunction) {
+    Refuse("Actuators: " + who + ": dynamics: expected none or a first-order lag");
+  }
+  joint_limit_[j] = joint.max_torque_Nm;
+  AddRealisation(joint.dynamics, who);
+}
+
+void Actuators::FactorAllocation() {
   // The pseudo-inverse on the controlled rows, and the row basis of S B (stage 2).
+  const int m = num_thrusters_;
   weighted_ = options_.dof_weights.asDiagonal() * matrix_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, kMaxThrusters> B_c(0, m);
   std::array<int, kVehicleDof> rows{};

@@ -149,6 +149,16 @@ class Actuators {
     double input_gain = 1.0;  ///< w_1' = -a . w + input_gain u (1/T for a first-order lag)
   };
 
+  // The constructor's stages. The realisation of one actuator's dynamics (refused with `who`
+  // when it has none), its states placed after those before it.
+  void AddRealisation(const ActuatorDynamics& dynamics, const std::string& who);
+  // Thruster i's checks, limits and curve, then its realisation.
+  void AddThruster(const ThrusterParameters& thruster, int i);
+  // Joint j's limit and its (at most first-order) lag.
+  void AddJointActuator(const JointActuatorParameters& joint, int j);
+  // The pseudo-inverse on the controlled rows and the row basis of S B, from matrix_.
+  void FactorAllocation();
+
   int num_thrusters_ = 0;
   int num_joints_ = 0;
   int num_states_ = 0;
