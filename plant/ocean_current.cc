@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "plant/json_reader.h"
+#include "plant/parameter_fields.h"
 
 namespace uvms {
 
@@ -16,15 +17,10 @@ namespace {
 // Beyond this many nodes a grid is a typo (a step in ms read as s), not a study [-].
 constexpr double kMaxNodes = 1e8;
 
-// One number-valued key: its name in the JSON file, where it lives in the struct, and its bound
-// with its unit. The one table behind parsing, to_json and ValidateOceanCurrentParameters.
-struct NumberField {
-  std::string_view key;
-  double OceanCurrentParameters::*member;
-  Range range;
-};
+using Field = NumberField<OceanCurrentParameters>;
 
-constexpr std::array<NumberField, 12> kNumberFields{{
+// The one table behind parsing, to_json and ValidateOceanCurrentParameters.
+constexpr std::array<Field, 12> kNumberFields{{
     {"mean_speed_mps", &OceanCurrentParameters::mean_speed_mps, Range::NonNegative("m/s")},
     {"speed_sigma_mps", &OceanCurrentParameters::speed_sigma_mps, Range::NonNegative("m/s")},
     {"speed_time_constant_s", &OceanCurrentParameters::speed_time_constant_s, Range::Positive("s")},
@@ -41,22 +37,14 @@ constexpr std::array<NumberField, 12> kNumberFields{{
      Range::Positive("s")},
     {"grid_step_s", &OceanCurrentParameters::grid_step_s, Range::Positive("s")},
     {"max_speed_mps", &OceanCurrentParameters::max_speed_mps, Range::NonNegative("m/s")},
+    // Absent when 0: published tables of first-order currents keep their bytes.
     {"acceleration_time_constant_s", &OceanCurrentParameters::acceleration_time_constant_s,
-     Range::NonNegative("s")},
+     Range::NonNegative("s"), /*omitted_when_zero=*/true},
 }};
 constexpr std::string_view kEnabledKey = "enabled";
 
 // "enabled" and then every number's key, in the table's order.
-constexpr std::array<std::string_view, 1 + kNumberFields.size()> kKeys = [] {
-  std::array<std::string_view, 1 + kNumberFields.size()> keys;
-  keys[0] = kEnabledKey;
-  for (std::size_t i = 0; i < kNumberFields.size(); ++i) keys[i + 1] = kNumberFields[i].key;
-  return keys;
-}();
-
-std::string KeyPath(const std::string& json_path, std::string_view key) {
-  return json_path + "/" + std::string(key);
-}
+constexpr auto kKeys = JoinKeys(std::array{kEnabledKey}, KeysOf(kNumberFields));
 
 // One step of the exactly discretised Gauss-Markov process, phi = exp(-h/T).
 double GaussMarkovStep(double x, double mu, double sigma, double phi, double w) {
@@ -148,18 +136,16 @@ Eigen::Matrix2d SecondOrderGaussMarkovStationaryCovariance(double sigma, double 
 
 void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::string& source,
                                     const std::string& json_path) {
-  for (const NumberField& field : kNumberFields) {
-    CheckNumber(p.*field.member, field.range, source, KeyPath(json_path, field.key));
-  }
+  CheckNumbers(kNumberFields, p, source, json_path);
   // The mean speed must be one the clamp lets through.
   CheckNumber(p.mean_speed_mps, Range::Closed(0.0, p.max_speed_mps, "m/s"), source,
-              KeyPath(json_path, "mean_speed_mps"));
+              FieldPath(json_path, "mean_speed_mps"));
   // The second-order model: the spline follows the C1 path between nodes only where the grid
   // resolves the acceleration, whose spectrum falls off above 1/min(T, T_a) (the spectrum is
   // symmetric in 1/T and 1/T_a), so h <= T_a / 10 and h <= T / 10 for every process.
   const double ta = p.acceleration_time_constant_s;
   if (ta == 0.0) return;
-  for (const NumberField& field : kNumberFields) {
+  for (const Field& field : kNumberFields) {
     const bool resolved = field.member == &OceanCurrentParameters::acceleration_time_constant_s ||
                           field.member == &OceanCurrentParameters::speed_time_constant_s ||
                           field.member == &OceanCurrentParameters::direction_time_constant_s ||
@@ -172,7 +158,7 @@ void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::
     if (field.member != &OceanCurrentParameters::acceleration_time_constant_s) {
       expected += " (acceleration_time_constant_s = " + FormatNumber(ta) + " s > 0)";
     }
-    throw InputError(FormatInputError(source, KeyPath(json_path, "grid_step_s"),
+    throw InputError(FormatInputError(source, FieldPath(json_path, "grid_step_s"),
                                       FormatNumber(p.grid_step_s), expected));
   }
 }
@@ -180,14 +166,7 @@ void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::
 void to_json(nlohmann::json& j, const OceanCurrentParameters& p) {
   j = nlohmann::json::object();
   j[kEnabledKey] = p.enabled;
-  for (const NumberField& field : kNumberFields) {
-    // Absent when 0: published tables of first-order currents keep their bytes.
-    if (field.member == &OceanCurrentParameters::acceleration_time_constant_s &&
-        p.*field.member == 0.0) {
-      continue;
-    }
-    j[field.key] = p.*field.member;
-  }
+  WriteNumbers(kNumberFields, p, j);
 }
 
 OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
@@ -196,9 +175,7 @@ OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
   const JsonReader in(j, source, json_path, kKeys);
   OceanCurrentParameters p;
   p.enabled = in.Boolean(kEnabledKey, p.enabled);
-  for (const NumberField& field : kNumberFields) {
-    p.*field.member = in.Number(field.key, p.*field.member, field.range);
-  }
+  ReadNumbers(in, kNumberFields, &p);
   ValidateOceanCurrentParameters(p, source, json_path);
   return p;
 }

@@ -12,6 +12,7 @@
 
 #include "plant/input_error.h"
 #include "plant/json_reader.h"
+#include "plant/parameter_fields.h"
 #include "plant/vector_math.h"
 
 namespace uvms {
@@ -23,15 +24,8 @@ constexpr double kPi = std::numbers::pi;
 // least (1 - kFrequencyJitter) dw / D apart [-].
 constexpr double kFrequencyJitter = 0.8;
 
-// One number-valued key: its JSON name, its member, its bound with its unit. The one table behind
-// parsing, to_json and ValidateWaveParameters.
-struct NumberField {
-  std::string_view key;
-  double WaveParameters::*member;
-  Range range;
-};
-
-constexpr std::array<NumberField, 7> kNumberFields{{
+// The tables behind parsing, to_json and ValidateWaveParameters.
+constexpr std::array<NumberField<WaveParameters>, 7> kNumberFields{{
     {"significant_height_m", &WaveParameters::significant_height_m,
      Range{.lower = 0.0, .upper = 30.0, .lower_open = true, .unit = "m"}},
     {"peak_period_s", &WaveParameters::peak_period_s,
@@ -47,32 +41,14 @@ constexpr std::array<NumberField, 7> kNumberFields{{
 constexpr std::string_view kMaxFrequencyFactorKey = "max_frequency_factor";
 constexpr double kMaxFrequencyFactor = 20.0;
 
-struct IntegerField {
-  std::string_view key;
-  int WaveParameters::*member;
-  IntegerRange range;
-};
-
-constexpr std::array<IntegerField, 2> kIntegerFields{{
+constexpr std::array<IntegerField<WaveParameters>, 2> kIntegerFields{{
     {"num_frequencies", &WaveParameters::num_frequencies, IntegerRange{1, 4096, "-"}},
     {"num_directions", &WaveParameters::num_directions, IntegerRange{1, 360, "-"}},
 }};
 constexpr std::string_view kEnabledKey = "enabled";
 
-constexpr std::array<std::string_view, 2 + kNumberFields.size() + kIntegerFields.size()> kKeys =
-    [] {
-      std::array<std::string_view, 2 + kNumberFields.size() + kIntegerFields.size()> keys;
-      std::size_t n = 0;
-      keys[n++] = kEnabledKey;
-      for (const NumberField& f : kNumberFields) keys[n++] = f.key;
-      keys[n++] = kMaxFrequencyFactorKey;
-      for (const IntegerField& f : kIntegerFields) keys[n++] = f.key;
-      return keys;
-    }();
-
-std::string KeyPath(const std::string& json_path, std::string_view key) {
-  return json_path + "/" + std::string(key);
-}
+constexpr auto kKeys = JoinKeys(std::array{kEnabledKey}, KeysOf(kNumberFields),
+                                std::array{kMaxFrequencyFactorKey}, KeysOf(kIntegerFields));
 
 Range MaxFrequencyFactorRange(double min_factor) {
   return Range{.lower = min_factor, .upper = kMaxFrequencyFactor, .lower_open = true, .unit = "-"};
@@ -104,22 +80,14 @@ std::vector<double> DirectionWeights(int num_directions, double s) {
 
 void ValidateWaveParameters(const WaveParameters& p, const std::string& source,
                             const std::string& json_path) {
-  for (const NumberField& field : kNumberFields) {
-    CheckNumber(p.*field.member, field.range, source, KeyPath(json_path, field.key));
-  }
+  CheckNumbers(kNumberFields, p, source, json_path);
   CheckNumber(p.max_frequency_factor, MaxFrequencyFactorRange(p.min_frequency_factor), source,
-              KeyPath(json_path, kMaxFrequencyFactorKey));
-  for (const IntegerField& field : kIntegerFields) {
-    const int value = p.*field.member;
-    if (!field.range.Contains(value)) {
-      throw InputError(FormatInputError(source, KeyPath(json_path, field.key),
-                                        std::to_string(value), field.range.Describe()));
-    }
-  }
+              FieldPath(json_path, kMaxFrequencyFactorKey));
+  CheckIntegers(kIntegerFields, p, source, json_path);
   const IntegerRange directions{1, kMaxWaveComponents / p.num_frequencies, "-"};
   if (!directions.Contains(p.num_directions)) {
     throw InputError(FormatInputError(
-        source, KeyPath(json_path, "num_directions"), std::to_string(p.num_directions),
+        source, FieldPath(json_path, "num_directions"), std::to_string(p.num_directions),
         directions.Describe() +
             " (num_frequencies * num_directions <= " + std::to_string(kMaxWaveComponents) + ")"));
   }
@@ -128,9 +96,9 @@ void ValidateWaveParameters(const WaveParameters& p, const std::string& source,
 void to_json(nlohmann::json& j, const WaveParameters& p) {
   j = nlohmann::json::object();
   j[kEnabledKey] = p.enabled;
-  for (const NumberField& field : kNumberFields) j[field.key] = p.*field.member;
+  WriteNumbers(kNumberFields, p, j);
   j[kMaxFrequencyFactorKey] = p.max_frequency_factor;
-  for (const IntegerField& field : kIntegerFields) j[field.key] = p.*field.member;
+  WriteIntegers(kIntegerFields, p, j);
 }
 
 WaveParameters ParseWaveParameters(const nlohmann::json& j, const std::string& source,
@@ -138,14 +106,10 @@ WaveParameters ParseWaveParameters(const nlohmann::json& j, const std::string& s
   const JsonReader in(j, source, json_path, kKeys);
   WaveParameters p;
   p.enabled = in.Boolean(kEnabledKey, p.enabled);
-  for (const NumberField& field : kNumberFields) {
-    p.*field.member = in.Number(field.key, p.*field.member, field.range);
-  }
+  ReadNumbers(in, kNumberFields, &p);
   p.max_frequency_factor = in.Number(kMaxFrequencyFactorKey, p.max_frequency_factor,
                                      MaxFrequencyFactorRange(p.min_frequency_factor));
-  for (const IntegerField& field : kIntegerFields) {
-    p.*field.member = static_cast<int>(in.Integer(field.key, p.*field.member, field.range));
-  }
+  ReadIntegers(in, kIntegerFields, &p);
   ValidateWaveParameters(p, source, json_path);
   return p;
 }

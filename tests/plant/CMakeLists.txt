@@ -27,6 +27,8 @@ endforeach()
 # Irregular waves: spectrum, kinematics, reproducibility and input errors (issue 13).
 uvms_add_test(plant_waves_test SOURCES waves_test.cc LIBS uvms_plant uvms_test_support)
 uvms_add_test(plant_vector_math_test SOURCES vector_math_test.cc LIBS uvms_plant)
+# The field tables of plant/parameter_fields.h (waves and ocean current keys; issue 28).
+uvms_add_test(plant_parameter_fields_test SOURCES parameter_fields_test.cc LIBS uvms_plant)
 # The second-order current (plant/ocean_current.h with acceleration_time_constant_s > 0).
 uvms_add_test(plant_ocean_current_acceleration_test SOURCES ocean_current_acceleration_test.cc
   LIBS uvms_plant uvms_test_support)
