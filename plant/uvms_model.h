@@ -64,21 +64,25 @@
 // Dynamics Algorithms, chs. 5-6). With strips, the composite inertias are general 6x6 spatial
 // matrices (X^T I X); without, the (m, c, I_c) form of the rigid bodies.
 //
+// One algorithm per file, as Pinocchio's algorithm/ (each with its equations): this class holds
+// the validated, precomputed chain (plant/algorithm/tree.h) and composes
+//   plant/algorithm/tree_kinematics.h  joint transforms, body poses
+//   plant/algorithm/rnea.h             inverse dynamics: forward pass, body forces, backward pass
+//   plant/algorithm/hydrodynamics.h    the vehicle's, the strips' and the Froude-Krylov forces
+//   plant/algorithm/crba.h             the mass matrix
+//   plant/algorithm/cholesky.h         forward dynamics' solve
+//   plant/algorithm/energy.h           kinetic and potential energy
+//
 // Every vector and matrix has 6 + n entries (num_dof()), n = the model file's links. The model is
 // immutable after construction and can be shared between threads; every call works on
 // fixed-capacity locals (plant/types.h) and allocates nothing.
 
-#include <array>
-
+#include "plant/algorithm/tree.h"
 #include "plant/kinematics.h"
 #include "plant/model_parameters.h"
 #include "plant/types.h"
 
 namespace uvms {
-
-namespace internal {
-struct TreeKinematics;  // joint transforms and body orientations of one configuration
-}  // namespace internal
 
 /// Generalised forces of one state, split by origin (all [N, N m]).
 struct DynamicsTerms {
@@ -95,11 +99,11 @@ class UvmsModel {
 
   const ModelParameters& parameters() const { return parameters_; }
   /// n, the arm's joints.
-  int num_joints() const { return num_joints_; }
+  int num_joints() const { return tree_.num_joints; }
   /// 6 + n, the size of xi, zeta and tau.
-  int num_dof() const { return kVehicleDof + num_joints_; }
+  int num_dof() const { return tree_.num_dof(); }
   /// n + 1: the vehicle (body 0) and the links (body i for link i).
-  int num_bodies() const { return num_joints_ + 1; }
+  int num_bodies() const { return tree_.num_joints + 1; }
 
   /// M(q) in zeta coordinates, rigid plus added mass; symmetric positive definite [kg, kg m,
   /// kg m^2]. Depends on the joint angles only.
@@ -146,62 +150,8 @@ class UvmsModel {
   void EndEffectorPose(const DofVector& xi, Matrix3* R_EB, Vector3* p_EE_E) const;
 
  private:
-  struct Body {
-    Matrix6 spatial_inertia;  ///< about the body origin, body axes, [lin; ang]
-    double weight_N;
-    double buoyancy_N;
-    double displaced_mass_kg;  ///< rho V = B / g = buoyancy_fraction m [kg]
-    Vector3 center_of_mass_m;
-    Vector3 center_of_buoyancy_m;
-  };
-  /// A link's strip model, precomputed (see the class comment).
-  struct Strip {
-    Matrix6 added_mass;             ///< M_A,i, link frame, [lin; ang] [kg, kg m, kg m^2]
-    Vector3 center_m;               ///< the cylinder's mid-point, where the fluid is sampled [m]
-    Vector3 axis;                   ///< e [-]
-    double cross_drag_kgpm2 = 0.0;  ///< 1/2 rho C_d D [kg/m^2]
-    double axial_drag_kgpm2 = 0.0;  ///< 1/2 rho C_ax pi D [kg/m^2]
-    int num_points = 0;
-    std::array<Vector3, kMaxGaussPoints> points_m;  ///< r_j [m]
-    std::array<double, kMaxGaussPoints> weights_m;  ///< w_j L/2 [m]
-  };
-  struct Joint {
-    Matrix3 fixed_rotation;  ///< parent -> child at q = 0
-    Vector3 origin_m;        ///< in the parent frame
-    Vector3 axis;            ///< unit, child frame
-    /// 0, 1 or 2 when axis is exactly +e_x, +e_y or +e_z, else -1: the joint's rotation then
-    /// skips the zeros of the Rodrigues form (the same bits, plant/uvms_model.cc).
-    int unit_axis = -1;
-    bool fixed_identity = false;  ///< fixed_rotation is exactly I
-  };
-
-  /// Joint i's rotation at angle q [rad], fixed_rotation * AxisRotation(axis, q).
-  Matrix3 JointRotation(int i, double q) const;
-  /// The joint transforms and the bodies' poses for the dynamics under `current`. What the
-  /// dynamics do not read is left unset: without strips, Froude-Krylov or a flow varying in space,
-  /// only the last row of each link's R_EB (its weight's direction) and the vehicle's pose.
-  internal::TreeKinematics Kinematics(const DofVector& xi, const CurrentSample& current) const;
-  /// The same from R_EV already taken, RotationZyx(xi[3], xi[4], xi[5]).
-  internal::TreeKinematics Kinematics(const DofVector& xi, const Matrix3& R_EV,
-                                      const CurrentSample& current) const;
-  DofMatrix CompositeRigidBody(const internal::TreeKinematics& kinematics) const;
-  DofMatrix CompositeSpatial(const internal::TreeKinematics& kinematics) const;
-  DofVector RecursiveNewtonEuler(const internal::TreeKinematics& kinematics, const DofVector& zeta,
-                                 const DofVector& zeta_dot, const CurrentSample& current,
-                                 bool with_inertia, DynamicsTerms* terms) const;
-
   ModelParameters parameters_;
-  int num_joints_ = 0;
-  std::array<Body, kMaxBodies> bodies_;
-  std::array<Joint, kMaxJoints> joints_;
-  Matrix6 vehicle_inertia_with_added_mass_;
-  std::array<bool, kMaxJoints> has_strip_{};  ///< link i + 1 has a strip and the switch is on
-  std::array<Strip, kMaxJoints> strips_;
-  /// Where body b samples the fluid for its drag and added mass, in its frame: the vehicle's
-  /// origin, a link's strip centre, or else its CoB [m]. The Froude-Krylov force samples at the
-  /// CoB, from the same sample when the two coincide.
-  std::array<Vector3, kMaxBodies> flow_point_m_{};
-  bool any_strip_ = false;
+  internal::Tree tree_;
 };
 
 }  // namespace uvms
