@@ -20,24 +20,11 @@
 //   g(xi)                                     weight at each CoM, buoyancy at each CoB
 //
 // Strip theory of the links (parameters().arm_hydrodynamics, links with a StripParameters; Morison
-// form per unit length, DNV-RP-C205 (2010) sec. 6.1-6.3, C_d and C_a of a circular cylinder in
-// its sec. 6.7 and 6.9). Link i's cylinder runs from r_0 = start along the unit axis e for L;
-// with P = I - e e^T and the added mass per unit length m_a = C_a rho pi D^2 / 4,
-//
-//   M_A,i = sum_j w_j L/2 m_a [P, -P S(r_j); S(r_j) P, -S(r_j) P S(r_j)]
-//                                             spatial added mass in the link frame, Gauss-Legendre
-//                                             points r_j = r_0 + L/2 (1 + s_j) e (exact: the
-//                                             integrand is quadratic in r)
-//   f_A,i = M_A,i (a_i - a_f,i) + v_r,i x* (M_A,i v_r,i)
-//                                             Kirchhoff form, as the vehicle's; v_r,i = v_i -
-//                                             [R_i^T v_f; 0] with v_f the fluid velocity at the
-//                                             strip's centre, a_f,i = [R_i^T a_f - omega_i x
-//                                             R_i^T v_f; 0]; M_A,i enters M (composite inertia)
-//   f_D,i = sum_j w_j L/2 [1/2 rho C_d D |u_n| u_n + 1/2 rho C_ax pi D |u_a| u_a e] at r_j
-//                                             cross-flow (independence principle) and axial skin
-//                                             friction on the wetted perimeter, u = v_r,lin +
-//                                             omega x r_j, u_n = P u, u_a = e.u; in the drag term
-//   T_A,i = 1/2 v_r,i^T M_A,i v_r,i           added to the kinetic energy.
+// form per unit length, DNV-RP-C205 (2010) sec. 6.1-6.3): each link's cylinder has a spatial
+// added mass M_A,i, which enters M, a Kirchhoff added-mass force f_A,i and a cross-flow and axial
+// drag f_D,i, in the velocity relative to the fluid at the strip's centre (the equations in
+// plant/algorithm/hydrodynamics.h), and T_A,i = 1/2 v_r,i^T M_A,i v_r,i adds to the kinetic
+// energy.
 //
 // Froude-Krylov (parameters().froude_krylov), the "buoyancy with effective gravity" form: every
 // body's buoyancy acts with g e_z - a_f instead of g e_z, i.e. the force in E at its CoB is

@@ -12,14 +12,25 @@
 // nu_r, linear plus quadratic drag, dissipative (Fossen 2021 eq. 6.61; seed paper eq. 6 with the
 // signs of Table 2 made consistent; d_l = 0 there).
 //
-// Links with a strip (Morison form per unit length, DNV-RP-C205 (2010) sec. 6.1-6.3, C_d and C_a
-// of a circular cylinder in its sec. 6.7 and 6.9; the strip in tree.h):
-//   f_A,i = M_A,i (a_i - a_f,i) + v_r,i x* (M_A,i v_r,i),
-//     v_r,i = v_i - [R_i^T v_f; 0], a_f,i = [R_i^T a_f - omega_i x R_i^T v_f; 0], v_f and a_f
-//     the fluid at the strip's centre (M_A,i also enters M, crba.h);
-//   f_D,i = sum_j w_j L/2 [1/2 rho C_d D |u_n| u_n + 1/2 rho C_ax pi D |u_a| u_a e] at r_j,
-//     cross-flow (independence principle) and axial skin friction on the wetted perimeter,
-//     u = v_r,lin + omega x r_j, u_n = P u, u_a = e.u.
+// Strip theory of the links (ModelParameters::arm_hydrodynamics, links with a StripParameters;
+// Morison form per unit length, DNV-RP-C205 (2010) sec. 6.1-6.3, C_d and C_a of a circular
+// cylinder in its sec. 6.7 and 6.9). Link i's cylinder runs from r_0 = start along the unit axis
+// e for L; with P = I - e e^T and the added mass per unit length m_a = C_a rho pi D^2 / 4,
+//
+//   M_A,i = sum_j w_j L/2 m_a [P, -P S(r_j); S(r_j) P, -S(r_j) P S(r_j)]
+//                                             spatial added mass in the link frame, Gauss-Legendre
+//                                             points r_j = r_0 + L/2 (1 + s_j) e (exact: the
+//                                             integrand is quadratic in r)
+//   f_A,i = M_A,i (a_i - a_f,i) + v_r,i x* (M_A,i v_r,i)
+//                                             Kirchhoff form, as the vehicle's; v_r,i = v_i -
+//                                             [R_i^T v_f; 0] with v_f the fluid velocity at the
+//                                             strip's centre, a_f,i = [R_i^T a_f - omega_i x
+//                                             R_i^T v_f; 0]; M_A,i enters M (crba.h)
+//   f_D,i = sum_j w_j L/2 [1/2 rho C_d D |u_n| u_n + 1/2 rho C_ax pi D |u_a| u_a e] at r_j
+//                                             cross-flow (independence principle) and axial skin
+//                                             friction on the wetted perimeter, u = v_r,lin +
+//                                             omega x r_j, u_n = P u, u_a = e.u; in the drag term
+//   T_A,i = 1/2 v_r,i^T M_A,i v_r,i           added to the kinetic energy (energy.h).
 //
 // Froude-Krylov (Tree::froude_krylov), buoyancy with the effective gravity g e_z - a_f: body b's
 // buoyancy gains rho V a_f at its CoB, a_f the fluid's acceleration there (Newman 1977, Marine

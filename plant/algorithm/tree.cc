@@ -123,10 +123,8 @@ void GaussLegendre(int n, double* s, double* w) {
   }
 }
 
-// A link's strip (DNV-RP-C205 (2010) sec. 6.1-6.3): the drag factors per unit length, the
-// Gauss-Legendre points r_j = r_0 + L/2 (1 + s_j) e with their weights w_j L/2, and the spatial
-// added mass M_A,i = sum_j w_j L/2 m_a [P, -P S(r_j); S(r_j) P, -S(r_j) P S(r_j)] with
-// P = I - e e^T and m_a = C_a rho pi D^2 / 4 (exact: the integrand is quadratic in r).
+// A link's strip: the drag factors per unit length, the Gauss-Legendre points and weights and the
+// spatial added mass M_A,i of the strip theory (hydrodynamics.h).
 Strip MakeStrip(const StripParameters& p, double water_density_kgpm3) {
   const double rho = water_density_kgpm3, D = p.diameter_m, L = p.length_m;
   Strip strip;
