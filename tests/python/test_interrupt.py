@@ -17,8 +17,9 @@ from conftest import SOURCE_DIR, STUDIES
 
 # compare_current, 12 controllers x 6 trials of 30 s with the arm dry: seconds of work on 2
 # threads, long enough to be interrupted after its first trials (tests/cli/resume_test.py).
+# The study's 50 s tracking window does not fit in 30 s: the window runs to the trial's end.
 OVERRIDES = {"trials": 6, "duration_s": 30.0, "hydrodynamics.arm_strips": False,
-             "hydrodynamics.froude_krylov": False}
+             "hydrodynamics.froude_krylov": False, "metrics.tracking_duration_s": 0}
 STUDY = STUDIES / "compare_current.json"
 
 CHILD = """
@@ -34,7 +35,8 @@ try:
         print("started", flush=True)
         # A minute of RK4 at 10 us substeps: a minute of work, stopped after a second.
         uvmsbench.simulate({study!r}, controller="smc_eal",
-                           overrides={{"duration_s": 60.0, "integrator.kind": "rk4",
+                           overrides={{"duration_s": 60.0, "metrics.tracking_duration_s": 0,
+                                      "integrator.kind": "rk4",
                                       "integrator.rk4.max_substep_s": 1e-5}})
 except KeyboardInterrupt:
     restored = signal.getsignal(signal.SIGINT) is signal.default_int_handler
@@ -150,6 +152,7 @@ def test_ctrl_c_stops_a_simulation(tmp_path):
 
 def test_python_keeps_its_own_handler_after_a_call():
     uvmsbench.simulate(STUDY, controller="pid", overrides={"duration_s": 0.5,
-                                                           "metrics.transient_s": 0.1})
+                                                           "metrics.transient_s": 0.1,
+                                                           "metrics.tracking_duration_s": 0})
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     assert SOURCE_DIR.exists()
