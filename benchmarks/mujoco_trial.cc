@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 namespace uvms::peer {
 namespace {

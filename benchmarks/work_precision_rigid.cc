@@ -39,7 +39,7 @@
 
 #include "benchmarks/mujoco_trial.h"
 #include "benchmarks/work_precision_table.h"
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/scaleout/arguments.h"
 #include "studies/scaleout/provenance.h"
 #include "studies/simulation/study.h"

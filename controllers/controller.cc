@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 #include "plant/kinematics.h"
 
 namespace uvms {

@@ -5,8 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/json_reader.h"
 
 namespace uvms {
 namespace {

@@ -25,8 +25,8 @@
 #include <variant>
 #include <vector>
 
+#include "common/input_error.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
 #include "plant/types.h"
 
 namespace uvms {

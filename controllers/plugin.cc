@@ -5,8 +5,8 @@
 #include <exception>
 #include <stdexcept>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 
 namespace uvms {
 namespace {
@@ -17,7 +17,7 @@ std::string DlError() {
 }
 
 // What every refusal ends with: the one line "SOURCE: PROBLEM: expected WHAT" that every refused
-// input takes (plant/input_error.h), the plugin's path as its source.
+// input takes (common/input_error.h), the plugin's path as its source.
 constexpr const char* kExpectedPlugin =
     ": expected a shared library defined with UVMS_CONTROLLER_PLUGIN (controllers/plugin.h)";
 

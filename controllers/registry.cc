@@ -4,10 +4,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/json_reader.h"
 #include "controllers/computed_torque.h"
 #include "controllers/pid.h"
 #include "controllers/sliding_mode.h"
-#include "plant/json_reader.h"
 
 namespace uvms {
 namespace {

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <variant>
 
+#include "common/json_reader.h"
 #include "integrators/cvode_integrator.h"
 #include "integrators/rk4_integrator.h"
-#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 
 namespace uvms {

@@ -51,8 +51,8 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/json_reader.h"
 
 namespace uvms {
 namespace {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 namespace uvms {
 

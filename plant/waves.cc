@@ -10,8 +10,8 @@
 #include <string_view>
 #include <utility>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "plant/vector_math.h"
 
 namespace uvms {

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "controllers/plugin.h"
 #include "controllers/registry.h"
-#include "plant/input_error.h"
 #include "plant/kinematics.h"
 #include "plant/model_parameters.h"
 #include "python/numpy_conversions.h"

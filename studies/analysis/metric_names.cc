@@ -4,8 +4,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/json_output.h"
 #include "plant/dof_vocabulary.h"
-#include "studies/analysis/json_output.h"
 
 namespace uvms {
 namespace {

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/json_reader.h"
 #include "plant/dof_sums.h"
-#include "plant/json_reader.h"
 #include "studies/analysis/spectrum.h"
 #include "studies/analysis/statistics.h"
 

@@ -29,7 +29,7 @@
 #include <utility>
 #include <vector>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 #include "plant/types.h"
 
 namespace uvms {

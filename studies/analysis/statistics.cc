@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/analysis/json_output.h"
+#include "common/json_output.h"
 
 namespace uvms {
 namespace {

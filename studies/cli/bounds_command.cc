@@ -5,11 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/cli/commands.h"
-#include "studies/scaleout/bounds.h"
 #include "studies/scaleout/files.h"
 #include "studies/scaleout/parallel.h"
+#include "studies/simulation/bounds.h"
 #include "studies/simulation/study.h"
 
 namespace uvms::cli {

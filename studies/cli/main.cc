@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "controllers/plugin.h"
 #include "controllers/registry.h"
-#include "plant/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/interrupt.h"

@@ -4,13 +4,13 @@
 #include <string>
 #include <string_view>
 
+#include "common/input_error.h"
+#include "common/json_output.h"
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/urdf_export.h"
 #include "plant/uvms_model.h"
-#include "studies/analysis/json_output.h"
 #include "studies/cli/commands.h"
 #include "studies/simulation/study.h"
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/scaleout/campaign.h"
 #include "studies/scaleout/parallel.h"

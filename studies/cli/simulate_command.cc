@@ -1,7 +1,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/scaleout/files.h"
 #include "studies/scaleout/monte_carlo.h"

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/cli/commands.h"
 #include "studies/tuning/tune_campaign.h"
 

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 namespace uvms {
 namespace {

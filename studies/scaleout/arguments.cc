@@ -2,7 +2,7 @@
 
 #include <charconv>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/scaleout/parallel.h"
 
 namespace uvms {

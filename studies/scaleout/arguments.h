@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 namespace uvms {
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 
 namespace uvms {
 namespace {

@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "plant/input_error.h"
-#include "studies/analysis/json_output.h"
+#include "common/input_error.h"
+#include "common/json_output.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/analysis/statistics.h"
 #include "studies/scaleout/parallel.h"

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/scaleout/checkpoint.h"
 #include "studies/simulation/interrupt.h"
 

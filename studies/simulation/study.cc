@@ -8,10 +8,10 @@
 #include <set>
 #include <string_view>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_output.h"
+#include "common/json_reader.h"
 #include "plant/kinematics.h"
-#include "studies/analysis/json_output.h"
 
 namespace uvms {
 namespace {

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "common/json_reader.h"
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
 #include "plant/actuation.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/json_reader.h"
 #include "plant/model_parameters.h"
 #include "plant/ocean_current.h"
 #include "plant/waves.h"
@@ -141,9 +141,9 @@ std::string FindDefaultModel(const std::string& source, const std::string& key =
 /// The waves of trial `trial`, drawn from its own `waves` stream of (seed, trial), so that
 /// switching waves on changes no other draw; empty when the study has none.
 std::optional<WaveField> TrialWaves(const Study& study, std::int64_t trial);
-/// Reads (plant/json_reader.h's ReadJsonFile) and parses a study file.
+/// Reads (common/json_reader.h's ReadJsonFile) and parses a study file.
 Study LoadStudy(const std::string& path, const ControllerRegistry& registry);
-/// A study file's JSON as written, before `--set` overrides and parsing: plant/json_reader.h's
+/// A study file's JSON as written, before `--set` overrides and parsing: common/json_reader.h's
 /// ReadJsonFile with the one description every command uses.
 nlohmann::json ReadStudyDocument(const std::string& path);
 /// Applies `--set key=value` overrides to a study document before parsing: key is a dotted

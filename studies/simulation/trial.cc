@@ -6,8 +6,8 @@
 #include <optional>
 #include <string_view>
 
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
 #include "studies/simulation/interrupt.h"

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "studies/analysis/json_output.h"
+#include "common/json_output.h"
 #include "studies/analysis/statistics.h"
 #include "studies/tuning/cost.h"
 

@@ -6,9 +6,9 @@
 #include <set>
 #include <utility>
 
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
 
 namespace uvms::tuning {
 namespace {

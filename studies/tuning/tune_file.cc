@@ -9,8 +9,8 @@
 #include <string_view>
 #include <utility>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "studies/analysis/metric_names.h"
 
 namespace uvms::tuning {

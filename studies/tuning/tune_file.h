@@ -1,7 +1,7 @@
 #pragma once
 // The tune file (schema uvmsbench.tune/1, docs/tuning.md): the study, the controller(s) to tune,
 // the subset of their tunable parameters, the cost, a training and a held-out validation range
-// of trial indices, and the NLopt algorithms. Read through plant/json_reader.h, and checked
+// of trial indices, and the NLopt algorithms. Read through common/json_reader.h, and checked
 // completely, study and search spaces included, before any trial runs.
 
 #include <cstdint>

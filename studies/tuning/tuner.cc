@@ -5,9 +5,9 @@
 #include <limits>
 #include <utility>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
-#include "studies/analysis/json_output.h"
+#include "common/input_error.h"
+#include "common/json_output.h"
+#include "common/json_reader.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/trial.h"

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "studies/simulation/study.h"
 
 namespace uvms {

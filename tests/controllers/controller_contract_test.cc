@@ -18,10 +18,10 @@
 #include <tuple>
 #include <vector>
 
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "controllers/registry.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/xi_form.h"
 #include "tests/controllers/controller_testing.h"

@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
+#include "common/input_error.h"
 #include "controllers/computed_torque.h"
 #include "controllers/pid.h"
 #include "controllers/plugin.h"
 #include "controllers/sliding_mode.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
 #include "tests/controllers/controller_testing.h"
 
 namespace uvms {

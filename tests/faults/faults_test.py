@@ -392,7 +392,7 @@ def case_plugin_refused(a):
 
 def case_plugin_refusal_says_what_was_expected(a):
     """FINDING (issue 11, bad input): every refused input is one line FILE: POINTER: VALUE:
-    expected WHAT (plant/input_error.h FormatInputError), but the plugin loader's lines
+    expected WHAT (common/input_error.h FormatInputError), but the plugin loader's lines
     (controllers/plugin.cc LoadControllerPlugin) name the plugin and the problem without saying
     what was expected. Expected: the same form, "expected ..." included."""
     with tempfile.TemporaryDirectory() as tmp:

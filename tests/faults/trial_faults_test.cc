@@ -7,8 +7,8 @@
 #include <cmath>
 #include <string>
 
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/json_reader.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/simulation/study.h"
 #include "studies/simulation/trial.h"

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 #include "plant/model_parameters.h"
 #include "plant/uvms_model.h"
 #include "tests/fuzz/fuzz_support.h"

@@ -15,9 +15,9 @@
 #include <memory>
 #include <string>
 
+#include "common/json_reader.h"
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
-#include "plant/json_reader.h"
 #include "plant/ocean_current.h"
 #include "plant/random.h"
 #include "plant/uvms_model.h"

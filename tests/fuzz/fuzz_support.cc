@@ -7,7 +7,7 @@
 #include <system_error>
 #include <typeinfo>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 
 namespace uvms::fuzz {
 

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/json_reader.h"
 #include "controllers/registry.h"
-#include "plant/json_reader.h"
 #include "studies/tuning/tune_file.h"
 #include "tests/fuzz/fuzz_support.h"
 

@@ -15,10 +15,10 @@
 #include <utility>
 #include <vector>
 
+#include "common/input_error.h"
 #include "integrators/cvode_integrator.h"
 #include "integrators/plant_integrator.h"
 #include "integrators/rk4_integrator.h"
-#include "plant/input_error.h"
 #include "plant/kinematics.h"
 #include "plant/waves.h"
 #include "tests/integrators/integrator_testing.h"

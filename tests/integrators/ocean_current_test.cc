@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {

@@ -2,7 +2,7 @@
 // exact one-line message "FILE: POINTER: VALUE: expected WHAT", so that a changed message fails
 // here before it reaches a user.
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 #include <string>
 #include <string_view>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 
 namespace uvms {
 namespace {

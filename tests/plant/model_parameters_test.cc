@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
 #include "plant/uvms_model.h"
 #include "tests/plant/plant_testing.h"
 

@@ -21,8 +21,8 @@
 #include <utility>
 #include <vector>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "plant/ocean_current.h"
 #include "tests/support/allocation_counter.h"
 

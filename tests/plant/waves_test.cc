@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {

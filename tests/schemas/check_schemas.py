@@ -222,7 +222,7 @@ def reader_sites(root):
     for folder in SOURCE_FOLDERS:
         for path in sorted((root / folder).rglob("*.cc")) + sorted((root / folder).rglob("*.h")):
             rel = str(path.relative_to(root))
-            if rel.startswith("plant/json_reader."):
+            if rel.startswith("common/json_reader."):
                 continue
             for number, line in enumerate(path.read_text().splitlines(), start=1):
                 code = line.split("//")[0]

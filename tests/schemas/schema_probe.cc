@@ -24,8 +24,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/json_reader.h"
 #include "controllers/registry.h"
-#include "plant/json_reader.h"
 #include "plant/model_parameters.h"
 #include "studies/simulation/study.h"
 #include "studies/tuning/tune_file.h"

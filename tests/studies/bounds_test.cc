@@ -1,7 +1,7 @@
 // The matched-disturbance bound d = J Mhat^-1 (tau_true - tau_nominal) and the noise level of s
 // (studies/bounds.h): hand-worked cases, Fossen's current terms, a finite-difference check of the
 // sigma_s linearisation, the study-level wiring and determinism.
-#include "studies/scaleout/bounds.h"
+#include "studies/simulation/bounds.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
 #include "studies/cli/commands.h"

@@ -12,7 +12,7 @@
 #include <random>
 #include <string>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "studies/scaleout/parallel.h"
 
 namespace uvms {

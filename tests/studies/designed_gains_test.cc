@@ -9,7 +9,7 @@
 #include <string>
 
 #include "controllers/registry.h"
-#include "studies/scaleout/bounds.h"
+#include "studies/simulation/bounds.h"
 #include "studies/simulation/study.h"
 
 namespace uvms {

@@ -14,8 +14,8 @@
 #include <set>
 #include <string>
 
+#include "common/input_error.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
 #include "plant/model_parameters.h"
 #include "studies/analysis/metric_names.h"
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "plant/json_reader.h"
-#include "studies/analysis/json_output.h"
+#include "common/json_output.h"
+#include "common/json_reader.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/analysis/statistics.h"
 

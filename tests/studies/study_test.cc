@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "controllers/registry.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/input_error.h"
 #include "plant/model_parameters.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/simulation/trial.h"

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <string>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {

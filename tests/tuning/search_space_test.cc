@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/input_error.h"
 #include "controllers/registry.h"
-#include "plant/input_error.h"
 #include "tests/tuning/tuning_test_support.h"
 
 namespace uvms::tuning {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "controllers/registry.h"
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/study.h"
 #include "studies/tuning/report.h"

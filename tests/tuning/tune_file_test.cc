@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
 #include "controllers/registry.h"
-#include "plant/input_error.h"
 #include "studies/simulation/study.h"
 #include "tests/tuning/tuning_test_support.h"
 

@@ -1,4 +1,4 @@
-#include "plant/input_error.h"
+#include "common/input_error.h"
 
 namespace uvms {
 

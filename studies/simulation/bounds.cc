@@ -1,4 +1,4 @@
-#include "studies/scaleout/bounds.h"
+#include "studies/simulation/bounds.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -11,11 +11,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/json_output.h"
+#include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
-#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
-#include "studies/analysis/json_output.h"
 #include "studies/analysis/statistics.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/trial.h"

@@ -1,4 +1,4 @@
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 #include <sys/stat.h>
 

@@ -1,4 +1,4 @@
-#include "studies/analysis/json_output.h"
+#include "common/json_output.h"
 
 #include <cmath>
 

@@ -21,7 +21,7 @@
 #include <string>
 #include <string_view>
 
-#include "plant/input_error.h"
+#include "common/input_error.h"
 #include "plant/types.h"
 
 namespace uvms {
