@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(uvmsbench VERSION 0.1.0 LANGUAGES C CXX)
 
 # One library target per folder; dependencies point one way:
-#   plant <- controllers, plant <- integrators, {controllers, integrators} <- studies
+#   common <- plant <- controllers, plant <- integrators, {controllers, integrators} <- studies
 #   benchmarks and tests come last.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -88,6 +88,7 @@ function(uvms_install_headers)
   install(FILES ${headers} DESTINATION ${UVMS_INSTALL_INCLUDEDIR}/${folder})
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(controllers)
 add_subdirectory(integrators)

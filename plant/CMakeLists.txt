@@ -1,13 +1,13 @@
 # uvms_plant: parameters, kinematics, dynamics, hydrodynamics, restoring forces, currents.
 # Knows nothing of SUNDIALS or of any controller.
-add_library(uvms_plant input_error.cc json_reader.cc kinematics.cc model_parameters.cc
+add_library(uvms_plant kinematics.cc model_parameters.cc
   ocean_current.cc random.cc urdf_export.cc uvms_model.cc xi_form.cc)
 target_sources(uvms_plant PRIVATE actuation.cc)  # thrusters and joint actuators (issue 12)
 target_sources(uvms_plant PRIVATE waves.cc)  # JONSWAP irregular waves (issue 13)
 target_include_directories(uvms_plant PUBLIC $<BUILD_INTERFACE:${UVMS_SOURCE_ROOT}>
   $<INSTALL_INTERFACE:${UVMS_INSTALL_INCLUDEDIR}>)
 target_compile_features(uvms_plant PUBLIC cxx_std_20)
-target_link_libraries(uvms_plant PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(uvms_plant PUBLIC uvms_common Eigen3::Eigen nlohmann_json::nlohmann_json)
 # The source tree, for the tests and the last place the data is looked for
 # (studies/simulation/study.h, DataDirectories): a build-tree path, so never exported.
 target_compile_definitions(uvms_plant PUBLIC

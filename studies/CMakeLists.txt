@@ -3,8 +3,8 @@
 #   reference   (plant)                       trajectories: the desired xi_d(t) and its rates
 #   analysis    (plant)                       metrics, spectrum, statistics of a trace
 #   simulation  (reference, analysis,         study files, the sampled-data trial loop,
-#                controllers, integrators)    trace CSV
-#   scaleout    (simulation; MPI)             parallel map, Monte Carlo, result tables, bounds
+#                controllers, integrators)    trace CSV, the disturbance bounds
+#   scaleout    (simulation; MPI)             parallel map, Monte Carlo, result tables, campaigns
 #   tuning      (scaleout; NLopt)             search space, optimizer, tune files, tuner
 #   cli         (tuning, scaleout)            the `uvmsbench` commands; main.cc on top
 #

@@ -7,6 +7,7 @@
 
 #include "common/input_error.h"
 #include "studies/cli/commands.h"
+#include "studies/scaleout/disturbance_trials.h"
 #include "studies/scaleout/files.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/bounds.h"

@@ -1,6 +1,7 @@
 # uvms_simulation: study files and the sampled-data trial loop, composing the plant, a
-# controller and an integrator.
-add_library(uvms_simulation study.cc trial.cc interrupt.cc)
+# controller and an integrator; the disturbance a sliding-mode gain must exceed along a study's
+# reference (bounds.cc).
+add_library(uvms_simulation study.cc trial.cc interrupt.cc bounds.cc)
 target_link_libraries(uvms_simulation PUBLIC uvms_reference uvms_analysis uvms_controllers
   uvms_integrators)
 # Where an installed program finds its data: <prefix>/bin/uvmsbench -> <prefix>/share/uvmsbench

@@ -17,7 +17,6 @@
 #include "plant/kinematics.h"
 #include "plant/random.h"
 #include "studies/analysis/statistics.h"
-#include "studies/scaleout/parallel.h"
 #include "studies/simulation/trial.h"
 
 namespace uvms {
@@ -129,42 +128,41 @@ DofVector SurfaceNoiseStd(const Reference& reference, const DofVector& c,
   return variance.cwiseSqrt();
 }
 
-DisturbanceBounds ComputeDisturbanceBounds(const Study& study, const ControllerRegistry& registry,
-                                           std::int64_t trials, int threads) {
-  if (trials < 1) throw std::invalid_argument("trials must be >= 1: " + std::to_string(trials));
-  if (threads < 1) throw std::invalid_argument("threads must be >= 1: " + std::to_string(threads));
-  const TrialRunner runner(study, registry);
+std::string TrialDisturbanceBytes(const Study& study, const TrialRunner& runner,
+                                  std::int64_t trial) {
+  std::unique_ptr<const UvmsModel> perturbed;
+  if (study.realism.mismatch_enabled) {
+    perturbed = std::make_unique<const UvmsModel>(runner.NominalParameters(trial));
+  }
+  const UvmsModel& nominal = perturbed ? *perturbed : runner.plant();
+  const OceanCurrent current(study.current, study.duration_s,
+                             RandomStream(study.seed, static_cast<std::uint64_t>(trial),
+                                          RandomPurpose::kOceanCurrent));
+  const std::optional<WaveField> waves = TrialWaves(study, trial);
+  const std::vector<DofVector> d = DisturbanceAlongReference(study, runner.plant(), nominal,
+                                                             &current, waves ? &*waves : nullptr);
+  const std::size_t sample_bytes = static_cast<std::size_t>(runner.plant().num_dof()) *
+                                   sizeof(double);
+  std::string bytes(d.size() * sample_bytes, '\0');
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const DofVector magnitude = d[k].cwiseAbs();
+    std::memcpy(bytes.data() + k * sample_bytes, magnitude.data(), sample_bytes);
+  }
+  return bytes;
+}
+
+DisturbanceBounds PoolDisturbanceBounds(const Study& study,
+                                        const std::vector<std::string>& per_trial) {
   const std::int64_t n = study.num_samples();
   DisturbanceBounds bounds;
   bounds.study = study.name;
   bounds.source = study.source;
-  bounds.trials = trials;
+  bounds.trials = static_cast<std::int64_t>(per_trial.size());
   bounds.samples_per_trial = n;
   bounds.dofs = study.Vocabulary();
   const int num_dof = bounds.dofs.size();
   const std::size_t sample_bytes = static_cast<std::size_t>(num_dof) * sizeof(double);
-
-  // Each trial's |d| travels as raw doubles, so that threads and ranks hand back exact bits.
-  const std::vector<std::string> per_trial =
-      parallel::DistributedMap(trials, threads, [&](std::int64_t trial) {
-        std::unique_ptr<const UvmsModel> perturbed;
-        if (study.realism.mismatch_enabled) {
-          perturbed = std::make_unique<const UvmsModel>(runner.NominalParameters(trial));
-        }
-        const UvmsModel& nominal = perturbed ? *perturbed : runner.plant();
-        const OceanCurrent current(study.current, study.duration_s,
-                                   RandomStream(study.seed, static_cast<std::uint64_t>(trial),
-                                                RandomPurpose::kOceanCurrent));
-        const std::optional<WaveField> waves = TrialWaves(study, trial);
-        const std::vector<DofVector> d = DisturbanceAlongReference(
-            study, runner.plant(), nominal, &current, waves ? &*waves : nullptr);
-        std::string bytes(d.size() * sample_bytes, '\0');
-        for (std::size_t k = 0; k < d.size(); ++k) {
-          const DofVector magnitude = d[k].cwiseAbs();
-          std::memcpy(bytes.data() + k * sample_bytes, magnitude.data(), sample_bytes);
-        }
-        return bytes;
-      });
+  const std::int64_t trials = bounds.trials;
 
   std::vector<std::vector<double>> pooled(num_dof);
   for (std::vector<double>& x : pooled) x.reserve(static_cast<std::size_t>(trials * n));

@@ -36,11 +36,11 @@
 #include <string>
 #include <vector>
 
-#include "controllers/registry.h"
 #include "plant/ocean_current.h"
 #include "plant/reference.h"
 #include "plant/uvms_model.h"
 #include "studies/simulation/study.h"
+#include "studies/simulation/trial.h"
 
 namespace uvms {
 
@@ -100,13 +100,18 @@ std::vector<DofVector> DisturbanceAlongReference(const Study& study, const UvmsM
 DofVector SurfaceNoiseStd(const Reference& reference, const DofVector& c,
                           const DofVector& xi_noise_std, const DofVector& zeta_noise_std);
 
-/// Trials 0..trials-1 of the study, each with its ocean current (as TrialRunner::Run draws it)
-/// and its nominal model (TrialRunner::NominalParameters), on `threads` threads (and the MPI
-/// ranks, when started by mpirun). The result does not depend on `threads`. Throws
-/// std::invalid_argument for trials < 1 or threads < 1, std::domain_error if the reference meets
-/// the Euler singularity.
-DisturbanceBounds ComputeDisturbanceBounds(const Study& study, const ControllerRegistry& registry,
-                                           std::int64_t trials, int threads = 1);
+/// |d| of trial `trial` at every control sample, with its ocean current (as TrialRunner::Run
+/// draws it) and its nominal model (TrialRunner::NominalParameters): num_dof raw doubles per
+/// sample, so that threads and ranks hand back exact bits (ComputeDisturbanceBounds,
+/// studies/scaleout/disturbance_trials.h, runs the trials). Throws std::domain_error if the
+/// reference meets the Euler singularity.
+std::string TrialDisturbanceBytes(const Study& study, const TrialRunner& runner,
+                                  std::int64_t trial);
+
+/// The bounds of trials 0..K-1 from their TrialDisturbanceBytes, in trial order, and sigma_s of
+/// every controller with a per-DOF "c" along the study's reference.
+DisturbanceBounds PoolDisturbanceBounds(const Study& study,
+                                        const std::vector<std::string>& per_trial);
 
 /// Schema "uvmsbench.bounds/1": schema, study, source, trials, samples_per_trial, dofs, units,
 /// d_abs {p50, p99, max}, d_abs_max_per_trial, sigma_s {label: {c, p50, max}}, formula.

@@ -1,6 +1,7 @@
 // The matched-disturbance bound d = J Mhat^-1 (tau_true - tau_nominal) and the noise level of s
 // (studies/bounds.h): hand-worked cases, Fossen's current terms, a finite-difference check of the
 // sigma_s linearisation, the study-level wiring and determinism.
+#include "studies/scaleout/disturbance_trials.h"
 #include "studies/simulation/bounds.h"
 
 #include <gtest/gtest.h>

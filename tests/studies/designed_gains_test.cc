@@ -9,6 +9,7 @@
 #include <string>
 
 #include "controllers/registry.h"
+#include "studies/scaleout/disturbance_trials.h"
 #include "studies/simulation/bounds.h"
 #include "studies/simulation/study.h"
 
