@@ -1,9 +1,8 @@
 #pragma once
 // Writing numbers into result tables: the JSON spellings every table shares.
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
-
-#include "plant/types.h"
 
 namespace uvms {
 
@@ -11,7 +10,12 @@ namespace uvms {
 /// table writes a metric that could not be computed.
 nlohmann::json FiniteOrNull(double x);
 
-/// The 6 + n entries of v as a JSON array.
-nlohmann::json ToJsonArray(const DofVector& v);
+/// The entries of the vector v (e.g. the 6 + n of a DofVector) as a JSON array.
+template <typename Derived>
+nlohmann::json ToJsonArray(const Eigen::DenseBase<Derived>& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  return out;
+}
 
 }  // namespace uvms

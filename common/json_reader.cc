@@ -427,25 +427,6 @@ double JsonReader::CheckedElement(std::string_view key, const json& array, int i
   return element.get<double>();
 }
 
-DofVector JsonReader::Vector(std::string_view key, int n, const Range& range,
-                             std::string_view order) const {
-  const json& value = Required(key);
-  CheckArray(key, value, n, order, /*one_allowed=*/false, range);
-  DofVector out(n);
-  for (int i = 0; i < n; ++i) out[i] = CheckedElement(key, value, i, range);
-  return out;
-}
-
-DofVector JsonReader::OneOrN(std::string_view key, int n, const Range& range,
-                             std::string_view order) const {
-  const json& value = Required(key);
-  if (value.is_number()) return DofVector::Constant(n, CheckedNumber(key, value, range));
-  CheckArray(key, value, n, order, /*one_allowed=*/true, range);
-  DofVector out(n);
-  for (int i = 0; i < n; ++i) out[i] = CheckedElement(key, value, i, range);
-  return out;
-}
-
 json ReadJsonFile(const std::string& path, std::string_view what) {
   const auto unreadable = [&](int error) {
     return InputError(FormatInputError(

@@ -12,6 +12,7 @@
 // carrying the bound and its unit. Typed reads come in two forms: with a fallback (the key may
 // be missing) and without (the key is required).
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -22,11 +23,15 @@
 #include <string_view>
 
 #include "common/input_error.h"
-#include "plant/types.h"
 
 namespace uvms {
 
 using Keys = std::span<const std::string_view>;
+
+/// n numbers read at run time, in storage for MaxN (Eigen's MaxRows: a DofVector is
+/// VectorUpTo<kMaxDof>); Eigen::Dynamic, the default, holds them on the heap.
+template <int MaxN = Eigen::Dynamic>
+using VectorUpTo = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxN, 1>;
 
 /// Shortest text that reads back as the same double ("100", "0.1", "1e-06"); NaN and the
 /// infinities spelled "nan", "inf", "-inf" (JSON has no literal for them). The one number
@@ -210,15 +215,35 @@ class JsonReader {
     return Has(key) ? OneOrN<N>(key, range, order) : fallback;
   }
 
-  /// Runtime-sized forms of Vector and OneOrN for n <= kMaxDof entries (per-DOF values of a
-  /// 6 + n plant, the n joints of an arm): the message names n as the expected length.
-  DofVector Vector(std::string_view key, int n, const Range& range,
-                   std::string_view order = "") const;
-  DofVector OneOrN(std::string_view key, int n, const Range& range,
-                   std::string_view order = "") const;
-  DofVector OneOrN(std::string_view key, int n, const DofVector& fallback, const Range& range,
-                   std::string_view order = "") const {
-    return Has(key) ? OneOrN(key, n, range, order) : fallback;
+  /// Runtime-sized forms of Vector and OneOrN for n <= MaxN entries (per-DOF values of a
+  /// 6 + n plant, the n joints of an arm): the message names n as the expected length. The
+  /// fallback form returns the fallback's type (a DofVector for a DofVector); the others a
+  /// VectorUpTo<MaxN>, on the heap unless MaxN is given.
+  template <int MaxN = Eigen::Dynamic>
+  VectorUpTo<MaxN> Vector(std::string_view key, int n, const Range& range,
+                          std::string_view order = "") const {
+    const nlohmann::json& value = Required(key);
+    CheckArray(key, value, n, order, /*one_allowed=*/false, range);
+    VectorUpTo<MaxN> out(n);
+    for (int i = 0; i < n; ++i) out[i] = CheckedElement(key, value, i, range);
+    return out;
+  }
+  template <int MaxN = Eigen::Dynamic>
+  VectorUpTo<MaxN> OneOrN(std::string_view key, int n, const Range& range,
+                          std::string_view order = "") const {
+    const nlohmann::json& value = Required(key);
+    if (value.is_number()) {
+      return VectorUpTo<MaxN>::Constant(n, CheckedNumber(key, value, range));
+    }
+    CheckArray(key, value, n, order, /*one_allowed=*/true, range);
+    VectorUpTo<MaxN> out(n);
+    for (int i = 0; i < n; ++i) out[i] = CheckedElement(key, value, i, range);
+    return out;
+  }
+  template <int MaxN>
+  VectorUpTo<MaxN> OneOrN(std::string_view key, int n, const VectorUpTo<MaxN>& fallback,
+                          const Range& range, std::string_view order = "") const {
+    return Has(key) ? OneOrN<MaxN>(key, n, range, order) : fallback;
   }
 
   /// The checks behind Number and Vector, for a value the caller already holds: `value` must be
