@@ -17,6 +17,7 @@
 #include <string_view>
 
 #include "common/input_error.h"
+#include "plant/types.h"
 
 namespace uvms {
 namespace {
