@@ -12,8 +12,8 @@
 #include <string>
 #include <string_view>
 
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
 
 namespace uvms {
 

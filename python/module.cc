@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "common/input_error.h"
+#include "common/json_reader.h"
 #include "controllers/plugin.h"
 #include "controllers/registry.h"
-#include "plant/input_error.h"
-#include "plant/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/model_parameters.h"
 #include "python/numpy_conversions.h"
@@ -97,7 +97,7 @@ struct StudyInput {
 };
 
 // A Python value as JSON. pybind11_json converts by recursion, so a value nested deeper than
-// the JSON reader's limit (kMaxJsonDepth, plant/json_reader.h) is refused first, by an iterative
+// the JSON reader's limit (kMaxJsonDepth, common/json_reader.h) is refused first, by an iterative
 // walk, with the reader's message: the same input as a file and as a dict meets the same limit.
 nlohmann::json JsonFromPython(const py::handle& value, const std::string& source) {
   std::vector<std::pair<py::handle, int>> pending{{value, 0}};

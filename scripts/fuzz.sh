@@ -47,7 +47,7 @@ dicts="$build_dir/fuzz/dicts"
 # level). A recursive json dump overflows the 8 MiB stack at about 12,400 levels in this build
 # (clang -O1, ASan and UBSan; 25 KB of input) and at 52,356 in the Release build (issue 28,
 # measured), so the old 16 KiB of study and 8 KiB of tune could never show that crash. The
-# readers refuse more than 64 levels (plant/json_reader.h), which a few hundred bytes reach; the
+# readers refuse more than 64 levels (common/json_reader.h), which a few hundred bytes reach; the
 # length is there so that a JSON path that bypasses that limit still shows as a crash. The seeds
 # are at most 34 KB; libFuzzer grows inputs only as far as they add coverage.
 declare -A max_len=([study]=131072 [tune]=131072 [model]=131072)

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "plant/json_reader.h"
+#include "common/json_reader.h"
 
 extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
 

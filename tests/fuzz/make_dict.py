@@ -46,7 +46,7 @@ JSON_TOKENS = [
     "\"\\ud800\"", "\"\\uDFFF\"", "/*", "//",
 ]
 # Runs of nesting (issue 28: 100,000 nested arrays crashed the program; the readers refuse more
-# than kMaxJsonDepth = 64 levels, plant/json_reader.h). libFuzzer keeps dictionary words of at
+# than kMaxJsonDepth = 64 levels, common/json_reader.h). libFuzzer keeps dictionary words of at
 # most 64 bytes, so one insertion into any array or object passes the limit, and a few reach the
 # depths at which a reader without it would overflow the stack.
 NESTING_TOKENS = ["[" * 64, "]" * 64, "{\"a\":" * 12, "}" * 64, "[{\"a\":" * 9, "[[[[[[[[", "]]]]]]]]"]
