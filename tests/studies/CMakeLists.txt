@@ -4,7 +4,7 @@ uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
   LIBS uvms_reference uvms_test_support)
 uvms_add_test(studies_metrics_test SOURCES metrics_test.cc LIBS uvms_analysis)
 uvms_add_test(studies_statistics_test SOURCES statistics_test.cc LIBS uvms_analysis)
-uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_cli)
+uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_designed_gains_test SOURCES designed_gains_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_study_test SOURCES study_test.cc LIBS uvms_simulation)
 uvms_add_test(studies_checkpoint_test SOURCES checkpoint_test.cc LIBS uvms_scaleout)

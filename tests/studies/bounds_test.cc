@@ -15,7 +15,6 @@
 #include "common/json_reader.h"
 #include "plant/kinematics.h"
 #include "plant/random.h"
-#include "studies/cli/commands.h"
 #include "studies/simulation/trial.h"
 
 namespace uvms {
@@ -339,15 +338,8 @@ TEST(BoundsTest, RefusesNonPositiveTrials) {
   const Study study = Parse(SmallStudy(), registry);
   EXPECT_THROW(ComputeDisturbanceBounds(study, registry, 0), std::invalid_argument);
   EXPECT_THROW(ComputeDisturbanceBounds(study, registry, 2, 0), std::invalid_argument);
-  for (const std::string bad : {"0", "-3", "2x", ""}) {
-    cli::Arguments args({"study.json", "--trials", bad});
-    try {
-      cli::RunBoundsCommand(args, registry);
-      ADD_FAILURE() << "accepted --trials " << bad;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("--trials"), std::string::npos) << e.what();
-    }
-  }
+  // The command's refusal of --trials 0, -3, 2x and "" is a bad-input case each
+  // (tests/bad_inputs/cases/bounds_trials_*.case): this test stays below the CLI.
 }
 
 }  // namespace
