@@ -396,6 +396,53 @@ def study_schema(registry):
 
 # ---- Tune files ------------------------------------------------------------------------------
 
+def tune_cost():
+    """The cost of a tuning: weights, constraints, penalties, references."""
+    return obj("the cost (docs/tuning.md)", {
+        "weights": {**ref("metric_map"),
+                    "description": "{metric: weight >= 0}, at least one positive [-]",
+                    "minProperties": 1},
+        "constraints": {"type": "array", "items": ref("constraint"),
+                        "description": "bounds on metrics"},
+        "failure_penalty": number("cost of a failed trial", "-", 1, 1e12),
+        "constraint_penalty": number("weight of a violated constraint", "-", 0, 1e12),
+        "references": {**ref("metric_map"),
+                       "description": "{metric: reference > 0} each term is divided by "
+                                      "[the metric's unit]"},
+    })
+
+
+def tune_algorithm():
+    """The optimiser: NLopt's global and local phases and their budgets."""
+    algorithm_name = {"description": "an NLopt algorithm, or \"none\" (also null) to skip the "
+                                     "phase", "type": ["string", "null"]}
+    return obj("the optimiser (NLopt)", {
+        "global": algorithm_name,
+        "local": algorithm_name,
+        "global_evaluations": integer("objective calls of the global phase", "-", 0, 100000),
+        "local_evaluations": integer("objective calls of the local phase", "-", 0, 100000),
+        "xtol_rel": number("relative tolerance on the parameters", "-", 0, 1),
+        "ftol_rel": number("relative tolerance on the cost", "-", 0, 1),
+        "local_initial_step": number("initial step of the local phase, in the scaled box",
+                                     "-", 1e-6, 1),
+        "seed": integer("the optimiser's seed", "-", 0),
+    })
+
+
+def tune_pareto(metric):
+    """A sweep of the trade-off between two metrics."""
+    return obj("a sweep of the trade-off between two metrics", {
+        "metric": metric,
+        "y_metric": metric,
+        "weights": {"type": "array", "minItems": 1, "items": {"type": "number", "minimum": 0},
+                    "description": "weights of metric against y_metric [-]"},
+        "bounds": {"type": "array", "minItems": 1,
+                   "items": {"type": "number", "exclusiveMinimum": 0},
+                   "description": "bounds on metric, instead of weights [the metric's unit]"},
+        "local_evaluations": integer("objective calls of each sweep point", "-", 1, 100000),
+    })
+
+
 def tune_schema(registry):
     names = [entry["name"] for entry in registry]
     metric = string("a metric name, e.g. rms_position_error_m (`uvmsbench simulate` prints them "
@@ -420,8 +467,6 @@ def tune_schema(registry):
         "metric_map": {"type": "object", "description": "{metric: number}",
                        "additionalProperties": {"type": "number", "minimum": 0}},
     }
-    algorithm_name = {"description": "an NLopt algorithm, or \"none\" (also null) to skip the "
-                                     "phase", "type": ["string", "null"]}
     properties = {
         "$schema": dollar_schema(),
         "schema": {"const": "uvmsbench.tune/1", "description": "format version"},
@@ -441,41 +486,11 @@ def tune_schema(registry):
         "per_dof": {"description": "false: one value for all DOFs; \"groups\": translation, "
                                    "rotation, joints; true: each DOF",
                     "enum": [False, True, "groups"]},
-        "cost": obj("the cost (docs/tuning.md)", {
-            "weights": {**ref("metric_map"),
-                        "description": "{metric: weight >= 0}, at least one positive [-]",
-                        "minProperties": 1},
-            "constraints": {"type": "array", "items": ref("constraint"),
-                            "description": "bounds on metrics"},
-            "failure_penalty": number("cost of a failed trial", "-", 1, 1e12),
-            "constraint_penalty": number("weight of a violated constraint", "-", 0, 1e12),
-            "references": {**ref("metric_map"),
-                           "description": "{metric: reference > 0} each term is divided by "
-                                          "[the metric's unit]"},
-        }),
+        "cost": tune_cost(),
         "training_trials": ref("trial_range"),
         "validation_trials": ref("trial_range"),
-        "algorithm": obj("the optimiser (NLopt)", {
-            "global": algorithm_name,
-            "local": algorithm_name,
-            "global_evaluations": integer("objective calls of the global phase", "-", 0, 100000),
-            "local_evaluations": integer("objective calls of the local phase", "-", 0, 100000),
-            "xtol_rel": number("relative tolerance on the parameters", "-", 0, 1),
-            "ftol_rel": number("relative tolerance on the cost", "-", 0, 1),
-            "local_initial_step": number("initial step of the local phase, in the scaled box",
-                                         "-", 1e-6, 1),
-            "seed": integer("the optimiser's seed", "-", 0),
-        }),
-        "pareto": obj("a sweep of the trade-off between two metrics", {
-            "metric": metric,
-            "y_metric": metric,
-            "weights": {"type": "array", "minItems": 1, "items": {"type": "number", "minimum": 0},
-                        "description": "weights of metric against y_metric [-]"},
-            "bounds": {"type": "array", "minItems": 1,
-                       "items": {"type": "number", "exclusiveMinimum": 0},
-                       "description": "bounds on metric, instead of weights [the metric's unit]"},
-            "local_evaluations": integer("objective calls of each sweep point", "-", 1, 100000),
-        }),
+        "algorithm": tune_algorithm(),
+        "pareto": tune_pareto(metric),
     }
     defs["constraint"] = obj("a bound on a metric's mean (or on every trial's, statistic max), or "
                              "on its ratio to another metric", {
@@ -521,7 +536,20 @@ def vec_value(n, lower=None, upper=None):
     return {"type": "array", "items": num_value(lower, upper), "minItems": n, "maxItems": n}
 
 
-def model_schema():
+def six_units(translation, rotation):
+    """The unit of a [lin; ang] 6-vector: `translation` three times, then `rotation`."""
+    return {"const": [translation] * 3 + [rotation] * 3}
+
+
+def column(unit, what):
+    """A quantity whose value is a list of numbers in `unit`, its source optional."""
+    return quantity(what, unit, {"type": "array", "items": {"type": "number"}},
+                    source_required=False)
+
+
+def model_defs():
+    """The $defs the model's sections share: positions, axes, inertia, mass, actuator dynamics,
+    the thrust curve and limits."""
     position = quantity("a position", "m", vec_value(3, -100, 100))
     axis = quantity("a unit vector", "-", vec_value(3, -1, 1))
     inertia = quantity("inertia tensor about the centre of mass, symmetric positive definite",
@@ -529,9 +557,6 @@ def model_schema():
                                   "items": vec_value(3, -1e6, 1e6)})
     buoyancy = quantity("buoyancy as a fraction of the weight", "-", num_value(0, 100))
     mass = quantity("mass", "kg", num_value(0, 1e6, True))
-    six_units = lambda t, r: {"const": [t, t, t, r, r, r]}  # noqa: E731
-    column = lambda unit, what: quantity(what, unit, {"type": "array", "items": {"type": "number"}},
-                                         source_required=False)  # noqa: E731
     dynamics = obj("actuator dynamics: {\"kind\": \"none\"}, {\"kind\": \"first_order\", "
                    "\"time_constant\"} or (thrusters) {\"kind\": \"transfer_function\", "
                    "\"numerator\", \"denominator\", \"source\"}", {
@@ -554,9 +579,13 @@ def model_schema():
     thrust_limits = quantity("[min, max] with min <= 0 < max: the largest reverse thrust as a "
                              "signed value, then the largest forward thrust", "N",
                              vec_value(2, -1e6, 1e6))
-    defs = {"position": position, "unit_vector": axis, "inertia": inertia,
+    return {"position": position, "unit_vector": axis, "inertia": inertia,
             "buoyancy_fraction": buoyancy, "mass": mass, "dynamics": dynamics, "curve": curve,
             "thrust_limits": thrust_limits}
+
+
+def link_schema():
+    """A link of the arm, with its joint and its strip model."""
     coefficient = quantity("a hydrodynamic coefficient", "-", num_value(0, 100))
     strip = obj("the link's strip model: a cylinder of cross-flow and axial drag and cross-flow "
                 "added mass (docs/hydrodynamics.md)", {
@@ -572,7 +601,7 @@ def model_schema():
         "note": string("free text"),
     }, required=["diameter", "length", "start", "axis", "drag_coefficient",
                  "axial_drag_coefficient", "added_mass_coefficient"])
-    link = obj("a link and the joint that carries it", {
+    return obj("a link and the joint that carries it", {
         "name": string("the link's name"),
         "joint": obj("the joint", {
             "name": string("an identifier [A-Za-z_][A-Za-z0-9_]* other than x, y, z, phi, theta, "
@@ -590,7 +619,11 @@ def model_schema():
         "strip": strip,
     }, required=["joint", "mass", "center_of_mass", "inertia", "buoyancy_fraction",
                  "center_of_buoyancy"])
-    vehicle = obj("the vehicle body", {
+
+
+def vehicle_schema():
+    """The vehicle body: its mass, inertia, buoyancy, added mass and drag."""
+    return obj("the vehicle body", {
         "mass": ref("mass"),
         "inertia": ref("inertia"),
         "buoyancy_fraction": ref("buoyancy_fraction"),
@@ -606,6 +639,10 @@ def model_schema():
                                 unit_schema=six_units("kg/s", "kg m^2/s")),
     }, required=["mass", "inertia", "buoyancy_fraction", "center_of_buoyancy", "added_mass",
                  "quadratic_drag"])
+
+
+def actuator_schemas():
+    """The thruster types, a thruster and a joint actuator."""
     thruster_type = obj("what a thruster can take from its type", {
         "thrust_limits": ref("thrust_limits"),
         "dynamics": ref("dynamics"),
@@ -629,6 +666,14 @@ def model_schema():
         "dynamics": ref("dynamics"),
         "note": string("free text"),
     }, required=["max_torque"])
+    return thruster_type, thruster, joint_actuator
+
+
+def model_schema():
+    defs = model_defs()
+    vehicle = vehicle_schema()
+    link = link_schema()
+    thruster_type, thruster, joint_actuator = actuator_schemas()
     properties = {
         "$schema": dollar_schema(),
         "schema": {"const": "uvmsbench.model/1", "description": "format version"},
