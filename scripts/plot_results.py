@@ -686,6 +686,21 @@ def fig_pareto(tunes, out, written):
 
 # --- main ---------------------------------------------------------------------------------------
 
+def assign_colors(labels, names):
+    """A study's colour for each label: its own, its controller's lightened, or a spare."""
+    _LABEL_COLORS.clear()
+    spare = 0
+    for label in labels:
+        name = names.get(label, label)
+        if label in COLORS:
+            _LABEL_COLORS[label] = COLORS[label]
+        elif name in COLORS:
+            _LABEL_COLORS[label] = lighten(COLORS[name], 0.45)
+        else:
+            _LABEL_COLORS[label] = SPARE_COLORS[spare % len(SPARE_COLORS)]
+            spare += 1
+
+
 def main(argv=None):
     global QUIET
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -722,17 +737,7 @@ def main(argv=None):
         doc = results.get(study)
         names = controller_names(doc) if doc else {}
         order = [c["label"] for c in doc["controllers"]] if doc else sorted(traces.get(study, {}))
-        _LABEL_COLORS.clear()
-        spare = 0
-        for label in order + sorted(set(traces.get(study, {})) - set(order)):
-            name = names.get(label, label)
-            if label in COLORS:
-                _LABEL_COLORS[label] = COLORS[label]
-            elif name in COLORS:
-                _LABEL_COLORS[label] = lighten(COLORS[name], 0.45)
-            else:
-                _LABEL_COLORS[label] = SPARE_COLORS[spare % len(SPARE_COLORS)]
-                spare += 1
+        assign_colors(order + sorted(set(traces.get(study, {})) - set(order)), names)
         transient = transient_of(doc) if doc else 0.0
 
         study_traces = traces.get(study, {})

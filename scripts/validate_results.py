@@ -309,6 +309,30 @@ def check_incomplete_result(doc):
     return out
 
 
+def check_vector_lengths(doc):
+    """Every per-DOF vector of a result table's study has the model's 6 + n entries: the initial
+    state's length is the reference. (path, message) pairs."""
+    study = doc["study"]
+    out = []
+    num_dof = len(study["initial_state"]["xi"])
+    realism = study.get("realism", {})
+    vectors = [(("study", "initial_state", "zeta"), study["initial_state"]["zeta"]),
+               (("study", "realism", "saturation", "tau_max"),
+                realism.get("saturation", {}).get("tau_max")),
+               (("study", "realism", "measurement_noise", "xi_std"),
+                realism.get("measurement_noise", {}).get("xi_std")),
+               (("study", "realism", "measurement_noise", "zeta_std"),
+                realism.get("measurement_noise", {}).get("zeta_std"))]
+    for c, entry in enumerate(doc["controllers"]):
+        for key, value in sorted(entry["params"].items()):
+            if isinstance(value, list):
+                vectors.append((("controllers", c, "params", key), value))
+    for p, value in vectors:
+        if value is not None and len(value) != num_dof:
+            out.append((p, f"{len(value)} entries, but the initial state has {num_dof} (6 + n)"))
+    return out
+
+
 def check_result_consistency(doc):
     """Cross-checks of a uvmsbench.result/1 table; (path, message) pairs."""
     if doc.get("complete") is False:
@@ -367,24 +391,7 @@ def check_result_consistency(doc):
             lo, mean, hi = stats["ci_low"], stats["mean"], stats["ci_high"]
             if None not in (lo, mean, hi) and not (lo <= mean <= hi):
                 out.append((p, f"mean {mean} outside its interval [{lo}, {hi}]"))
-    # Every per-DOF vector of the study has the model's 6 + n entries: the initial state's length
-    # is the reference.
-    num_dof = len(study["initial_state"]["xi"])
-    realism = study.get("realism", {})
-    vectors = [(("study", "initial_state", "zeta"), study["initial_state"]["zeta"]),
-               (("study", "realism", "saturation", "tau_max"),
-                realism.get("saturation", {}).get("tau_max")),
-               (("study", "realism", "measurement_noise", "xi_std"),
-                realism.get("measurement_noise", {}).get("xi_std")),
-               (("study", "realism", "measurement_noise", "zeta_std"),
-                realism.get("measurement_noise", {}).get("zeta_std"))]
-    for c, entry in enumerate(doc["controllers"]):
-        for key, value in sorted(entry["params"].items()):
-            if isinstance(value, list):
-                vectors.append((("controllers", c, "params", key), value))
-    for p, value in vectors:
-        if value is not None and len(value) != num_dof:
-            out.append((p, f"{len(value)} entries, but the initial state has {num_dof} (6 + n)"))
+    out.extend(check_vector_lengths(doc))
     for i, pair in enumerate(doc["paired_differences"]):
         for side in ("a", "b"):
             if pair[side] not in labels:

@@ -32,6 +32,72 @@ def run(*argv, timeout=120):
     return subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=timeout)
 
 
+def check_table(doc, mpiexec):
+    """The smoke table: one run per point of every sweep, rows = controllers x trials, one
+    measured process per rank, each with a positive peak resident memory."""
+    check(doc["mode"] == "smoke", f"mode {doc['mode']!r}, expected 'smoke'")
+    sweeps = [r["sweep"] for r in doc["runs"]]
+    expected = {"duration": len(doc["duration"]["duration_s"]),
+                "trials": len(doc["trials"]["trials"]), "threads": 2,
+                "ranks": 2 if mpiexec else 0, "memory": len(doc["memory"]["rows"])}
+    for name, count in expected.items():
+        check(sweeps.count(name) == count,
+              f"{sweeps.count(name)} runs of sweep {name}, expected {count}")
+    for i, r in enumerate(doc["runs"]):
+        check(r["rows"] == r["trials"] * doc["controllers"],
+              f"runs/{i}: {r['rows']} rows for {r['trials']} trials of {doc['controllers']}")
+        check(len(r["processes"]) == r["ranks"],
+              f"runs/{i}: {len(r['processes'])} processes measured for {r['ranks']} ranks")
+        check(all(p["peak_rss_bytes"] > 0 for p in r["processes"]),
+              f"runs/{i}: a process without a peak resident memory")
+        check(r["files_bytes"]["table.json"] > 0, f"runs/{i}: an empty table")
+        check(r["table_wall_time_s"] is not None, f"runs/{i}: the table's timing not found")
+        check("--threads" in r["command"] and str(r["threads"]) in r["command"],
+              f"runs/{i}: the command does not name its threads")
+    roles = set(doc["memory"]["roles"])
+    want = {"writer", "other"} if mpiexec else {"single"}
+    check(roles == want, f"memory roles {sorted(roles)}, expected {sorted(want)}")
+    check(doc["ranks"] is not None if mpiexec else doc["ranks"] is None,
+          f"ranks {doc['ranks']!r} with mpiexec {mpiexec!r}")
+
+
+def check_figure(plot, scripts, table, tmp):
+    """The figure drawn twice from `table` is the same PNG bytes."""
+    # The command once, then the module's plot() again in this process (one matplotlib
+    # import less): the same table must give the same bytes.
+    first, second = os.path.join(tmp, "scaling0.png"), os.path.join(tmp, "scaling1.png")
+    p = run(plot, "--in", table, "--out", first)
+    check(p.returncode == 0, f"plot_scaling.py: exit {p.returncode}:\n{p.stderr}")
+    sys.path.insert(0, scripts)
+    import plot_scaling  # noqa: E402
+    plot_scaling.plot(plot_scaling.load(table), second)
+    pngs = []
+    for png in (first, second):
+        if os.path.exists(png):
+            with open(png, "rb") as f:
+                pngs.append(f.read())
+    check(len(pngs) == 2 and pngs[0][:8] == b"\x89PNG\r\n\x1a\n", "no PNG written")
+    check(len(pngs) == 2 and pngs[0] == pngs[1], "the figure's bytes differ between two draws")
+
+
+def check_bad_input(scaling, plot, validator, binary, tmp):
+    """Bad input exits 2 with one line naming the argument, before any run."""
+    out = ["--out", os.path.join(tmp, "x.json")]
+    for argv, needle in (
+            (["--uvmsbench", os.path.join(tmp, "missing"), *out], "--uvmsbench"),
+            (["--uvmsbench", binary, "--study", os.path.join(tmp, "no.json"), *out], "--study"),
+            (["--uvmsbench", binary, "--repeats", "0", *out], "--repeats"),
+            (["--uvmsbench", binary, "--out", os.path.join(tmp, "no", "dir.json")], "--out")):
+        p = run(scaling, *argv)
+        lines = p.stderr.strip().splitlines()
+        check(p.returncode == 2 and len(lines) == 1 and needle in p.stderr,
+              f"scaling.py {argv}: exit {p.returncode}, expected 2 and one line naming "
+              f"{needle}:\n{p.stderr}")
+    p = run(plot, "--in", validator)
+    check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1,
+          f"plot_scaling.py on a Python file: exit {p.returncode}, expected 2:\n{p.stderr}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--source", required=True)
@@ -56,62 +122,9 @@ def main():
 
         with open(table, encoding="utf-8") as f:
             doc = json.load(f)
-        check(doc["mode"] == "smoke", f"mode {doc['mode']!r}, expected 'smoke'")
-        sweeps = [r["sweep"] for r in doc["runs"]]
-        expected = {"duration": len(doc["duration"]["duration_s"]),
-                    "trials": len(doc["trials"]["trials"]), "threads": 2,
-                    "ranks": 2 if a.mpiexec else 0, "memory": len(doc["memory"]["rows"])}
-        for name, count in expected.items():
-            check(sweeps.count(name) == count,
-                  f"{sweeps.count(name)} runs of sweep {name}, expected {count}")
-        for i, r in enumerate(doc["runs"]):
-            check(r["rows"] == r["trials"] * doc["controllers"],
-                  f"runs/{i}: {r['rows']} rows for {r['trials']} trials of {doc['controllers']}")
-            check(len(r["processes"]) == r["ranks"],
-                  f"runs/{i}: {len(r['processes'])} processes measured for {r['ranks']} ranks")
-            check(all(p["peak_rss_bytes"] > 0 for p in r["processes"]),
-                  f"runs/{i}: a process without a peak resident memory")
-            check(r["files_bytes"]["table.json"] > 0, f"runs/{i}: an empty table")
-            check(r["table_wall_time_s"] is not None, f"runs/{i}: the table's timing not found")
-            check("--threads" in r["command"] and str(r["threads"]) in r["command"],
-                  f"runs/{i}: the command does not name its threads")
-        roles = set(doc["memory"]["roles"])
-        want = {"writer", "other"} if a.mpiexec else {"single"}
-        check(roles == want, f"memory roles {sorted(roles)}, expected {sorted(want)}")
-        check(doc["ranks"] is not None if a.mpiexec else doc["ranks"] is None,
-              f"ranks {doc['ranks']!r} with mpiexec {a.mpiexec!r}")
-
-        # The command once, then the module's plot() again in this process (one matplotlib
-        # import less): the same table must give the same bytes.
-        first, second = os.path.join(tmp, "scaling0.png"), os.path.join(tmp, "scaling1.png")
-        p = run(plot, "--in", table, "--out", first)
-        check(p.returncode == 0, f"plot_scaling.py: exit {p.returncode}:\n{p.stderr}")
-        sys.path.insert(0, scripts)
-        import plot_scaling  # noqa: E402
-        plot_scaling.plot(plot_scaling.load(table), second)
-        pngs = []
-        for png in (first, second):
-            if os.path.exists(png):
-                with open(png, "rb") as f:
-                    pngs.append(f.read())
-        check(len(pngs) == 2 and pngs[0][:8] == b"\x89PNG\r\n\x1a\n", "no PNG written")
-        check(len(pngs) == 2 and pngs[0] == pngs[1], "the figure's bytes differ between two draws")
-
-        # Bad input: one line naming the argument, exit 2, before any run.
-        out = ["--out", os.path.join(tmp, "x.json")]
-        for argv, needle in (
-                (["--uvmsbench", os.path.join(tmp, "missing"), *out], "--uvmsbench"),
-                (["--uvmsbench", a.binary, "--study", os.path.join(tmp, "no.json"), *out], "--study"),
-                (["--uvmsbench", a.binary, "--repeats", "0", *out], "--repeats"),
-                (["--uvmsbench", a.binary, "--out", os.path.join(tmp, "no", "dir.json")], "--out")):
-            p = run(scaling, *argv)
-            lines = p.stderr.strip().splitlines()
-            check(p.returncode == 2 and len(lines) == 1 and needle in p.stderr,
-                  f"scaling.py {argv}: exit {p.returncode}, expected 2 and one line naming "
-                  f"{needle}:\n{p.stderr}")
-        p = run(plot, "--in", validator)
-        check(p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1,
-              f"plot_scaling.py on a Python file: exit {p.returncode}, expected 2:\n{p.stderr}")
+        check_table(doc, a.mpiexec)
+        check_figure(plot, scripts, table, tmp)
+        check_bad_input(scaling, plot, validator, a.binary, tmp)
 
     published = os.path.join(schemas, "scaling.json")
     if os.path.exists(published):

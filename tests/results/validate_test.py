@@ -64,6 +64,107 @@ def set_path(doc, path, value):
     node[path[-1]] = value
 
 
+def broken_cases(result, tune):
+    """(name, table, edit, needles): each edit breaks a copy of the table, which must fail
+    with every needle in its messages."""
+    return [
+        ("missing provenance", result, lambda d: d.pop("provenance"),
+         ["table.json: /: missing required key 'provenance'"]),
+        ("metric as a string", result,
+         lambda d: set_path(d, ["trials", 0, "metrics", "rms_position_error_m"], "0.1"),
+         ["/trials/0/metrics/rms_position_error_m: expected number or null, got string"]),
+        ("unknown status", result, lambda d: set_path(d, ["trials", 2, "status"], "crashed"),
+         ["/trials/2/status: expected one of"]),
+        ("negative count", result,
+         lambda d: set_path(d, ["controllers", 0, "statistics", "tv_tau_per_s", "count"], -1),
+         ["/controllers/0/statistics/tv_tau_per_s/count: -1 is below the minimum 0"]),
+        ("unexpected key in a row", result, lambda d: set_path(d, ["trials", 0, "extra"], 1),
+         ["/trials/0/extra: unexpected key"]),
+        ("wrong schema name", result, lambda d: set_path(d, ["schema"], "uvmsbench.result/9"),
+         ["/schema: \"uvmsbench.result/9\" names no known schema"]),
+        ("missing headline metric", result,
+         lambda d: d["trials"][4]["metrics"].pop("effort_N2_s"),
+         ["/trials/4/metrics: missing required key 'effort_N2_s'"]),
+        ("a row missing", result, lambda d: d["trials"].pop(),
+         ["/trials: expected 3 controllers x 3 trials = 9 rows, got 8"]),
+        ("rows out of order", result,
+         lambda d: d["trials"].insert(0, d["trials"].pop(1)),
+         ["/trials/0: expected the row of ('smc_eal', trial 0)"]),
+        ("failed count disagrees", result, lambda d: set_path(d, ["controllers", 1, "failed"], 0),
+         ["/controllers/1/failed: 0 but 1 failures listed"]),
+        ("statistic missing for a metric", result,
+         lambda d: d["controllers"][0]["statistics"].pop("s_zero_crossings_mean_per_s"),
+         ["/controllers/0/statistics: no statistics for s_zero_crossings_mean_per_s"]),
+        ("study echo without trials", result, lambda d: d["study"].pop("trials"),
+         ["/study: missing required key 'trials'"]),
+        ("negative first trial", result, lambda d: set_path(d, ["study", "first_trial"], -1),
+         ["/study/first_trial: -1 is below the minimum 0"]),
+        ("sliding fraction above 1", result,
+         lambda d: set_path(d, ["trials", 0, "metrics", "sliding_fraction_min"], 1.5),
+         ["/trials/0/metrics/sliding_fraction_min: 1.5 is above the maximum 1"]),
+        ("negative reaching time", result,
+         lambda d: set_path(d, ["trials", 1, "metrics", "reaching_time_x_s"], -0.1),
+         ["/trials/1/metrics/reaching_time_x_s: -0.1 is below the minimum 0"]),
+        ("negative late RMS error", result,
+         lambda d: set_path(d, ["trials", 2, "metrics", "late_rms_position_error_m"], -1e-3),
+         ["/trials/2/metrics/late_rms_position_error_m: -0.001 is below the minimum 0"]),
+        ("tune: best outside the evaluations", tune,
+         lambda d: set_path(d, ["controllers", 0, "best", "evaluation"], 99),
+         ["/controllers/0/best/evaluation: index 99 outside the 5 evaluations"]),
+        ("tune: null cost", tune,
+         lambda d: set_path(d, ["controllers", 0, "evaluations", 1, "cost"], None),
+         ["/controllers/0/evaluations/1/cost: expected number, got null"]),
+        ("tune: Pareto front missing", tune, lambda d: d["controllers"][0]["pareto"].pop("front"),
+         ["/controllers/0/pareto: missing required key 'front'"]),
+        ("tune: study echo broken", tune, lambda d: set_path(d, ["study", "duration_s"], -1),
+         ["/study/duration_s: -1 is not above 0"]),
+        # Through a reference into result.schema.json, a wrong type and a missing key, each
+        # one line naming the file, the path, the value and what was expected.
+        ("tune: study echo seed of the wrong type", tune,
+         lambda d: set_path(d, ["study", "seed"], "one"),
+         ["table.json: /study/seed: expected integer, got string \"one\""]),
+        ("missing required key and a wrong type, both reported", result,
+         lambda d: (d["trials"][1].pop("status"), set_path(d, ["controllers", 0, "failed"], 1.5)),
+         ["table.json: /controllers/0/failed: expected integer, got number 1.5",
+          "table.json: /trials/1: missing required key 'status'"]),
+    ]
+
+
+def check_published(tmp):
+    """A published table, if any, broken: the check of results/ is not vacuous."""
+    published = sorted(n for n in os.listdir(SCHEMAS)
+                       if n.endswith(".json") and not n.endswith(".schema.json"))
+    for name in published[:2]:
+        with open(os.path.join(SCHEMAS, name), encoding="utf-8") as f:
+            doc = json.load(f)
+        folder = broken(tmp, "published_" + name, doc, lambda d: d.pop("schema"))
+        expect(f"published {name} without its schema key", folder, 1, "/schema")
+        folder = broken(tmp, "published2_" + name, doc, lambda d: d.pop("provenance"))
+        expect(f"published {name} without provenance", folder, 1, "missing required key 'provenance'")
+
+
+def check_bad_schemas(tmp, good):
+    """A broken schema is refused (exit 2), not half-checked."""
+    # A schema holding a keyword draft 2020-12 does not define (a typo, which jsonschema
+    # would ignore) is refused, not half-checked.
+    schemas = os.path.join(tmp, "schemas")
+    shutil.copytree(SCHEMAS, schemas, ignore=lambda d, names: [n for n in names if not n.endswith(".schema.json")])
+    with open(os.path.join(schemas, "result.schema.json"), encoding="utf-8") as f:
+        schema = json.load(f)
+    schema["properties"]["trials"]["additionalItem"] = {"type": "object"}
+    with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
+        json.dump(schema, f)
+    expect("unknown schema keyword refused", good, 2,
+           "result.schema.json: /properties/trials: unsupported keyword(s) additionalItem",
+           schemas=schemas)
+    # A schema that is not a 2020-12 schema at all is refused likewise.
+    schema["properties"]["trials"].pop("additionalItem")
+    schema["properties"]["trials"]["minItems"] = "three"
+    with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
+        json.dump(schema, f)
+    expect("malformed schema refused", good, 2, "not a draft 2020-12 schema", schemas=schemas)
+
+
 def main():
     tmp = tempfile.mkdtemp(prefix="uvms_validate_")
     try:
@@ -80,67 +181,7 @@ def main():
                             fixtures.result_table("compare_tuned", first_trial=1000))
         expect("a table numbered from study.first_trial passes", held_out, 0, "1 of 1 file(s) valid")
 
-        cases = [
-            ("missing provenance", result, lambda d: d.pop("provenance"),
-             ["table.json: /: missing required key 'provenance'"]),
-            ("metric as a string", result,
-             lambda d: set_path(d, ["trials", 0, "metrics", "rms_position_error_m"], "0.1"),
-             ["/trials/0/metrics/rms_position_error_m: expected number or null, got string"]),
-            ("unknown status", result, lambda d: set_path(d, ["trials", 2, "status"], "crashed"),
-             ["/trials/2/status: expected one of"]),
-            ("negative count", result,
-             lambda d: set_path(d, ["controllers", 0, "statistics", "tv_tau_per_s", "count"], -1),
-             ["/controllers/0/statistics/tv_tau_per_s/count: -1 is below the minimum 0"]),
-            ("unexpected key in a row", result, lambda d: set_path(d, ["trials", 0, "extra"], 1),
-             ["/trials/0/extra: unexpected key"]),
-            ("wrong schema name", result, lambda d: set_path(d, ["schema"], "uvmsbench.result/9"),
-             ["/schema: \"uvmsbench.result/9\" names no known schema"]),
-            ("missing headline metric", result,
-             lambda d: d["trials"][4]["metrics"].pop("effort_N2_s"),
-             ["/trials/4/metrics: missing required key 'effort_N2_s'"]),
-            ("a row missing", result, lambda d: d["trials"].pop(),
-             ["/trials: expected 3 controllers x 3 trials = 9 rows, got 8"]),
-            ("rows out of order", result,
-             lambda d: d["trials"].insert(0, d["trials"].pop(1)),
-             ["/trials/0: expected the row of ('smc_eal', trial 0)"]),
-            ("failed count disagrees", result, lambda d: set_path(d, ["controllers", 1, "failed"], 0),
-             ["/controllers/1/failed: 0 but 1 failures listed"]),
-            ("statistic missing for a metric", result,
-             lambda d: d["controllers"][0]["statistics"].pop("s_zero_crossings_mean_per_s"),
-             ["/controllers/0/statistics: no statistics for s_zero_crossings_mean_per_s"]),
-            ("study echo without trials", result, lambda d: d["study"].pop("trials"),
-             ["/study: missing required key 'trials'"]),
-            ("negative first trial", result, lambda d: set_path(d, ["study", "first_trial"], -1),
-             ["/study/first_trial: -1 is below the minimum 0"]),
-            ("sliding fraction above 1", result,
-             lambda d: set_path(d, ["trials", 0, "metrics", "sliding_fraction_min"], 1.5),
-             ["/trials/0/metrics/sliding_fraction_min: 1.5 is above the maximum 1"]),
-            ("negative reaching time", result,
-             lambda d: set_path(d, ["trials", 1, "metrics", "reaching_time_x_s"], -0.1),
-             ["/trials/1/metrics/reaching_time_x_s: -0.1 is below the minimum 0"]),
-            ("negative late RMS error", result,
-             lambda d: set_path(d, ["trials", 2, "metrics", "late_rms_position_error_m"], -1e-3),
-             ["/trials/2/metrics/late_rms_position_error_m: -0.001 is below the minimum 0"]),
-            ("tune: best outside the evaluations", tune,
-             lambda d: set_path(d, ["controllers", 0, "best", "evaluation"], 99),
-             ["/controllers/0/best/evaluation: index 99 outside the 5 evaluations"]),
-            ("tune: null cost", tune,
-             lambda d: set_path(d, ["controllers", 0, "evaluations", 1, "cost"], None),
-             ["/controllers/0/evaluations/1/cost: expected number, got null"]),
-            ("tune: Pareto front missing", tune, lambda d: d["controllers"][0]["pareto"].pop("front"),
-             ["/controllers/0/pareto: missing required key 'front'"]),
-            ("tune: study echo broken", tune, lambda d: set_path(d, ["study", "duration_s"], -1),
-             ["/study/duration_s: -1 is not above 0"]),
-            # Through a reference into result.schema.json, a wrong type and a missing key, each
-            # one line naming the file, the path, the value and what was expected.
-            ("tune: study echo seed of the wrong type", tune,
-             lambda d: set_path(d, ["study", "seed"], "one"),
-             ["table.json: /study/seed: expected integer, got string \"one\""]),
-            ("missing required key and a wrong type, both reported", result,
-             lambda d: (d["trials"][1].pop("status"), set_path(d, ["controllers", 0, "failed"], 1.5)),
-             ["table.json: /controllers/0/failed: expected integer, got number 1.5",
-              "table.json: /trials/1: missing required key 'status'"]),
-        ]
+        cases = broken_cases(result, tune)
         for i, (name, doc, edit, needles) in enumerate(cases):
             expect(name, broken(tmp, f"case{i}", doc, edit), 1, *needles)
         expect("NaN is not JSON", broken(tmp, "nan", result, None,
@@ -149,35 +190,9 @@ def main():
         expect("truncated file", broken(tmp, "cut", result, None, lambda t: t[: len(t) // 2]),
                1, "table.json: not valid JSON")
 
-        # A published table, if any, broken: the check of results/ is not vacuous.
-        published = sorted(n for n in os.listdir(SCHEMAS)
-                           if n.endswith(".json") and not n.endswith(".schema.json"))
-        for name in published[:2]:
-            with open(os.path.join(SCHEMAS, name), encoding="utf-8") as f:
-                doc = json.load(f)
-            folder = broken(tmp, "published_" + name, doc, lambda d: d.pop("schema"))
-            expect(f"published {name} without its schema key", folder, 1, "/schema")
-            folder = broken(tmp, "published2_" + name, doc, lambda d: d.pop("provenance"))
-            expect(f"published {name} without provenance", folder, 1, "missing required key 'provenance'")
+        check_published(tmp)
 
-        # A schema holding a keyword draft 2020-12 does not define (a typo, which jsonschema
-        # would ignore) is refused, not half-checked.
-        schemas = os.path.join(tmp, "schemas")
-        shutil.copytree(SCHEMAS, schemas, ignore=lambda d, names: [n for n in names if not n.endswith(".schema.json")])
-        with open(os.path.join(schemas, "result.schema.json"), encoding="utf-8") as f:
-            schema = json.load(f)
-        schema["properties"]["trials"]["additionalItem"] = {"type": "object"}
-        with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
-            json.dump(schema, f)
-        expect("unknown schema keyword refused", good, 2,
-               "result.schema.json: /properties/trials: unsupported keyword(s) additionalItem",
-               schemas=schemas)
-        # A schema that is not a 2020-12 schema at all is refused likewise.
-        schema["properties"]["trials"].pop("additionalItem")
-        schema["properties"]["trials"]["minItems"] = "three"
-        with open(os.path.join(schemas, "result.schema.json"), "w", encoding="utf-8") as f:
-            json.dump(schema, f)
-        expect("malformed schema refused", good, 2, "not a draft 2020-12 schema", schemas=schemas)
+        check_bad_schemas(tmp, good)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return fixtures.report(failures)
