@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "plant/json_reader.h"
 
@@ -87,6 +88,58 @@ std::optional<std::string> MujocoWarning(const mjData& d) {
     }
   }
   return std::nullopt;
+}
+
+// Empties `rec` for a trial of `num_samples` samples of a law with quasi-sliding band
+// `sliding_band`.
+void ClearRecording(TrialRecording* rec, std::int64_t num_samples,
+                    std::optional<DofVector> sliding_band) {
+  rec->trace.Clear();
+  rec->current_E.clear();
+  rec->trace.Reserve(static_cast<std::size_t>(num_samples));
+  rec->trace.sliding_band = std::move(sliding_band);
+}
+
+// Marks `result` failed at `time_s` [s] for `reason`.
+void Fail(TrialResult* result, double time_s, const std::string& reason) {
+  result->ok = false;
+  result->failure_time_s = time_s;
+  result->failure_reason = reason;
+}
+
+// The controller's command at sample time `t` [s] into `tau`, or why the controller threw.
+std::optional<std::string> StepController(Controller& controller, double t, const PlantState& state,
+                                          const Reference& reference, DofVector* tau) {
+  try {
+    *tau = controller.Step(t, state, reference);
+  } catch (const std::exception& e) {
+    return std::string("controller: ") + e.what();
+  } catch (...) {
+    return "controller: an exception that is not a std::exception";
+  }
+  return std::nullopt;
+}
+
+// Appends sample `t` [s] to `trace`, as TrialStepper records it.
+void RecordSample(Trace& trace, const Controller& controller, double t, const PlantState& state,
+                  const Reference& reference, const DofVector& tau) {
+  trace.t.push_back(t);
+  trace.xi.push_back(state.xi);
+  trace.xi_d.push_back(reference.xi_d);
+  trace.tau.push_back(tau);
+  trace.zeta.push_back(state.zeta);
+  if (controller.has_sliding_surface()) trace.s.push_back(controller.sliding_variable());
+  if (controller.boundary_layer()) trace.boundary_layer.push_back(*controller.boundary_layer());
+}
+
+// Integrates `d` over one sample period: `substeps` steps of `m`'s integrator, each of
+// `evaluations` evaluations of the dynamics, counted into `solver`.
+void IntegrateSample(const mjModel& m, mjData& d, int substeps, int evaluations,
+                     SolverStatistics* solver) {
+  for (int s = 0; s < substeps; ++s) mj_step(&m, &d);
+  ++solver->advances;
+  solver->steps += substeps;
+  solver->rhs_evaluations += static_cast<long long>(substeps) * evaluations;
 }
 
 }  // namespace
@@ -186,19 +239,11 @@ TrialResult MujocoTrialRunner::Run(std::size_t controller_index, std::int64_t tr
 
   TrialRecording local;
   TrialRecording& rec = recording != nullptr ? *recording : local;
-  rec.trace.Clear();
-  rec.current_E.clear();
-  rec.trace.Reserve(static_cast<std::size_t>(num_samples));
-  rec.trace.sliding_band = controller->QuasiSlidingBand(study_.sample_period_s());
+  ClearRecording(&rec, num_samples, controller->QuasiSlidingBand(study_.sample_period_s()));
 
   TrialResult result;
   result.controller = controller_index;
   result.trial = trial;
-  const auto fail = [&](double time_s, const std::string& reason) {
-    result.ok = false;
-    result.failure_time_s = time_s;
-    result.failure_reason = reason;
-  };
 
   const mjModel& m = peer_->model();
   mjData& d = peer_->data();
@@ -219,29 +264,18 @@ TrialResult MujocoTrialRunner::Run(std::size_t controller_index, std::int64_t tr
     if (k > 0) state = map_->Read(d, &state.xi);
     const Reference reference = study_.trajectory.Evaluate(t);
     if (const std::optional<std::string> reason = SanityFailure(study_.sanity, state, reference)) {
-      fail(t, *reason);
+      Fail(&result, t, *reason);
       break;
     }
     DofVector tau;
-    try {
-      tau = controller->Step(t, state, reference);
-    } catch (const std::exception& e) {
-      fail(t, std::string("controller: ") + e.what());
-      break;
-    } catch (...) {
-      fail(t, "controller: an exception that is not a std::exception");
+    if (const std::optional<std::string> reason =
+            StepController(*controller, t, state, reference, &tau)) {
+      Fail(&result, t, *reason);
       break;
     }
     if (realism.saturation_enabled) tau = tau.cwiseMax(-realism.tau_max).cwiseMin(realism.tau_max);
 
-    Trace& trace = rec.trace;
-    trace.t.push_back(t);
-    trace.xi.push_back(state.xi);
-    trace.xi_d.push_back(reference.xi_d);
-    trace.tau.push_back(tau);
-    trace.zeta.push_back(state.zeta);
-    if (controller->has_sliding_surface()) trace.s.push_back(controller->sliding_variable());
-    if (controller->boundary_layer()) trace.boundary_layer.push_back(*controller->boundary_layer());
+    RecordSample(rec.trace, *controller, t, state, reference, tau);
     if (k + 1 == num_samples) break;
 
     if (options_.hold == MujocoForceHold::kBodyFrame) {
@@ -249,12 +283,9 @@ TrialResult MujocoTrialRunner::Run(std::size_t controller_index, std::int64_t tr
     } else {
       peer_->SetAppliedForce(state.xi, tau);
     }
-    for (int s = 0; s < substeps; ++s) mj_step(&m, &d);
-    ++result.solver.advances;
-    result.solver.steps += substeps;
-    result.solver.rhs_evaluations += static_cast<long long>(substeps) * evaluations;
+    IntegrateSample(m, d, substeps, evaluations, &result.solver);
     if (const std::optional<std::string> warning = MujocoWarning(d)) {
-      fail(static_cast<double>(k + 1) / study_.control_rate_hz, *warning);
+      Fail(&result, static_cast<double>(k + 1) / study_.control_rate_hz, *warning);
       break;
     }
   }
@@ -262,7 +293,7 @@ TrialResult MujocoTrialRunner::Run(std::size_t controller_index, std::int64_t tr
     try {
       result.metrics = ComputeMetrics(rec.trace, study_.metrics);
     } catch (const std::exception& e) {
-      fail(study_.duration_s, std::string("metrics: ") + e.what());
+      Fail(&result, study_.duration_s, std::string("metrics: ") + e.what());
     }
   }
   result.wall_time_s =

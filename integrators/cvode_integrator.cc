@@ -136,6 +136,9 @@ struct CvodeIntegrator::Impl {
   void RecordCvodeMessage(int error_code, const char* function, const char* msg) noexcept;
 
   SolverStatistics CurrentCounters() const;
+  // A failed Advance of CVODE `method` (adams, bdf): `what` at `t` [s], with the callbacks' last
+  // failure and CVODE's last message.
+  AdvanceResult Failure(const std::string& method, const std::string& what, double t) const;
 };
 
 int CvodeIntegrator::Impl::Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
@@ -236,6 +239,30 @@ SolverStatistics CvodeIntegrator::Impl::CurrentCounters() const {
   s.jacobian_evaluations = nje;
   s.jacobian_rhs_evaluations = nfe_ls;
   return s;
+}
+
+AdvanceResult CvodeIntegrator::Impl::Failure(const std::string& method, const std::string& what,
+                                             double t) const {
+  std::ostringstream reason;
+  reason << "CVODE " << method << ": " << what << " at t = " << t << " s";
+  switch (rhs_failure) {
+    case RhsFailure::kNone:
+      break;
+    case RhsFailure::kNonFiniteState:
+      reason << "; last right-hand side failure: non-finite state at t = " << rhs_failure_time
+             << " s";
+      break;
+    case RhsFailure::kNonFiniteDerivative:
+      reason << "; last right-hand side failure: non-finite derivative at t = " << rhs_failure_time
+             << " s";
+      break;
+    case RhsFailure::kException:
+      reason << "; right-hand side threw at t = " << rhs_failure_time
+             << " s: " << exception_message;
+      break;
+  }
+  if (!cvode_message.empty()) reason << " (" << cvode_message << ")";
+  return AdvanceResult{false, reason.str(), t};
 }
 
 CvodeIntegrator::CvodeIntegrator(const UvmsModel& model, const OceanCurrent* current,
@@ -343,26 +370,7 @@ AdvanceResult CvodeIntegrator::DoAdvance(double t0, double t1, const HeldInput& 
   Eigen::Map<StateVector> y_map(N_VGetArrayPointer(y), N_VGetLength(y));
 
   auto failure = [&](const std::string& what, double t) {
-    std::ostringstream reason;
-    reason << "CVODE " << name().substr(6) << ": " << what << " at t = " << t << " s";
-    switch (impl.rhs_failure) {
-      case RhsFailure::kNone:
-        break;
-      case RhsFailure::kNonFiniteState:
-        reason << "; last right-hand side failure: non-finite state at t = "
-               << impl.rhs_failure_time << " s";
-        break;
-      case RhsFailure::kNonFiniteDerivative:
-        reason << "; last right-hand side failure: non-finite derivative at t = "
-               << impl.rhs_failure_time << " s";
-        break;
-      case RhsFailure::kException:
-        reason << "; right-hand side threw at t = " << impl.rhs_failure_time
-               << " s: " << impl.exception_message;
-        break;
-    }
-    if (!impl.cvode_message.empty()) reason << " (" << impl.cvode_message << ")";
-    return AdvanceResult{false, reason.str(), t};
+    return impl.Failure(name().substr(6), what, t);
   };
 
   SolverStatistics& statistics = mutable_statistics();
