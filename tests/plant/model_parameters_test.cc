@@ -321,6 +321,7 @@ std::ostream& operator<<(std::ostream& os, const BadInput& c) { return os << c.n
 
 json::json_pointer Pointer(const std::string& path) { return json::json_pointer(path); }
 
+// Long: a table of 88 bad model files, one case each; splitting it would scatter them.
 std::vector<BadInput> BadInputs() {
   const auto set = [](const std::string& path, json value) {
     return [path, value](json& d) { d[Pointer(path)] = value; };

@@ -331,8 +331,12 @@ TEST(MetricsTest, NamesAreUniqueUnitBearingAndMatchJson) {
 // A 4-joint arm (plant/models/bluerov2_alpha5.json): constant joint errors e_qi = 0.01 i rad,
 // tau3 = 2 N m held and tau4 stepping from 0 to 10 N m at 4 s. The joint group is the norm over
 // all four joints, and every per-DOF metric is named by the model's joints.
-TEST(MetricsTest, AFourJointTraceIsMeasuredAndNamedOverAllItsJoints) {
-  constexpr int kDofs = 10;
+constexpr int kFourJointDofs = 10;
+// |e_q| = 0.01 sqrt(1 + 4 + 9 + 16) rad: the norm of the four joints, not of the first two.
+const double kFourJointNormDeg = 0.01 * std::sqrt(30.0) * kDeg;
+
+TrialMetrics FourJointMetrics() {
+  constexpr int kDofs = kFourJointDofs;
   Trace trace = ZeroTrace(10.0, 0.01, true, true, kDofs);
   for (int i = 1; i <= 4; ++i) {
     Fill(trace, trace.xi_d, 5 + i, [i](double) { return 0.01 * i; });
@@ -341,16 +345,19 @@ TEST(MetricsTest, AFourJointTraceIsMeasuredAndNamedOverAllItsJoints) {
   Fill(trace, trace.tau, 9, [](double t) { return t < 4.0 - 1e-9 ? 0.0 : 10.0; });
   Fill(trace, trace.s, 9, [](double t) { return std::sin(2 * kPi * t + 0.1); });
   trace.sliding_band = DofVector::Constant(kDofs, 0.1);
-  const TrialMetrics m = ComputeMetrics(trace, {});
+  return ComputeMetrics(trace, {});
+}
 
+TEST(MetricsTest, AFourJointTraceIsMeasuredOverAllItsJoints) {
+  constexpr int kDofs = kFourJointDofs;
+  const TrialMetrics m = FourJointMetrics();
   for (const DofVector* v :
        {&m.effort, &m.tv_per_s, &m.tv_normalised_per_s, &m.hf_fraction, &m.transient.overshoot}) {
     EXPECT_EQ(v->size(), kDofs);
   }
   ASSERT_TRUE(m.zero_crossing_rate_per_s.has_value());
   EXPECT_EQ(m.zero_crossing_rate_per_s->size(), kDofs);
-  // |e_q| = 0.01 sqrt(1 + 4 + 9 + 16) rad: the norm of the four joints, not of the first two.
-  const double joint_norm_deg = 0.01 * std::sqrt(30.0) * kDeg;
+  const double joint_norm_deg = kFourJointNormDeg;
   EXPECT_NEAR(m.joint_error.rms, joint_norm_deg, 1e-12 * joint_norm_deg);
   EXPECT_NEAR(m.joint_error.max_abs, joint_norm_deg, 1e-12 * joint_norm_deg);
   EXPECT_NEAR(m.transient.overshoot_joint, 0.0, 1e-15);  // a constant error never overshoots
@@ -366,7 +373,12 @@ TEST(MetricsTest, AFourJointTraceIsMeasuredAndNamedOverAllItsJoints) {
   EXPECT_NEAR(m.tv_total_per_s, 1.0, 1e-12);
   // s_q4 = sin(2 pi t + 0.1) changes sign 20 times in 10 s.
   EXPECT_NEAR((*m.zero_crossing_rate_per_s)[9], 2.0, 1e-12);
+}
 
+TEST(MetricsTest, AFourJointTraceIsNamedOverAllItsJoints) {
+  constexpr int kDofs = kFourJointDofs;
+  const TrialMetrics m = FourJointMetrics();
+  const double joint_norm_deg = kFourJointNormDeg;
   const DofVocabulary dofs = DofVocabulary::Of(
       LoadModelParameters(std::string(UVMS_SOURCE_DIR) + "/plant/models/bluerov2_alpha5.json"));
   ASSERT_EQ(dofs.size(), kDofs);
