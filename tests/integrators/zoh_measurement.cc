@@ -78,29 +78,10 @@ void Print(const Row& r) {
               s.error_test_failures, s.nonlinear_solver_failures, r.wall_ms);
 }
 
-void RunScenario(const Scenario& scenario, int repeats) {
-  const UvmsModel model(testing::PaperModelParameters());
-  const testing::PdLaw pd(model, testing::SlowHelixStart().xi, 1.0);
-  auto law = [&](double t, const PlantState& s) { return pd(testing::SlowHelix(t), s); };
-  Rk4Integrator fine(model, scenario.current, Rk4Options{1e-4});
-  Rk4Integrator finer(model, scenario.current, Rk4Options{5e-5});
-  const auto reference =
-      testing::RunSampled(fine, testing::SlowHelixStart(), kDuration, kSample, law);
-  const auto check = testing::RunSampled(finer, testing::SlowHelixStart(), kDuration, kSample, law);
-  std::printf(
-      "\n### %s\n\nreference RK4 0.1 ms vs 0.05 ms: max position difference %.2e m; "
-      "travelled %.2f m\n\n",
-      scenario.name, testing::MaxPositionError(reference.states, check.states),
-      (reference.states.back().xi.head<3>() - reference.states.front().xi.head<3>()).norm());
-  std::printf("| %-22s | %-18s | %7s | %9s | %7s | %8s | %5s | %6s | %5s | %8s |\n", "method",
-              "ZOH strategy", "rtol/h", "max err m", "steps", "f evals", "jacs", "errfail", "ncfn",
-              "wall ms");
-  std::printf(
-      "|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(24, '-').c_str(),
-      std::string(20, '-').c_str(), std::string(9, '-').c_str(), std::string(11, '-').c_str(),
-      std::string(9, '-').c_str(), std::string(10, '-').c_str(), std::string(7, '-').c_str(),
-      std::string(8, '-').c_str(), std::string(7, '-').c_str(), std::string(10, '-').c_str());
-
+// Every CVODE configuration and strategy at each tolerance, then RK4 at each substep, each row
+// printed as it is measured.
+std::vector<Row> MeasureAll(const Scenario& scenario, const testing::SampledRun& reference,
+                            int repeats) {
   struct Config {
     const char* name;
     CvodeMethod method;
@@ -145,8 +126,11 @@ void RunScenario(const Scenario& scenario, int repeats) {
     rows.push_back(Measure("rk4", "-", h, options, scenario, reference, repeats));
     Print(rows.back());
   }
+  return rows;
+}
 
-  // Equal accuracy: for each method and strategy, the cheapest run within each error target.
+// Equal accuracy: for each method and strategy, the cheapest run within each error target.
+void PrintCheapest(const std::vector<Row>& rows) {
   std::printf("\nCheapest run reaching each accuracy (wall ms / f evals / rtol):\n\n");
   std::printf("| %-22s | %-18s |", "method", "ZOH strategy");
   const double targets[] = {1e-5, 1e-7, 1e-9};
@@ -179,6 +163,32 @@ void RunScenario(const Scenario& scenario, int repeats) {
     }
     std::printf("\n");
   }
+}
+
+void RunScenario(const Scenario& scenario, int repeats) {
+  const UvmsModel model(testing::PaperModelParameters());
+  const testing::PdLaw pd(model, testing::SlowHelixStart().xi, 1.0);
+  auto law = [&](double t, const PlantState& s) { return pd(testing::SlowHelix(t), s); };
+  Rk4Integrator fine(model, scenario.current, Rk4Options{1e-4});
+  Rk4Integrator finer(model, scenario.current, Rk4Options{5e-5});
+  const auto reference =
+      testing::RunSampled(fine, testing::SlowHelixStart(), kDuration, kSample, law);
+  const auto check = testing::RunSampled(finer, testing::SlowHelixStart(), kDuration, kSample, law);
+  std::printf(
+      "\n### %s\n\nreference RK4 0.1 ms vs 0.05 ms: max position difference %.2e m; "
+      "travelled %.2f m\n\n",
+      scenario.name, testing::MaxPositionError(reference.states, check.states),
+      (reference.states.back().xi.head<3>() - reference.states.front().xi.head<3>()).norm());
+  std::printf("| %-22s | %-18s | %7s | %9s | %7s | %8s | %5s | %6s | %5s | %8s |\n", "method",
+              "ZOH strategy", "rtol/h", "max err m", "steps", "f evals", "jacs", "errfail", "ncfn",
+              "wall ms");
+  std::printf(
+      "|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n", std::string(24, '-').c_str(),
+      std::string(20, '-').c_str(), std::string(9, '-').c_str(), std::string(11, '-').c_str(),
+      std::string(9, '-').c_str(), std::string(10, '-').c_str(), std::string(7, '-').c_str(),
+      std::string(8, '-').c_str(), std::string(7, '-').c_str(), std::string(10, '-').c_str());
+
+  PrintCheapest(MeasureAll(scenario, reference, repeats));
 }
 
 // Cost of one f evaluation and of each Jacobian, best of `repeats` batches [us].

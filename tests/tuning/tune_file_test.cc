@@ -160,39 +160,40 @@ TEST(TuneFile, EveryKeyItAccepts) {
                                       "settling_time_position_s", "tv_tau_per_s"}));
 }
 
-TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
-  struct Case {
-    const char* what;
-    std::function<void(json&)> change;
-    std::string message;  // after "FILE: "
-  };
-  const std::string globals =
-      "one of: GN_DIRECT, GN_DIRECT_L, GN_DIRECT_L_RAND, GN_CRS2_LM, GN_ISRES, GN_ESCH, none";
-  const std::string metric =
-      "a metric name, e.g. rms_position_error_m, rms_attitude_error_deg, tv_tau_per_s, "
-      "effort_N2_s (`uvmsbench simulate` prints them all)";
-  const std::vector<Case> cases = {
+// Each case changes ValidTune() and expects its refusal, before any trial.
+struct RefusalCase {
+  const char* what;
+  std::function<void(json&)> change;
+  std::string message;  // after "FILE: "
+};
+
+void ExpectRefusals(const std::vector<RefusalCase>& cases) {
+  for (const RefusalCase& c : cases) {
+    json doc = ValidTune();
+    c.change(doc);
+    EXPECT_EQ(Refusal(doc), kSource + ": " + c.message) << c.what;
+  }
+}
+
+const std::string kGlobalAlgorithms =
+    "one of: GN_DIRECT, GN_DIRECT_L, GN_DIRECT_L_RAND, GN_CRS2_LM, GN_ISRES, GN_ESCH, none";
+const std::string kMetric =
+    "a metric name, e.g. rms_position_error_m, rms_attitude_error_deg, tv_tau_per_s, "
+    "effort_N2_s (`uvmsbench simulate` prints them all)";
+
+// Bad input in the optimiser is refused before any trial.
+TEST(TuneFile, RefusesABadAlgorithm) {
+  ExpectRefusals({
       {"unknown global algorithm", [](json& d) { d["algorithm"]["global"] = "GN_MAGIC"; },
-       "/algorithm/global: \"GN_MAGIC\": expected " + globals},
+       "/algorithm/global: \"GN_MAGIC\": expected " + kGlobalAlgorithms},
       {"unknown local algorithm", [](json& d) { d["algorithm"]["local"] = "LN_NOPE"; },
        "/algorithm/local: \"LN_NOPE\": expected one of: LN_SBPLX, LN_BOBYQA, LN_COBYLA, "
        "LN_NELDERMEAD, LN_PRAXIS, none"},
       {"a near miss of a local algorithm", [](json& d) { d["algorithm"]["local"] = "LN_SBPLZ"; },
        "/algorithm/local: \"LN_SBPLZ\": expected one of: LN_SBPLX, LN_BOBYQA, LN_COBYLA, "
        "LN_NELDERMEAD, LN_PRAXIS, none; did you mean \"LN_SBPLX\"?"},
-      {"a near miss of a controller", [](json& d) { d["controller"] = "smc_eel"; },
-       "/controller: \"smc_eel\": expected a registered controller: ctc, pid, smc_bl, smc_cr, "
-       "smc_eal, smc_pr, smc_sta; did you mean \"smc_eal\"?"},
-      {"a null study", [](json& d) { d["study"] = nullptr; },
-       "/study: null: expected a study file path, relative to the tune file's folder"},
-      {"a training range beyond the limit",
-       [](json& d) {
-         d["training_trials"] = {0, 1000001};
-       },
-       "/training_trials: [0,1000001]: expected at most 1,000,000 trials, end - begin (here "
-       "1000001)"},
       {"a local algorithm as global", [](json& d) { d["algorithm"]["global"] = "LN_SBPLX"; },
-       "/algorithm/global: \"LN_SBPLX\": expected " + globals},
+       "/algorithm/global: \"LN_SBPLX\": expected " + kGlobalAlgorithms},
       {"nothing to run",
        [](json& d) {
          d["algorithm"] = {{"global", "none"}, {"local", "none"}};
@@ -203,6 +204,12 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
        "/algorithm/global_evaluations: 1.5: expected an integer in [0, 100000]"},
       {"a negative seed", [](json& d) { d["algorithm"]["seed"] = -1; },
        "/algorithm/seed: -1: expected an integer >= 0"},
+  });
+}
+
+// Bad input in the parameters and their bounds is refused before any trial.
+TEST(TuneFile, RefusesBadParameters) {
+  ExpectRefusals({
       {"bounds outside the registry's",
        [](json& d) {
          d["parameters"] = json::array({json{{"name", "eps"}, {"upper", 1e4}}});
@@ -243,6 +250,18 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
          d["parameters"] = {{"smc_bl", {"eps"}}};
        },
        "/parameters/smc_bl: [\"eps\"]: expected one of the keys: smc_eal"},
+  });
+}
+
+// Bad input in the training and validation trials is refused before any trial.
+TEST(TuneFile, RefusesBadTrialSets) {
+  ExpectRefusals({
+      {"a training range beyond the limit",
+       [](json& d) {
+         d["training_trials"] = {0, 1000001};
+       },
+       "/training_trials: [0,1000001]: expected at most 1,000,000 trials, end - begin (here "
+       "1000001)"},
       {"overlapping trial sets",
        [](json& d) {
          d["validation_trials"] = {4, 20};
@@ -255,6 +274,15 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
        },
        "/training_trials: [0,1]: expected [begin, end): two integers, 0 <= begin, begin + 2 <= "
        "end <= 1099511627776"},
+  });
+}
+
+// Bad input in the controllers is refused before any trial.
+TEST(TuneFile, RefusesBadControllers) {
+  ExpectRefusals({
+      {"a near miss of a controller", [](json& d) { d["controller"] = "smc_eel"; },
+       "/controller: \"smc_eel\": expected a registered controller: ctc, pid, smc_bl, smc_cr, "
+       "smc_eal, smc_pr, smc_sta; did you mean \"smc_eal\"?"},
       {"unknown controller", [](json& d) { d["controller"] = "lqr"; },
        "/controller: \"lqr\": expected a registered controller: ctc, pid, smc_bl, smc_cr, "
        "smc_eal, smc_pr, smc_sta; a plugin's controller? load it with --plugin LIB.so"},
@@ -267,11 +295,17 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
          d["controllers"] = {"smc_eal", "smc_eal"};
        },
        "/controllers/1: \"smc_eal\": expected each controller once"},
+  });
+}
+
+// Bad input in the cost: weights, constraints, penalties, references is refused before any trial.
+TEST(TuneFile, RefusesABadCost) {
+  ExpectRefusals({
       {"unknown metric",
        [](json& d) {
          d["cost"] = {{"weights", {{"rms_error_m", 1}}}};
        },
-       "/cost/weights/rms_error_m: \"rms_error_m\": expected " + metric},
+       "/cost/weights/rms_error_m: \"rms_error_m\": expected " + kMetric},
       {"no positive weight",
        [](json& d) {
          d["cost"] = {{"weights", {{"tv_tau_per_s", 0}}}};
@@ -292,7 +326,7 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
          d["cost"] = {{"constraints",
                        {{{"metric", "tv_tau_per_s"}, {"relative_to", "late_tv"}, {"max", 1}}}}};
        },
-       "/cost/constraints/0/relative_to: \"late_tv\": expected " + metric},
+       "/cost/constraints/0/relative_to: \"late_tv\": expected " + kMetric},
       {"an unknown statistic",
        [](json& d) {
          d["cost"] = {
@@ -309,6 +343,14 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
          d["cost"] = {{"references", {{"tv_tau_per_s", -1}}}};
        },
        "/cost/references/tv_tau_per_s: -1: expected a finite number > 0 [the metric's unit]"},
+  });
+}
+
+// Bad input in the file's keys, schema, study, overrides and per_dof is refused before any trial.
+TEST(TuneFile, RefusesBadKeysStudyAndPerDof) {
+  ExpectRefusals({
+      {"a null study", [](json& d) { d["study"] = nullptr; },
+       "/study: null: expected a study file path, relative to the tune file's folder"},
       {"unknown key", [](json& d) { d["budget"] = 3; },
        "/budget: 3: expected one of the keys: schema, name, description, study, "
        "study_overrides, controller, controllers, parameters, per_dof, cost, training_trials, "
@@ -327,6 +369,12 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
       {"bad per_dof", [](json& d) { d["per_dof"] = "some"; },
        "/per_dof: \"some\": expected false (one value for all DOFs), \"groups\" (translation, "
        "rotation, joints) or true (each DOF)"},
+  });
+}
+
+// Bad input in the Pareto sweep is refused before any trial.
+TEST(TuneFile, RefusesABadParetoSweep) {
+  ExpectRefusals({
       {"pareto with weights and bounds",
        [](json& d) {
          d["pareto"] = {{"weights", {1}}, {"bounds", {1}}};
@@ -341,13 +389,8 @@ TEST(TuneFile, RefusesBadInputBeforeAnyTrial) {
        [](json& d) {
          d["pareto"] = {{"y_metric", "speed"}};
        },
-       "/pareto/y_metric: \"speed\": expected " + metric},
-  };
-  for (const Case& c : cases) {
-    json doc = ValidTune();
-    c.change(doc);
-    EXPECT_EQ(Refusal(doc), kSource + ": " + c.message) << c.what;
-  }
+       "/pareto/y_metric: \"speed\": expected " + kMetric},
+  });
 }
 
 TEST(TuneFile, ABadStudyOverrideIsRefusedByTheStudyItLandsIn) {
