@@ -21,7 +21,7 @@ target_include_directories(uvms_test_support PUBLIC ${UVMS_SOURCE_ROOT})
 target_link_libraries(uvms_test_support PUBLIC Eigen3::Eigen GTest::gtest)
 
 foreach(sub plant controllers integrators studies tuning results cli plugins faults bad_inputs docs
-    schemas)
+    schemas style)
   add_subdirectory(${sub})
 endforeach()
 if(NOT UVMS_SANITIZE)
