@@ -7,10 +7,11 @@ template line, the first decorator):
     // Long: a table of 40 cases, one per line; splitting it would scatter them.
     # Long: ...
 
-C++: every tracked *.cc, *.h, *.cpp, *.hpp (outside a git clone: every one). A function is a brace block at namespace or class
-scope whose header has a parameter list (functions, constructors, TEST bodies, PYBIND11_MODULE);
-comments, string and character literals and preprocessor lines are blanked first, so a brace in
-a string does not count. Its length runs from the header's first line to the closing brace.
+C++: every tracked *.cc, *.h, *.cpp, *.hpp (outside a git clone: every one). A function is a
+brace block at namespace or class scope whose header has a parameter list (functions,
+constructors, TEST bodies, PYBIND11_MODULE); comments, string and character literals and
+preprocessor lines are blanked first, so a brace in a string does not count. Its length runs
+from the header's first line to the closing brace.
 Python: every tracked *.py under scripts/, schemas/, tests/ and python/; a function's length is
 end_lineno - lineno + 1 of its def (nested functions count on their own as well).
 
