@@ -510,6 +510,8 @@ PYBIND11_MODULE(_uvmsbench, m) {
   using namespace uvms::python;  // NOLINT
   m.doc() = "uvmsbench's compiled core; use the package uvmsbench (docs/python.md).";
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  // The JSON readers' nesting limit (common/json_reader.h), for the package's own json.dumps.
+  m.attr("MAX_JSON_DEPTH") = kMaxJsonDepth;
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -111,8 +111,18 @@ def _study_argument(study):
     return study if isinstance(study, dict) else os.fspath(study)
 
 
+def _json_text(value, source):
+    """value as JSON text; a value too deeply nested for Python's json (RecursionError, past
+    about a thousand levels) is refused as the readers refuse one past MAX_JSON_DEPTH."""
+    try:
+        return json.dumps(value)
+    except RecursionError:
+        raise InputError(f"{source}: /: nested too deeply to write as JSON: expected at most "
+                         f"{_uvmsbench.MAX_JSON_DEPTH} levels of nested arrays/objects") from None
+
+
 def _assignment(key, value):
-    return f"{key}={json.dumps(value)}"
+    return f"{key}={_json_text(value, f'overrides[{key}]')}"
 
 
 def _campaign(campaign, document, base_dir, out):
@@ -126,7 +136,7 @@ def _campaign(campaign, document, base_dir, out):
                 fd, written = tempfile.mkstemp(prefix=".uvmsbench-", suffix=".json",
                                                dir=base_dir or os.getcwd())
                 with os.fdopen(fd, "w") as f:
-                    json.dump(document, f)
+                    f.write(_json_text(document, "<study dict>"))
                 path = written
             else:
                 path = os.fspath(document)

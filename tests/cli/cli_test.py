@@ -540,7 +540,8 @@ def case_tune_infeasible(a):
     with tempfile.TemporaryDirectory() as tmp:
         tune = {"schema": "uvmsbench.tune/1",
                 "study": os.path.join(a.source, "studies/compare_current.json"),
-                "study_overrides": {"duration_s": 6, "metrics.transient_s": 3},
+                "study_overrides": {"duration_s": 6, "metrics.transient_s": 3,
+                                    "metrics.tracking_duration_s": 0},
                 "controller": "smc_eal", "parameters": ["eps"],
                 "cost": {"constraints": [{"metric": "rms_position_error_m", "max": 1e-9}]},
                 "training_trials": [0, 2], "validation_trials": [100, 102],

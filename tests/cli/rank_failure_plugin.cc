@@ -1,7 +1,6 @@
-// A test plugin whose controller cannot be built on MPI rank 1: its constructor throws, which is
-// not a trial failure (the trial never starts) but a failed work item. Rank 0 meanwhile finishes
-// its own items and waits in the gather; the test proves that every rank still ends, with the
-// reason and exit code 1, instead of waiting forever.
+// A test plugin whose controller cannot be built on MPI rank 1: its constructor throws there.
+// That fails the trials rank 1 runs, each recorded with the reason, as on threads, and both
+// ranks finish the campaign (tests/cli/resume_test.py, mpi_failed_item).
 
 #include <cstdlib>
 #include <memory>

@@ -13,8 +13,8 @@ Each --case is one CTest test:
                      existing one without --resume, or a file that is no checkpoint: refused
                      with exit 2 and one line.
   tune               a tuning interrupted (SIGINT) and killed (SIGKILL), resumed: the same file.
-  mpi_failed_item    a work item that fails on rank 1 ends both ranks with the reason and exit
-                     code 1 within seconds, where rank 0 used to wait in the gather forever.
+  mpi_failed_item    a law that cannot be built on rank 1 fails only rank 1's trials, each
+                     a row with the reason, and both ranks end with exit 0 and the table.
   output_path        an output path that cannot be written is refused before the first trial.
 """
 import argparse
@@ -296,6 +296,10 @@ def case_tune(a):
 
 
 def case_mpi_failed_item(a):
+    """A law that cannot be built on rank 1 only (its constructor throws there): under MPI as on
+    threads, that fails the trials rank 1 ran, each a row with the reason, and the campaign ends
+    on both ranks with a complete table and exit 0 (issue 28: a throwing factory fails its
+    trials; before, it ended every rank through MPI_Abort with exit 1)."""
     check(bool(a.failing_plugin), "the rank-failure plugin was built")
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "o.json")
@@ -307,15 +311,19 @@ def case_mpi_failed_item(a):
              "--set", "duration_s=30", "--set", "metrics.tracking_duration_s=0"],
             capture_output=True, text=True, timeout=60)
         took = time.monotonic() - began
-        check(proc.returncode == 1, f"exit {proc.returncode}, expected 1: {proc.stderr[-2000:]}")
-        check("rank 1: fails_on_rank_one: no hardware on this rank" in proc.stderr,
-              f"the reason and the rank: {proc.stderr[-2000:]}")
+        check(proc.returncode == 0, f"exit {proc.returncode}, expected 0: {proc.stderr[-2000:]}")
+        table = validate(a, out)
+        check(table.get("complete", True) is not False, "a complete table")
+        rows = table["trials"]
+        reason = ("controller: the factory of 'fails_on_rank_one' threw: fails_on_rank_one: "
+                  "no hardware on this rank")
+        failed = [r for r in rows if r["status"] != "ok"]
+        check(len(rows) == 4 and 0 < len(failed) < 4,
+              f"rank 1's trials failed, rank 0's ran: {[r['status'] for r in rows]}")
+        check(all(reason in (r.get("failure_reason") or "") for r in failed),
+              f"each failed row names the reason: {failed[0].get('failure_reason')}")
         check(took < 20.0, f"ended after {took:.1f} s")
-        # MPI_Abort ends rank 0 with SIGTERM, which it answers like any stop request: at most
-        # a valid table of the rows finished, marked incomplete.
-        if os.path.exists(out):
-            check(validate(a, out)["complete"] is False, "only an incomplete table")
-        print(f"both ranks ended in {took:.1f} s")
+        print(f"{len(failed)} of 4 trials failed on rank 1; both ranks ended in {took:.1f} s")
 
 
 def case_output_path(a):

@@ -84,8 +84,9 @@ def test_run_from_python_prints_no_line_about_its_scratch_table(capfd):
 
 
 def test_a_dict_nested_past_the_json_limit_is_refused_not_a_crash():
-    # pybind11_json converts by recursion: 100,000 levels overflowed the stack (SIGSEGV) before
-    # the module walked the value first. Built in a loop: json.loads would hit Python's limit.
+    # Built in a loop (json.loads would hit Python's limit): whether the package writes it as
+    # JSON text or the module converts it (pybind11_json recurses; the module walks the value
+    # first), it is refused with the readers' limit, never a crash or a RecursionError.
     import pytest
     deep = []
     for _ in range(100_000):
@@ -96,3 +97,6 @@ def test_a_dict_nested_past_the_json_limit_is_refused_not_a_crash():
     with pytest.raises(uvmsbench.InputError, match=r"overrides\[controllers\].*at most 64 levels"):
         uvmsbench.run(short_study(), threads=1, overrides={"controllers": deep},
                       base_dir=str(STUDIES))
+    # simulate hands the dict to the module itself, whose iterative walk refuses it.
+    with pytest.raises(uvmsbench.InputError, match="at most 64 levels of nested"):
+        uvmsbench.simulate(study, controller="pid", base_dir=str(STUDIES))
