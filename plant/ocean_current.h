@@ -12,7 +12,7 @@
 // started from its stationary law, so the statistics do not depend on t. docs/ocean_current.md
 // has the derivations below written out, and the measured accelerations.
 //
-// First order (T_a = 0, the default; docs/ocean_current.md):
+// First order (T_a = 0, the default):
 //   dx = -(x - mu)/T dt + sigma sqrt(2/T) dW,
 // an Ornstein-Uhlenbeck process, discretised exactly on a grid of step h:
 //   x_{k+1} = mu + exp(-h/T)(x_k - mu) + sigma sqrt(1 - exp(-2h/T)) w_k,   w_k ~ N(0, 1),
@@ -74,8 +74,9 @@
 // grid nodes the velocity is a cubic Hermite spline on each Cartesian component of v_c_E, and
 // a_c is the exact derivative of the spline. Velocity and acceleration are then both continuous
 // (C1), and the integrator sees a continuous, deterministic right-hand side. The first design
-// asked for linear interpolation; that makes a_c piecewise constant, jumping at every grid node, which is a
-// discontinuous right-hand side every grid step: rejected for that reason. The node slopes are
+// asked for linear interpolation; that makes a_c piecewise constant, jumping at every grid node,
+// which is a discontinuous right-hand side every grid step: rejected for that reason. The node
+// slopes are
 //  - first order: central differences (Catmull-Rom), (v_{k+1} - v_{k-1}) / 2h;
 //  - second order: the exact derivative by the chain rule,
 //      d(v_c_E)/dt = V_dot u + V (du/dbeta beta_dot + du/dalpha alpha_dot),

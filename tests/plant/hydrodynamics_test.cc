@@ -251,7 +251,7 @@ TEST(AddedMassTest, EntersTheMassMatrixOnTheVehicleBlock) {
 }
 
 // The current as the vehicle sees it: nu_c = [R^T v_c; 0], its body-frame derivative
-// nu_c_dot = [R^T a_c - omega x R^T v_c; 0] (the rotation term of docs/ocean_current.md) and the
+// nu_c_dot = [R^T a_c - omega x R^T v_c; 0] (the rotation term of the body-frame rate) and the
 // relative velocity nu_r = nu - nu_c.
 struct RelativeFlow {
   Vector6 nu_c = Vector6::Zero();
