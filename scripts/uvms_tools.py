@@ -221,8 +221,14 @@ def iter_rows(doc, path, metrics=None):
         header = json.loads(f.readline(), parse_constant=reject_constant)
         if header.get("schema") != "uvmsbench.rows/1":
             raise ValueError(f"{rows_path}: line 1: not a uvmsbench.rows/1 header")
-        for line in f:
-            yield trimmed(json.loads(line, parse_constant=reject_constant))
+        for number, line in enumerate(f, start=2):
+            try:
+                row = json.loads(line, parse_constant=reject_constant)
+            except RecursionError:
+                # Python's json recurses: a line nested thousands deep is refused, not a traceback.
+                raise ValueError(f"{rows_path}: line {number}: nested too deeply: expected at "
+                                 "most 64 levels of nested arrays/objects") from None
+            yield trimmed(row)
 
 
 def with_fallback(doc, columns, fallback):

@@ -509,6 +509,10 @@ def read_rows_file(path, doc, validators):
                 except ValueError as e:
                     errors.append(f"{rows_path}: line {number}: not valid JSON: {e}")
                     break
+                except RecursionError:
+                    errors.append(f"{rows_path}: line {number}: nested too deeply: expected at "
+                                  "most 64 levels of nested arrays/objects")
+                    break
                 if number == 1:
                     want = {"schema": "uvmsbench.rows/1", "study": doc["study"]["name"]}
                     if value != want:
@@ -540,6 +544,8 @@ def validate_file(path, validators):
         return [f"{path}: unreadable: {e.strerror}"]
     except ValueError as e:
         return [f"{path}: not valid JSON: {e}"]
+    except RecursionError:
+        return [f"{path}: nested too deeply: expected at most 64 levels of nested arrays/objects"]
     if not isinstance(doc, dict):
         return [f"{path}: /: expected an object with a \"schema\" key, got {json_type(doc)}"]
     table = doc.get("schema")

@@ -182,3 +182,13 @@ def test_load_tables_and_fallback(tmp_path):
         del c["statistics"]["mean_square_input_N2"]
     assert ut.with_fallback(doc, columns, fallback) == [("effort_N2_s", "effort"),
                                                         ("rms_position_error_m", "rms")]
+
+
+def test_iter_rows_refuses_a_line_nested_too_deeply(tmp_path):
+    # Python's json recurses: 100,000 nested arrays were a RecursionError traceback (issue 28).
+    rows = tmp_path / "t.rows.jsonl"
+    rows.write_text('{"schema":"uvmsbench.rows/1","study":"s"}\n' + "[" * 100000 + "]" * 100000
+                    + "\n")
+    doc = {"trials_file": {"path": rows.name}}
+    with pytest.raises(ValueError, match=r"t\.rows\.jsonl: line 2: nested too deeply"):
+        list(ut.iter_rows(doc, str(tmp_path / "t.json")))
