@@ -21,6 +21,7 @@
 
 #include "common/input_error.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/input_error_message.h"
 
 namespace uvms {
 namespace {
@@ -263,12 +264,12 @@ TEST(OceanCurrentParametersTest, MissingKeysTakeDefaults) {
 }
 
 std::string ParseError(const std::string& text) {
-  try {
-    ParseOceanCurrentParameters(nlohmann::json::parse(text), "study.json", "/disturbances/current");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return InputErrorMessage(
+      [&] {
+        ParseOceanCurrentParameters(nlohmann::json::parse(text), "study.json",
+                                    "/disturbances/current");
+      },
+      "no error");
 }
 
 TEST(OceanCurrentParametersTest, RejectsBadInputNamingKeyValueAndBound) {

@@ -25,6 +25,7 @@
 #include "common/json_reader.h"
 #include "plant/ocean_current.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/input_error_message.h"
 
 namespace uvms {
 namespace {
@@ -528,12 +529,9 @@ TEST(OceanCurrentAccelerationTest, FirstOrderDrawsWhatItAlwaysDrew) {
 // --- The parameter.
 
 std::string ParseError(const std::string& text) {
-  try {
-    ParseOceanCurrentParameters(nlohmann::json::parse(text), "study.json", "/current");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return InputErrorMessage(
+      [&] { ParseOceanCurrentParameters(nlohmann::json::parse(text), "study.json", "/current"); },
+      "no error");
 }
 
 TEST(OceanCurrentAccelerationParametersTest, RejectsBadInputNamingTheKey) {

@@ -2,6 +2,7 @@
 // of allowed keys, with the reader's messages.
 
 #include "plant/parameter_fields.h"
+#include "tests/support/input_error_message.h"
 
 #include <gtest/gtest.h>
 
@@ -45,12 +46,7 @@ Toy Read(const nlohmann::json& j) {
 }
 
 std::string MessageOf(const nlohmann::json& j) {
-  try {
-    Read(j);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return InputErrorMessage([&] { Read(j); }, "no error");
 }
 
 TEST(ParameterFields, ReadsThePresentKeysAndKeepsTheDefaults) {
