@@ -230,9 +230,7 @@ TrialResult MujocoTrialRunner::Run(std::size_t controller_index, std::int64_t tr
                                    TrialRecording* recording) {
   const auto start = std::chrono::steady_clock::now();
   const ControllerSpec& spec = study_.controllers.at(controller_index);
-  const std::unique_ptr<Controller> controller =
-      registry_.Create(spec.name, spec.params, nominal_, study_.source,
-                       "/controllers/" + std::to_string(controller_index) + "/params");
+  const std::unique_ptr<Controller> controller = spec.law.Make(nominal_);
   const int num_dof = nominal_->num_dof();
   const RealismOptions realism = study_.realism.ForModel(num_dof, study_.source);
   const std::int64_t num_samples = study_.num_samples();

@@ -25,7 +25,12 @@ std::span<const ParameterField<CtcParameters>> CtcParameters::Fields() {
 
 ComputedTorqueController::ComputedTorqueController(const CtcParameters& parameters,
                                                    std::shared_ptr<const UvmsModel> nominal)
-    : Controller(nominal), parameters_(CheckedParameters(parameters, NumDofOf(nominal), "ctc")) {}
+    : ComputedTorqueController(Checked<CtcParameters>(parameters, NumDofOf(nominal), "ctc"),
+                               nominal) {}
+
+ComputedTorqueController::ComputedTorqueController(const Checked<CtcParameters>& parameters,
+                                                   std::shared_ptr<const UvmsModel> nominal)
+    : Controller(std::move(nominal)), parameters_(*parameters) {}
 
 DofVector ComputedTorqueController::DoStep(double /*t*/, double /*dt*/, const PlantState& measured,
                                            const Reference& reference) {

@@ -25,7 +25,11 @@ struct CtcParameters {
 /// its boundary layer, without the switching that buys robustness to model mismatch.
 class ComputedTorqueController final : public Controller {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   ComputedTorqueController(const CtcParameters& parameters,
+                           std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  ComputedTorqueController(const Checked<CtcParameters>& parameters,
                            std::shared_ptr<const UvmsModel> nominal);
   const CtcParameters& parameters() const { return parameters_; }
 

@@ -156,8 +156,8 @@ P ExpandParameters(P p, int num_dof, const std::string& source) {
   return p;
 }
 
-/// Checks every value of p against P's bounds; constructors call it so that a controller built
-/// in C++ is held to the same bounds as one built from JSON.
+/// Checks every value of p against P's bounds (Checked<P> runs it, so that a controller built in
+/// C++ is held to the same bounds as one built from JSON).
 template <typename P>
 void CheckParameters(const P& p, const std::string& source) {
   for (const ParameterField<P>& field : P::Fields()) {
@@ -177,15 +177,55 @@ void CheckParameters(const P& p, const std::string& source) {
   }
 }
 
-/// p expanded to the nominal model's num_dof = 6 + n DOFs and checked (CheckParameters): for a
-/// constructor's initialiser list, so that the checks run before any base class sees the
-/// values. Throws InputError for a per-DOF member of another length, naming the model's n.
+class ControllerRegistry;
+
+/// Parameters that ControllerRegistry::Bind() resolved (ResolveParameters) against an entry's
+/// descriptions for a model of num_dof = 6 + n DOFs: complete and in bounds. Only the registry
+/// makes one, so a factory handed one knows that they were checked, and need not check again.
+class ResolvedParameters {
+ public:
+  ResolvedParameters(const ResolvedParameters&) = delete;
+  ResolvedParameters& operator=(const ResolvedParameters&) = delete;
+  /// Every key present, per-DOF values as arrays of num_dof, scalars as numbers.
+  const nlohmann::json& json() const { return json_; }
+  int num_dof() const { return num_dof_; }
+
+ private:
+  friend class ControllerRegistry;
+  ResolvedParameters(const nlohmann::json& json, int num_dof) : json_(json), num_dof_(num_dof) {}
+  const nlohmann::json& json_;
+  int num_dof_;
+};
+
+/// A parameter aggregate P that has been checked, once, for a model of num_dof = 6 + n DOFs:
+/// every per-DOF member holds num_dof entries and every value is within P's bounds. It is made
+/// only by the check (the first constructor) or from parameters the registry resolved (the
+/// second), so a controller that takes a Checked<P> builds without checking again, and the type
+/// says that the check ran before it.
 template <typename P>
-P CheckedParameters(const P& p, int num_dof, const std::string& source) {
-  P expanded = ExpandParameters(p, num_dof, source);
-  CheckParameters(expanded, source);
-  return expanded;
-}
+class Checked {
+ public:
+  /// The check: p with every per-DOF member expanded to num_dof entries (ExpandToDofs, short
+  /// forms included) and every value held to P's bounds (CheckParameters). Throws InputError at
+  /// `source` for a per-DOF member of another length, naming the model's n, or a value out of
+  /// bounds.
+  Checked(const P& p, int num_dof, const std::string& source)
+      : value_(ExpandParameters(p, num_dof, source)), num_dof_(num_dof) {
+    CheckParameters(value_, source);
+  }
+  /// P filled from what the registry resolved and checked for P's descriptions: no check again.
+  explicit Checked(const ResolvedParameters& resolved)
+      : value_(ParametersFromResolved<P>(resolved.json())), num_dof_(resolved.num_dof()) {}
+
+  const P& operator*() const { return value_; }
+  const P* operator->() const { return &value_; }
+  /// The DOFs the values were checked for: every per-DOF member has this many entries.
+  int num_dof() const { return num_dof_; }
+
+ private:
+  P value_;
+  int num_dof_;
+};
 
 /// p as the complete JSON object ResolveParameters() returns.
 template <typename P>
@@ -215,7 +255,7 @@ void to_json(nlohmann::json& j, const P& p) {
 }
 
 /// Reads every per-DOF value at the length it has (checked against a model later, by
-/// CheckedParameters).
+/// Checked<P>).
 template <HasParameterFields P>
 void from_json(const nlohmann::json& j, P& p) {
   p = P{};

@@ -36,9 +36,13 @@ std::span<const ParameterField<PidParameters>> PidParameters::Fields() {
 
 PidController::PidController(const PidParameters& parameters,
                              std::shared_ptr<const UvmsModel> nominal)
-    : Controller(nominal),
-      parameters_(CheckedParameters(parameters, NumDofOf(nominal), "pid")),
-      integral_(DofVector::Zero(NumDofOf(nominal))) {}
+    : PidController(Checked<PidParameters>(parameters, NumDofOf(nominal), "pid"), nominal) {}
+
+PidController::PidController(const Checked<PidParameters>& parameters,
+                             std::shared_ptr<const UvmsModel> nominal)
+    : Controller(std::move(nominal)),
+      parameters_(*parameters),
+      integral_(DofVector::Zero(parameters.num_dof())) {}
 
 DofVector PidController::DoStep(double /*t*/, double dt, const PlantState& measured,
                                 const Reference& reference) {

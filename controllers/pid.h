@@ -67,7 +67,10 @@ ParameterField<P> XiDampingField(DofVector P::*member) {
 /// than the limit, however long the error persists (e.g. under actuator saturation).
 class PidController final : public Controller {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   PidController(const PidParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  PidController(const Checked<PidParameters>& parameters, std::shared_ptr<const UvmsModel> nominal);
   const PidParameters& parameters() const { return parameters_; }
   /// I [m s | rad s]
   const DofVector& integral() const { return integral_; }

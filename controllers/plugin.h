@@ -3,12 +3,20 @@
 // entry point adding entries to a registry, plus the ABI version it was built against:
 //
 //   #include "controllers/plugin.h"
+//   class MyController : public uvms::Controller {  // MyParameters: an aggregate with Fields()
+//    public:
+//     MyController(const uvms::Checked<MyParameters>& parameters,
+//                  std::shared_ptr<const uvms::UvmsModel> nominal);
+//     ...
+//   };
 //   void RegisterMine(uvms::ControllerRegistry& registry) {
 //     registry.Add(uvms::MakeControllerEntry<MyController, MyParameters>("mine", "my law"));
 //   }
 //   UVMS_CONTROLLER_PLUGIN(RegisterMine)
 //
 // and is loaded with LoadControllerPlugin(path, &registry) (`uvmsbench --plugin lib.so ...`).
+// The registry resolves and checks a law's parameters once, when a study is read, and hands the
+// constructor a Checked<MyParameters> for the model's DOFs: the constructor need not check them.
 // controllers/example_plugin/ is a complete example, built and tested in the tree.
 //
 // The interface across the boundary is C++ (Controller's vtable, ControllerEntry), so a plugin
@@ -27,8 +35,9 @@ namespace uvms {
 
 /// Bump when controller.h, parameters.h or registry.h change layout or virtual functions.
 // 2: Controller::QuasiSlidingBand; 3: 6 + n DOFs (fixed-capacity DofVector, per-DOF defaults
-// in PerDof() form).
-inline constexpr int kControllerPluginAbiVersion = 3;
+// in PerDof() form); 4: factories bind parameters once (ControllerEntry::Factory returns a
+// Maker; constructors take Checked<P>).
+inline constexpr int kControllerPluginAbiVersion = 4;
 
 /// The symbols a plugin exports.
 inline constexpr const char* kPluginAbiVersionSymbol = "uvms_controller_plugin_abi_version";

@@ -1,6 +1,7 @@
 #include "controllers/registry.h"
 
 #include <algorithm>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 
@@ -121,26 +122,55 @@ nlohmann::json ControllerRegistry::ResolveParameters(std::string_view name,
                                  json_path);
 }
 
-std::unique_ptr<Controller> ControllerRegistry::Create(std::string_view name,
-                                                       const nlohmann::json& params,
-                                                       std::shared_ptr<const UvmsModel> nominal,
-                                                       const std::string& source,
-                                                       const std::string& json_path) const {
+BoundController ControllerRegistry::Bind(std::string_view name, const nlohmann::json& params,
+                                         const DofVocabulary& dofs, const std::string& source,
+                                         const std::string& json_path) const {
   const ControllerEntry& entry = Find(name);
-  if (!nominal) {
-    throw std::invalid_argument("ControllerRegistry::Create: the nominal model is null");
-  }
-  const DofVocabulary dofs = DofVocabulary::Of(nominal->parameters());
-  const nlohmann::json resolved = ResolveParameters(name, params, dofs, source, json_path);
-  const std::string threw = "the factory of '" + entry.name + "' threw: ";
+  nlohmann::json resolved = ResolveParameters(name, params, dofs, source, json_path);
+  ControllerEntry::Maker make;
   try {
-    return entry.factory(resolved, std::move(nominal));
+    make = entry.factory(ResolvedParameters(resolved, dofs.size()));
+  } catch (...) {
+    // The law failing, not the input: every trial of it fails with the reason, as when its
+    // constructor throws.
+    const std::exception_ptr error = std::current_exception();
+    make = [error](std::shared_ptr<const UvmsModel>) -> std::unique_ptr<Controller> {
+      std::rethrow_exception(error);
+    };
+  }
+  return BoundController(entry.name, std::move(resolved), dofs.size(), std::move(make));
+}
+
+std::unique_ptr<Controller> BoundController::Make(std::shared_ptr<const UvmsModel> nominal) const {
+  if (!make_) throw std::logic_error("BoundController::Make: bound to no controller");
+  if (!nominal) throw std::invalid_argument("BoundController::Make: the nominal model is null");
+  if (nominal->num_dof() != num_dof_) {
+    throw std::invalid_argument("BoundController::Make: '" + name_ + "' was bound for " +
+                                std::to_string(num_dof_) + " DOFs, the nominal model has " +
+                                std::to_string(nominal->num_dof()));
+  }
+  const std::string threw = "the factory of '" + name_ + "' threw: ";
+  try {
+    return make_(std::move(nominal));
   } catch (const std::exception& e) {
     throw ControllerConstructionError(threw + e.what());
   } catch (...) {
     // A plugin may throw anything; it is still the law's failure.
     throw ControllerConstructionError(threw + "an exception that is not a std::exception");
   }
+}
+
+std::unique_ptr<Controller> ControllerRegistry::Create(std::string_view name,
+                                                       const nlohmann::json& params,
+                                                       std::shared_ptr<const UvmsModel> nominal,
+                                                       const std::string& source,
+                                                       const std::string& json_path) const {
+  (void)Find(name);
+  if (!nominal) {
+    throw std::invalid_argument("ControllerRegistry::Create: the nominal model is null");
+  }
+  return Bind(name, params, DofVocabulary::Of(nominal->parameters()), source, json_path)
+      .Make(std::move(nominal));
 }
 
 nlohmann::json DescribeRegistry(const ControllerRegistry& registry, int num_dof) {

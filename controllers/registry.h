@@ -30,9 +30,13 @@ class ControllerConstructionError : public std::runtime_error {
 
 /// One registered controller.
 struct ControllerEntry {
-  /// Builds the controller from a ResolveParameters() result (complete and in bounds).
-  using Factory = std::function<std::unique_ptr<Controller>(
-      const nlohmann::json& resolved, std::shared_ptr<const UvmsModel> nominal)>;
+  /// Builds the law for one trial on its nominal model, from parameters bound once.
+  using Maker =
+      std::function<std::unique_ptr<Controller>(std::shared_ptr<const UvmsModel> nominal)>;
+  /// Binds parameters that the registry resolved and checked (once, when a study or tune file is
+  /// read) into the Maker that every trial then calls: typed once here, never parsed, resolved
+  /// or checked again per trial.
+  using Factory = std::function<Maker(const ResolvedParameters& resolved)>;
 
   std::string name;     ///< [a-z0-9_]+
   std::string summary;  ///< one line: the law
@@ -40,17 +44,56 @@ struct ControllerEntry {
   Factory factory;
 };
 
-/// An entry for controller class C with parameter aggregate P (P::Fields(), C(P, nominal)).
+/// An entry for controller class C with parameter aggregate P (P::Fields()): binding fills one
+/// Checked<P> from the resolved parameters, and every trial constructs C(checked, nominal).
 template <typename C, typename P>
 ControllerEntry MakeControllerEntry(std::string name, std::string summary) {
   return {.name = std::move(name),
           .summary = std::move(summary),
           .parameters = DescribeParameters<P>(),
-          .factory = [](const nlohmann::json& resolved,
-                        std::shared_ptr<const UvmsModel> nominal) -> std::unique_ptr<Controller> {
-            return std::make_unique<C>(ParametersFromResolved<P>(resolved), std::move(nominal));
+          .factory = [](const ResolvedParameters& resolved) -> ControllerEntry::Maker {
+            return [parameters = Checked<P>(resolved)](
+                       std::shared_ptr<const UvmsModel> nominal) -> std::unique_ptr<Controller> {
+              return std::make_unique<C>(parameters, std::move(nominal));
+            };
           }};
 }
+
+/// One controller of a study, its parameters resolved and checked once (ControllerRegistry::
+/// Bind): builds the law for each trial without parsing, resolving or checking them again.
+/// Cheap to copy; Make() may be called from several threads at once.
+class BoundController {
+ public:
+  /// Bound to nothing: Make() throws std::logic_error.
+  BoundController() = default;
+
+  /// A new controller on `nominal`, which must have the DOFs the parameters were checked for.
+  /// Throws std::invalid_argument for a null model or one of other DOFs (before the factory
+  /// runs), and ControllerConstructionError for anything the factory throws: the law failing,
+  /// which the trial loop records as that law's failed trial.
+  std::unique_ptr<Controller> Make(std::shared_ptr<const UvmsModel> nominal) const;
+
+  /// The registry name.
+  const std::string& name() const { return name_; }
+  /// The resolved parameters (complete, checked): what result tables echo.
+  const nlohmann::json& parameters() const { return parameters_; }
+  /// 6 + n: the DOFs of the models Make() accepts.
+  int num_dof() const { return num_dof_; }
+
+ private:
+  friend class ControllerRegistry;
+  BoundController(std::string name, nlohmann::json parameters, int num_dof,
+                  ControllerEntry::Maker make)
+      : name_(std::move(name)),
+        parameters_(std::move(parameters)),
+        num_dof_(num_dof),
+        make_(std::move(make)) {}
+
+  std::string name_;
+  nlohmann::json parameters_;
+  int num_dof_ = 0;
+  ControllerEntry::Maker make_;
+};
 
 class ControllerRegistry {
  public:
@@ -73,16 +116,25 @@ class ControllerRegistry {
   std::span<const ControllerEntry> entries() const { return entries_; }
 
   /// `params` (an object or null) checked against `name`'s descriptions for a model whose DOFs
-  /// are `dofs` and completed with the defaults, as Create() uses it: for echoing into result
+  /// are `dofs` and completed with the defaults, as Bind() keeps it for echoing into result
   /// tables. `source` (default "controller 'name'") and `json_path` (where `params` sits in its
   /// file) prefix every InputError.
   nlohmann::json ResolveParameters(std::string_view name, const nlohmann::json& params,
                                    const DofVocabulary& dofs, const std::string& source = "",
                                    const std::string& json_path = "") const;
 
-  /// A new controller `name` with `params` and the nominal model, whose DOFs size the per-DOF
-  /// parameters. Throws InputError for an unknown name or bad parameters,
-  /// std::invalid_argument for a null model (each before the factory runs), and
+  /// `params` resolved and checked once (ResolveParameters) and bound by `name`'s factory into
+  /// what builds the law per trial. Throws InputError for an unknown name or bad parameters. A
+  /// factory that throws while binding gives a BoundController whose Make() throws
+  /// ControllerConstructionError with its message: the law's trials fail, the study is read.
+  BoundController Bind(std::string_view name, const nlohmann::json& params,
+                       const DofVocabulary& dofs, const std::string& source = "",
+                       const std::string& json_path = "") const;
+
+  /// One controller `name` with `params` on the nominal model, whose DOFs size the per-DOF
+  /// parameters: Bind() then Make(), for a caller that builds one law (a test, a benchmark);
+  /// a study binds once and makes one per trial. Throws InputError for an unknown name or bad
+  /// parameters, std::invalid_argument for a null model (each before the factory runs), and
   /// ControllerConstructionError for anything the factory throws.
   std::unique_ptr<Controller> Create(std::string_view name, const nlohmann::json& params,
                                      std::shared_ptr<const UvmsModel> nominal,

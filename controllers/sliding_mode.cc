@@ -66,12 +66,6 @@ SlidingModeController::SlidingModeController(std::shared_ptr<const UvmsModel> no
                                              const DofVector& c,
                                              std::optional<DofVector> boundary_layer)
     : Controller(std::move(nominal)), c_(c) {
-  for (int i = 0; i < c_.size(); ++i) {
-    if (!(c_[i] > 0.0)) {
-      throw InputError(FormatInputError("sliding-mode controller", "/c/" + std::to_string(i),
-                                        std::to_string(c_[i]), "c_i > 0 [1/s]"));
-    }
-  }
   DeclareSlidingSurface(std::move(boundary_layer));
 }
 
@@ -98,9 +92,13 @@ std::span<const ParameterField<SmcEalParameters>> SmcEalParameters::Fields() {
 
 ExponentialReachingSmc::ExponentialReachingSmc(const SmcEalParameters& parameters,
                                                std::shared_ptr<const UvmsModel> nominal)
-    : SlidingModeController(nominal, CheckedParameters(parameters, NumDofOf(nominal), "smc_eal").c,
-                            std::nullopt),
-      parameters_(CheckedParameters(parameters, NumDofOf(nominal), "smc_eal")) {}
+    : ExponentialReachingSmc(Checked<SmcEalParameters>(parameters, NumDofOf(nominal), "smc_eal"),
+                             nominal) {}
+
+ExponentialReachingSmc::ExponentialReachingSmc(const Checked<SmcEalParameters>& parameters,
+                                               std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), parameters->c, std::nullopt),
+      parameters_(*parameters) {}
 
 DofVector ExponentialReachingSmc::ReachingTerm(const DofVector& s, double /*dt*/) {
   return parameters_.eps.cwiseProduct(Sign(s)) + parameters_.k * s;
@@ -120,9 +118,12 @@ std::span<const ParameterField<SmcCrParameters>> SmcCrParameters::Fields() {
 
 ConstantRateSmc::ConstantRateSmc(const SmcCrParameters& parameters,
                                  std::shared_ptr<const UvmsModel> nominal)
-    : SlidingModeController(nominal, CheckedParameters(parameters, NumDofOf(nominal), "smc_cr").c,
-                            std::nullopt),
-      parameters_(CheckedParameters(parameters, NumDofOf(nominal), "smc_cr")) {}
+    : ConstantRateSmc(Checked<SmcCrParameters>(parameters, NumDofOf(nominal), "smc_cr"), nominal) {}
+
+ConstantRateSmc::ConstantRateSmc(const Checked<SmcCrParameters>& parameters,
+                                 std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), parameters->c, std::nullopt),
+      parameters_(*parameters) {}
 
 DofVector ConstantRateSmc::ReachingTerm(const DofVector& s, double /*dt*/) {
   return parameters_.eps.cwiseProduct(Sign(s));
@@ -152,9 +153,13 @@ std::span<const ParameterField<SmcBlParameters>> SmcBlParameters::Fields() {
 
 BoundaryLayerSmc::BoundaryLayerSmc(const SmcBlParameters& parameters,
                                    std::shared_ptr<const UvmsModel> nominal)
-    : SlidingModeController(nominal, CheckedParameters(parameters, NumDofOf(nominal), "smc_bl").c,
-                            CheckedParameters(parameters, NumDofOf(nominal), "smc_bl").phi),
-      parameters_(CheckedParameters(parameters, NumDofOf(nominal), "smc_bl")) {}
+    : BoundaryLayerSmc(Checked<SmcBlParameters>(parameters, NumDofOf(nominal), "smc_bl"), nominal) {
+}
+
+BoundaryLayerSmc::BoundaryLayerSmc(const Checked<SmcBlParameters>& parameters,
+                                   std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), parameters->c, parameters->phi),
+      parameters_(*parameters) {}
 
 DofVector BoundaryLayerSmc::ReachingTerm(const DofVector& s, double /*dt*/) {
   const DofVector sat = s.cwiseQuotient(parameters_.phi).unaryExpr(&Saturate);
@@ -190,9 +195,12 @@ std::span<const ParameterField<SmcPrParameters>> SmcPrParameters::Fields() {
 
 PowerRateSmc::PowerRateSmc(const SmcPrParameters& parameters,
                            std::shared_ptr<const UvmsModel> nominal)
-    : SlidingModeController(nominal, CheckedParameters(parameters, NumDofOf(nominal), "smc_pr").c,
-                            std::nullopt),
-      parameters_(CheckedParameters(parameters, NumDofOf(nominal), "smc_pr")) {}
+    : PowerRateSmc(Checked<SmcPrParameters>(parameters, NumDofOf(nominal), "smc_pr"), nominal) {}
+
+PowerRateSmc::PowerRateSmc(const Checked<SmcPrParameters>& parameters,
+                           std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), parameters->c, std::nullopt),
+      parameters_(*parameters) {}
 
 DofVector PowerRateSmc::ReachingTerm(const DofVector& s, double /*dt*/) {
   const double a = parameters_.a;
@@ -230,10 +238,14 @@ std::span<const ParameterField<SmcStaParameters>> SmcStaParameters::Fields() {
 
 SuperTwistingSmc::SuperTwistingSmc(const SmcStaParameters& parameters,
                                    std::shared_ptr<const UvmsModel> nominal)
-    : SlidingModeController(nominal, CheckedParameters(parameters, NumDofOf(nominal), "smc_sta").c,
-                            std::nullopt),
-      parameters_(CheckedParameters(parameters, NumDofOf(nominal), "smc_sta")),
-      w_(DofVector::Zero(NumDofOf(nominal))) {}
+    : SuperTwistingSmc(Checked<SmcStaParameters>(parameters, NumDofOf(nominal), "smc_sta"),
+                       nominal) {}
+
+SuperTwistingSmc::SuperTwistingSmc(const Checked<SmcStaParameters>& parameters,
+                                   std::shared_ptr<const UvmsModel> nominal)
+    : SlidingModeController(std::move(nominal), parameters->c, std::nullopt),
+      parameters_(*parameters),
+      w_(DofVector::Zero(parameters.num_dof())) {}
 
 DofVector SuperTwistingSmc::ReachingTerm(const DofVector& s, double dt) {
   const DofVector sign = Sign(s);

@@ -34,7 +34,7 @@ class SlidingModeController : public Controller {
   const DofVector& c() const { return c_; }
 
  protected:
-  /// Throws InputError unless every c_i > 0.
+  /// `c` comes from a Checked aggregate, so every c_i is within its bounds, all > 0.
   SlidingModeController(std::shared_ptr<const UvmsModel> nominal, const DofVector& c,
                         std::optional<DofVector> boundary_layer);
 
@@ -77,7 +77,11 @@ struct SmcEalParameters {
 /// [-(eps_i + |d_n|) T, (1 - kT) Delta_i] (and symmetrically). Infinite for kT >= 1.
 class ExponentialReachingSmc final : public SlidingModeController {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   ExponentialReachingSmc(const SmcEalParameters& parameters,
+                         std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  ExponentialReachingSmc(const Checked<SmcEalParameters>& parameters,
                          std::shared_ptr<const UvmsModel> nominal);
   const SmcEalParameters& parameters() const { return parameters_; }
 
@@ -105,7 +109,11 @@ struct SmcCrParameters {
 /// Quasi-sliding band: Delta_i = 2 eps_i T, smc_eal's with k = 0 (invariant for |d_i| <= eps_i).
 class ConstantRateSmc final : public SlidingModeController {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   ConstantRateSmc(const SmcCrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  ConstantRateSmc(const Checked<SmcCrParameters>& parameters,
+                  std::shared_ptr<const UvmsModel> nominal);
   const SmcCrParameters& parameters() const { return parameters_; }
 
  private:
@@ -136,7 +144,11 @@ struct SmcBlParameters {
 /// disturbance |d_i| <= eps_i leaves |s_i| <= |d_i| / (k + eps_i / phi_i) < phi_i.
 class BoundaryLayerSmc final : public SlidingModeController {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   BoundaryLayerSmc(const SmcBlParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  BoundaryLayerSmc(const Checked<SmcBlParameters>& parameters,
+                   std::shared_ptr<const UvmsModel> nominal);
   const SmcBlParameters& parameters() const { return parameters_; }
 
  private:
@@ -167,7 +179,11 @@ struct SmcPrParameters {
 /// switching term to dominate a disturbance: under |d| <= D it settles at |s| ~ (D/k)^(1/a).
 class PowerRateSmc final : public SlidingModeController {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   PowerRateSmc(const SmcPrParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  PowerRateSmc(const Checked<SmcPrParameters>& parameters,
+               std::shared_ptr<const UvmsModel> nominal);
   const SmcPrParameters& parameters() const { return parameters_; }
 
  private:
@@ -198,7 +214,11 @@ struct SmcStaParameters {
 /// amplitude (k1 T / 2)^2, and w moves by k2 T per sample.
 class SuperTwistingSmc final : public SlidingModeController {
  public:
+  /// Checks `parameters` once for the nominal model's DOFs (Checked), then as below.
   SuperTwistingSmc(const SmcStaParameters& parameters, std::shared_ptr<const UvmsModel> nominal);
+  /// From parameters checked for the nominal model's DOFs: builds without checking again.
+  SuperTwistingSmc(const Checked<SmcStaParameters>& parameters,
+                   std::shared_ptr<const UvmsModel> nominal);
   const SmcStaParameters& parameters() const { return parameters_; }
   /// The integral state w [m/s^2 | rad/s^2].
   const DofVector& w() const { return w_; }

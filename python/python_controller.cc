@@ -96,10 +96,15 @@ ControllerEntry MakePythonControllerEntry(std::string name, std::string summary,
                         .summary = std::move(summary),
                         .parameters = std::move(parameters),
                         .factory = nullptr};
-  entry.factory = [name, shared_factory](
-                      const nlohmann::json& resolved,
-                      std::shared_ptr<const UvmsModel> nominal) -> std::unique_ptr<Controller> {
-    return std::make_unique<PythonController>(name, *shared_factory, resolved, std::move(nominal));
+  // Bound once per study entry; each trial hands the factory its own dict of the resolved
+  // parameters, so that a law that changes it changes no other trial.
+  entry.factory = [name, shared_factory](const ResolvedParameters& resolved) {
+    return ControllerEntry::Maker(
+        [name, shared_factory, params = resolved.json()](
+            std::shared_ptr<const UvmsModel> nominal) -> std::unique_ptr<Controller> {
+          return std::make_unique<PythonController>(name, *shared_factory, params,
+                                                    std::move(nominal));
+        });
   };
   return entry;
 }

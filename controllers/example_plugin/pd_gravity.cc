@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <span>
+#include <utility>
 
 #include "controllers/pid.h"
 #include "controllers/plugin.h"
@@ -39,10 +40,11 @@ struct PdGravityParameters {
 /// tau = J^T (kp e + kd e_dot) + g_nominal(xi); no run-time state.
 class PdGravityController final : public uvms::Controller {
  public:
-  PdGravityController(const PdGravityParameters& parameters,
+  /// The registry checked `parameters` for the nominal model's DOFs, once, when the study was
+  /// read; a caller in C++ checks them with uvms::Checked(p, NumDofOf(nominal), "pd_gravity").
+  PdGravityController(const uvms::Checked<PdGravityParameters>& parameters,
                       std::shared_ptr<const uvms::UvmsModel> nominal)
-      : Controller(nominal),
-        parameters_(uvms::CheckedParameters(parameters, uvms::NumDofOf(nominal), "pd_gravity")) {}
+      : Controller(std::move(nominal)), parameters_(*parameters) {}
 
  private:
   uvms::DofVector DoStep(double /*t*/, double /*dt*/, const uvms::PlantState& measured,

@@ -244,7 +244,7 @@ nlohmann::json SummarizeControllers(const Study& study, const TrialTable& table)
     }
     out.push_back({{"label", spec.label},
                    {"name", spec.name},
-                   {"params", spec.params},
+                   {"params", spec.params()},
                    {"trials", trials},
                    {"failed", failures.size()},
                    {"failures", failures},

@@ -135,14 +135,14 @@ std::string TrialDisturbanceBytes(const Study& study, const TrialRunner& runner,
     perturbed = std::make_unique<const UvmsModel>(runner.NominalParameters(trial));
   }
   const UvmsModel& nominal = perturbed ? *perturbed : runner.plant();
-  const OceanCurrent current(study.current, study.duration_s,
-                             RandomStream(study.seed, static_cast<std::uint64_t>(trial),
-                                          RandomPurpose::kOceanCurrent));
+  const OceanCurrent current(
+      study.current, study.duration_s,
+      RandomStream(study.seed, static_cast<std::uint64_t>(trial), RandomPurpose::kOceanCurrent));
   const std::optional<WaveField> waves = TrialWaves(study, trial);
   const std::vector<DofVector> d = DisturbanceAlongReference(study, runner.plant(), nominal,
                                                              &current, waves ? &*waves : nullptr);
-  const std::size_t sample_bytes = static_cast<std::size_t>(runner.plant().num_dof()) *
-                                   sizeof(double);
+  const std::size_t sample_bytes =
+      static_cast<std::size_t>(runner.plant().num_dof()) * sizeof(double);
   std::string bytes(d.size() * sample_bytes, '\0');
   for (std::size_t k = 0; k < d.size(); ++k) {
     const DofVector magnitude = d[k].cwiseAbs();
@@ -182,8 +182,8 @@ DisturbanceBounds PoolDisturbanceBounds(const Study& study,
   bounds.d_abs_max = d.max;
 
   for (const ControllerSpec& spec : study.controllers) {
-    const auto c = spec.params.find("c");
-    if (c == spec.params.end() || !c->is_array() || c->size() != std::size_t(num_dof)) continue;
+    const auto c = spec.params().find("c");
+    if (c == spec.params().end() || !c->is_array() || c->size() != std::size_t(num_dof)) continue;
     SurfaceNoise noise{.label = spec.label, .c = DofVector(num_dof), .p50 = {}, .max = {}};
     for (int i = 0; i < num_dof; ++i) noise.c[i] = (*c)[i].get<double>();
     bounds.sigma_s.push_back(noise);

@@ -180,8 +180,8 @@ std::vector<ControllerSpec> ParseControllers(const JsonReader& study,
       in.Fail("label", spec.label, "a label not used by another controller");
     }
     const json* params = in.Find("params");
-    spec.params = registry.ResolveParameters(spec.name, params != nullptr ? *params : json(), dofs,
-                                             study.source(), path + "/params");
+    spec.law = registry.Bind(spec.name, params != nullptr ? *params : json(), dofs, study.source(),
+                             path + "/params");
     out.push_back(std::move(spec));
   }
   return out;
@@ -553,7 +553,7 @@ void SelectController(nlohmann::json* document, const std::string& controller) {
 nlohmann::json ToJson(const Study& study) {
   nlohmann::json controllers = nlohmann::json::array();
   for (const ControllerSpec& c : study.controllers) {
-    controllers.push_back({{"name", c.name}, {"label", c.label}, {"params", c.params}});
+    controllers.push_back({{"name", c.name}, {"label", c.label}, {"params", c.params()}});
   }
   nlohmann::json integrator = study.integrator;
   nlohmann::json current = study.current;

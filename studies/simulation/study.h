@@ -69,9 +69,13 @@ struct ActuationOptions {
 };
 
 struct ControllerSpec {
-  std::string name;       ///< registry name
-  std::string label;      ///< unique within the study; defaults to name
-  nlohmann::json params;  ///< resolved: complete, checked
+  std::string name;   ///< registry name
+  std::string label;  ///< unique within the study; defaults to name
+  /// The parameters resolved and checked once, when the study was read, and bound into what
+  /// builds the law for each trial (ControllerRegistry::Bind); to change them, bind again.
+  BoundController law;
+  /// The resolved parameters (complete, checked), as result tables echo them.
+  const nlohmann::json& params() const { return law.parameters(); }
 };
 
 struct Study {

@@ -138,8 +138,7 @@ TrialResult TrialRunner::Run(std::size_t controller_index, std::int64_t trial,
                                       : plant_;
   std::unique_ptr<Controller> controller;
   try {
-    controller = registry_.Create(spec.name, spec.params, nominal, study_.source,
-                                  "/controllers/" + std::to_string(controller_index) + "/params");
+    controller = spec.law.Make(nominal);
   } catch (const ControllerConstructionError& e) {
     // The law could not be built for this trial: its failure, recorded like a Python factory's
     // (which fails at the first step), while the campaign goes on.

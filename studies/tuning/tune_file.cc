@@ -449,10 +449,10 @@ json BaselineParameters(const Study& study, const ControllerRegistry& registry,
                         const std::string& controller) {
   const DofVocabulary dofs = study.Vocabulary();
   for (const ControllerSpec& c : study.controllers) {
-    if (c.label == controller) return registry.ResolveParameters(c.name, c.params, dofs);
+    if (c.label == controller) return c.params();  // resolved and checked when the study was read
   }
   for (const ControllerSpec& c : study.controllers) {
-    if (c.name == controller) return registry.ResolveParameters(c.name, c.params, dofs);
+    if (c.name == controller) return c.params();
   }
   return registry.ResolveParameters(controller, json(), dofs);
 }

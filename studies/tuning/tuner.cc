@@ -55,9 +55,10 @@ TrialSetRunner SimulationRunner(const Study& study, const ControllerRegistry& re
     Study one = study;
     const DofVocabulary dofs = study.Vocabulary();
     one.controllers = {
+        // The candidate point checked once, as it is formed, and bound for all its trials.
         ControllerSpec{.name = controller,
                        .label = controller,
-                       .params = registry.ResolveParameters(controller, params, dofs)}};
+                       .law = registry.Bind(controller, params, dofs)}};
     const TrialRunner runner(one, registry);
     // Every outcome crosses DistributedMap as bytes, on one rank as across ranks, so that every
     // rank forms the cost from the same numbers and drives NLopt identically.

@@ -7,6 +7,7 @@
 #include <span>
 #include <stdexcept>
 #include <string_view>
+#include <utility>
 
 #include "controllers/plugin.h"
 
@@ -19,8 +20,8 @@ struct NoParameters {
 
 class FailsOnRankOne final : public uvms::Controller {
  public:
-  FailsOnRankOne(const NoParameters&, std::shared_ptr<const uvms::UvmsModel> nominal)
-      : Controller(nominal) {
+  FailsOnRankOne(const uvms::Checked<NoParameters>&, std::shared_ptr<const uvms::UvmsModel> nominal)
+      : Controller(std::move(nominal)) {
     const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
     if (rank != nullptr && std::string_view(rank) == "1") {
       throw std::runtime_error("fails_on_rank_one: no hardware on this rank");

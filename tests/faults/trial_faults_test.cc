@@ -39,14 +39,15 @@ ControllerRegistry RegistryWithFaults() {
 }
 
 // paper_helix cut to 2 s on RK4, with one controller `name` whose fault starts at kFaultFromS.
-Study FaultStudy(const std::string& name, const ControllerRegistry& registry) {
+Study FaultStudy(const std::string& name, const ControllerRegistry& registry,
+                 double fault_from_s = kFaultFromS) {
   nlohmann::json doc =
       ReadJsonFile(std::string(UVMS_SOURCE_DIR) + "/studies/paper_helix.json", "a study file");
   doc["model"] = std::string(UVMS_SOURCE_DIR) + "/plant/models/paper_uvms.json";
   doc["duration_s"] = kDurationS;
   doc["metrics"] = {{"transient_s", 0.5}};
   doc["integrator"] = {{"kind", "rk4"}};
-  doc["controllers"] = {{{"name", name}, {"params", {{"fault_from_s", kFaultFromS}}}}};
+  doc["controllers"] = {{{"name", name}, {"params", {{"fault_from_s", fault_from_s}}}}};
   return ParseStudy(doc, std::string(UVMS_SOURCE_DIR) + "/studies/faults.json", registry);
 }
 
@@ -81,8 +82,7 @@ void ExpectEndedAtTheFault(const FaultRun& run) {
 TEST(TrialFaultTest, TheSameStudyWithoutTheFaultRunsToTheEnd) {
   // The law before its fault holds the helix: the faults below are the only cause of failure.
   const ControllerRegistry registry = RegistryWithFaults();
-  Study study = FaultStudy("fault_throw", registry);
-  study.controllers[0].params["fault_from_s"] = 1e5;
+  const Study study = FaultStudy("fault_throw", registry, 1e5);
   TrialRecording recording;
   const TrialResult result = TrialRunner(study, registry).Run(0, 0, &recording);
   ASSERT_TRUE(result.ok) << result.failure_reason;
@@ -140,12 +140,14 @@ TEST(TrialFaultTest, AConstructorExceptionFailsTheTrialBeforeItsFirstSample) {
   }
 }
 
-// Bad parameters stay bad input, refused as at parse time, not a failed trial.
-TEST(TrialFaultTest, BadParametersAtTrialTimeAreStillInputErrors) {
+// Bad parameters stay bad input, refused before any trial (when the study is read, or when a
+// law is bound again), never a failed trial: the trial loop no longer checks them.
+TEST(TrialFaultTest, BadParametersAreInputErrorsBeforeAnyTrial) {
   const ControllerRegistry registry = RegistryWithFaults();
-  Study study = FaultStudy("fault_throw", registry);
-  study.controllers[0].params["fault_from_s"] = -1.0;
-  EXPECT_THROW(TrialRunner(study, registry).Run(0, 0), InputError);
+  EXPECT_THROW(FaultStudy("fault_throw", registry, -1.0), InputError);
+  const Study study = FaultStudy("fault_throw", registry);
+  EXPECT_THROW(registry.Bind("fault_throw", {{"fault_from_s", -1.0}}, study.Vocabulary()),
+               InputError);
 }
 
 }  // namespace

@@ -32,9 +32,7 @@ void TrialSetUp(const uvms::Study& study, const uvms::ControllerRegistry& regist
   const std::int64_t trial = study.first_trial;
   const auto nominal = std::make_shared<const uvms::UvmsModel>(runner.NominalParameters(trial));
   for (std::size_t i = 0; i < study.controllers.size(); ++i) {
-    const uvms::ControllerSpec& spec = study.controllers[i];
-    const auto controller = registry.Create(spec.name, spec.params, nominal, study.source,
-                                            "/controllers/" + std::to_string(i) + "/params");
+    const auto controller = study.controllers[i].law.Make(nominal);
     (void)controller->QuasiSlidingBand(study.sample_period_s());
   }
   // At most 2,000 grid steps of the current (the published studies have 1,000): a node costs

@@ -11,6 +11,7 @@
 #include <memory>
 #include <span>
 #include <stdexcept>
+#include <utility>
 
 #include "controllers/pid.h"
 #include "controllers/plugin.h"
@@ -65,9 +66,9 @@ struct FaultParameters {
 template <Fault kFault>
 class FaultController final : public Controller {
  public:
-  FaultController(const FaultParameters& parameters, std::shared_ptr<const UvmsModel> nominal)
-      : Controller(nominal),
-        parameters_(CheckedParameters(parameters, NumDofOf(nominal), "fault controller")) {
+  FaultController(const Checked<FaultParameters>& parameters,
+                  std::shared_ptr<const UvmsModel> nominal)
+      : Controller(std::move(nominal)), parameters_(*parameters) {
     if constexpr (kFault == Fault::kThrowInConstructor) {
       throw std::runtime_error(kConstructorThrowMessage);
     }

@@ -17,7 +17,7 @@ namespace uvms {
 namespace {
 
 DofVector ParamVector(const ControllerSpec& spec, const char* key) {
-  const nlohmann::json& value = spec.params.at(key);
+  const nlohmann::json& value = spec.params().at(key);
   DofVector v(static_cast<Eigen::Index>(value.size()));
   for (int i = 0; i < v.size(); ++i) v[i] = value.at(i).get<double>();
   return v;

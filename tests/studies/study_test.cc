@@ -122,8 +122,8 @@ TEST_F(FourJointStudyTest, EveryPerDofValueHasTheModelsTenEntries) {
   EXPECT_TRUE(study.realism.saturation_enabled && study.realism.noise_enabled);
   // The controllers' parameters are resolved for 10 DOFs: the study's c, pid's defaults.
   ASSERT_EQ(study.controllers.size(), 2u);
-  EXPECT_EQ(study.controllers[0].params.at("c"), IntegerRamp(kDofs, 1));
-  EXPECT_EQ(study.controllers[1].params.at("kp").size(), static_cast<std::size_t>(kDofs));
+  EXPECT_EQ(study.controllers[0].params().at("c"), IntegerRamp(kDofs, 1));
+  EXPECT_EQ(study.controllers[1].params().at("kp").size(), static_cast<std::size_t>(kDofs));
   // The echo writes the 10 entries back, and reads back as the same study.
   const json echo = ToJson(study);
   EXPECT_EQ(echo.at("realism").at("measurement_noise").at("xi_std"), Ramp(kDofs));
