@@ -16,3 +16,6 @@ if(UVMS_WITH_MUJOCO)
   include(${UVMS_SOURCE_ROOT}/benchmarks/mujoco_peer.cmake)
   uvms_add_test(studies_mujoco_trial_test SOURCES mujoco_trial_test.cc LIBS uvms_mujoco_trial)
 endif()
+# Controller parameters resolved and checked once per study entry and tuning point, never per
+# trial (issue 28).
+uvms_add_test(studies_parameters_once_test SOURCES parameters_once_test.cc LIBS uvms_tuning)
