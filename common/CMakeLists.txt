@@ -1,7 +1,7 @@
 # uvms_common: what every layer reads input and writes output with, and nothing of the physics:
-# the JSON reader and its one-line InputError, the number formatting of every message, the JSON
-# spellings of the result tables. Below plant/: it includes nothing of the tree but itself.
-add_library(uvms_common input_error.cc json_reader.cc json_output.cc)
+# the JSON reader and its one-line InputError, the input objects' key tables (input_keys.h), the
+# number formatting of every message, the JSON spellings of the result tables. Below plant/: it includes nothing of the tree but itself.
+add_library(uvms_common input_error.cc input_keys.cc json_reader.cc json_output.cc)
 target_include_directories(uvms_common PUBLIC $<BUILD_INTERFACE:${UVMS_SOURCE_ROOT}>
   $<INSTALL_INTERFACE:${UVMS_INSTALL_INCLUDEDIR}>)
 target_compile_features(uvms_common PUBLIC cxx_std_20)

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <variant>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "integrators/cvode_integrator.h"
 #include "integrators/rk4_integrator.h"
@@ -109,6 +110,7 @@ template <typename S, typename... Enums>
 struct Field {
   std::string_view key;
   std::variant<NumberMember<S>, CountMember<S>, EnumMember<S, Enums>...> member;
+  std::string_view description;  ///< one line, for the schema and the docs (common/input_keys.h)
 };
 
 using CvodeField = Field<CvodeOptions, CvodeMethod, CvodeIteration, ZohStrategy, CvodeJacobian>;
@@ -116,20 +118,26 @@ using Rk4Field = Field<Rk4Options>;
 
 // Rows in the order of the header's documentation.
 constexpr std::array<CvodeField, 8> kCvodeFields{{
-    {"method", Spelled(&CvodeOptions::method, kMethods)},
-    {"iteration", Spelled(&CvodeOptions::iteration, kIterations)},
+    {"method", Spelled(&CvodeOptions::method, kMethods), "linear multistep method"},
+    {"iteration", Spelled(&CvodeOptions::iteration, kIterations), "nonlinear iteration"},
     {"relative_tolerance",
-     NumberMember<CvodeOptions>{&CvodeOptions::relative_tolerance, Range::Closed(1e-15, 0.1, "-")}},
-    {"absolute_tolerance", NumberMember<CvodeOptions>{&CvodeOptions::absolute_tolerance,
-                                                      Range::Positive("m | rad | m/s | rad/s")}},
-    {"max_steps", CountMember<CvodeOptions>{&CvodeOptions::max_steps, IntegerRange{.lower = 1}}},
-    // 0 means no limit.
-    {"max_step_s", NumberMember<CvodeOptions>{&CvodeOptions::max_step_s, Range::NonNegative("s")}},
-    {"zoh_strategy", Spelled(&CvodeOptions::zoh_strategy, kZohStrategies)},
-    {"jacobian", Spelled(&CvodeOptions::jacobian, kJacobians)},
+     NumberMember<CvodeOptions>{&CvodeOptions::relative_tolerance, Range::Closed(1e-15, 0.1, "-")},
+     "relative tolerance"},
+    {"absolute_tolerance",
+     NumberMember<CvodeOptions>{&CvodeOptions::absolute_tolerance,
+                                Range::Positive("m | rad | m/s | rad/s")},
+     "absolute tolerance"},
+    {"max_steps", CountMember<CvodeOptions>{&CvodeOptions::max_steps, IntegerRange{.lower = 1}},
+     "steps per sample"},
+    {"max_step_s", NumberMember<CvodeOptions>{&CvodeOptions::max_step_s, Range::NonNegative("s")},
+     "largest step, 0 for no limit"},
+    {"zoh_strategy", Spelled(&CvodeOptions::zoh_strategy, kZohStrategies),
+     "how a sample's held input is integrated"},
+    {"jacobian", Spelled(&CvodeOptions::jacobian, kJacobians), "Jacobian of the right-hand side"},
 }};
 constexpr std::array<Rk4Field, 1> kRk4Fields{{
-    {"max_substep_s", NumberMember<Rk4Options>{&Rk4Options::max_substep_s, Range::Positive("s")}},
+    {"max_substep_s", NumberMember<Rk4Options>{&Rk4Options::max_substep_s, Range::Positive("s")},
+     "largest substep inside a sample"},
 }};
 
 template <typename F, std::size_t N>
@@ -140,8 +148,6 @@ constexpr std::array<std::string_view, N> KeysOf(const std::array<F, N>& fields)
 }
 constexpr auto kCvodeKeys = KeysOf(kCvodeFields);
 constexpr auto kRk4Keys = KeysOf(kRk4Fields);
-constexpr std::array<std::string_view, 3> kIntegratorKeys{"kind", "cvode", "rk4"};
-
 template <typename... Visitors>
 struct Overloaded : Visitors... {
   using Visitors::operator()...;
@@ -149,6 +155,43 @@ struct Overloaded : Visitors... {
 // C++20 deduces this without a guide; clang 14 (the fuzz build) does not yet.
 template <typename... Visitors>
 Overloaded(Visitors...) -> Overloaded<Visitors...>;
+
+constexpr KeyTable<3> kIntegrator{
+    "integrator",
+    "the plant integrator (docs/integrators.md)",
+    {{
+        input::Enum("kind", kKinds.names, "cvode", "the integrator"),
+        input::Object("cvode", "",
+                      "CVODE's options (docs/integrators.md has the measurements "
+                      "behind the defaults)"),
+        input::Object("rk4", "", "fixed-step RK4's options"),
+    }}};
+
+// The table of S's fields as common/input_keys.h lists keys, each default S's own.
+template <typename S, typename... Enums, std::size_t N>
+InputObject InputObjectOf(std::string_view id, std::string_view description,
+                          const std::array<Field<S, Enums...>, N>& fields) {
+  const S defaults{};
+  InputObject object{id, description, {}};
+  for (const auto& field : fields) {
+    object.keys.push_back(std::visit(
+        Overloaded{
+            [&](const NumberMember<S>& m) {
+              return input::Number(field.key, m.range, defaults.*m.member, field.description);
+            },
+            [&](const CountMember<S>& m) {
+              InputKey k = input::Integer(
+                  field.key, m.range, static_cast<double>(defaults.*m.member), field.description);
+              return k.InUnit("-");
+            },
+            [&]<typename E>(const EnumMember<S, E>& m) {
+              return input::Enum(field.key, m.names, NameOf(m.values, m.names, defaults.*m.member),
+                                 field.description);
+            }},
+        field.member));
+  }
+  return object;
+}
 
 // The keys present in `in`; a missing key keeps *options' value.
 template <typename S, typename... Enums, std::size_t N>
@@ -319,14 +362,23 @@ void ValidateIntegratorOptions(const IntegratorOptions& o, const std::string& so
 
 IntegratorOptions ParseIntegratorOptions(const nlohmann::json& j, const std::string& source,
                                          const std::string& json_path) {
-  const JsonReader in(j, source, json_path, kIntegratorKeys);
+  const JsonReader in(j, source, json_path, kIntegrator);
   IntegratorOptions o;
-  o.kind = ReadEnum<IntegratorKind>(in, "kind", o.kind, kKinds.values, kKinds.names);
+  o.kind = ReadEnum<IntegratorKind>(in, "kind", o.kind, kKinds.values, kIntegrator["kind"].choices);
   if (const auto cvode = in.OptionalChild("cvode", kCvodeKeys)) {
     ReadFields(*cvode, kCvodeFields, &o.cvode);
   }
   if (const auto rk4 = in.OptionalChild("rk4", kRk4Keys)) ReadFields(*rk4, kRk4Fields, &o.rk4);
   return o;
+}
+
+std::vector<InputObject> IntegratorInputObjects() {
+  return {kIntegrator.Object(),
+          InputObjectOf("integrator.cvode",
+                        "CVODE's options (docs/integrators.md has the measurements behind the "
+                        "defaults)",
+                        kCvodeFields),
+          InputObjectOf("integrator.rk4", "fixed-step RK4's options", kRk4Fields)};
 }
 
 void to_json(nlohmann::json& j, const IntegratorOptions& o) {

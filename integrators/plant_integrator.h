@@ -14,6 +14,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "common/input_keys.h"
 #include "integrators/plant_ode.h"
 
 namespace uvms {
@@ -155,6 +156,8 @@ void ValidateIntegratorOptions(const IntegratorOptions& options, const std::stri
 ///  "rk4": {"max_substep_s"}}
 /// A missing key keeps its default; an unknown key, a wrong type or an out-of-range value throws
 /// InputError.
+/// The key tables of a study's "integrator" object and its "cvode" and "rk4" parts.
+std::vector<InputObject> IntegratorInputObjects();
 IntegratorOptions ParseIntegratorOptions(const nlohmann::json& j, const std::string& source,
                                          const std::string& json_path);
 void to_json(nlohmann::json& j, const IntegratorOptions& options);

@@ -59,10 +59,18 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 2> kAllocationKeys{"method", "dof_weights"};
 constexpr std::array<std::string_view, 2> kMethodNames{"pseudo_inverse", "bounded_least_squares"};
 constexpr std::array<AllocationMethod, 2> kMethods{AllocationMethod::kPseudoInverse,
                                                    AllocationMethod::kBoundedLeastSquares};
+constexpr KeyTable<2> kAllocation{
+    "study.actuation.allocation",
+    "the thruster allocation",
+    {{
+        input::Enum("method", kMethodNames, "bounded_least_squares", "the allocation method"),
+        input::Numbers("dof_weights", 6, Range::NonNegative("-"), "[1, 1, 1, 1, 1, 1]",
+                       "priority of each DOF Fx Fy Fz Wx Wy Wz when the demand is infeasible, "
+                       "0 = not controlled, not all 0"),
+    }}};
 
 /// A singular value below kAllocationRankTolerance * sigma_max counts as zero in the rank of the
 /// allocation matrix on the controlled rows [-].
@@ -349,14 +357,12 @@ double Interpolate(const std::vector<ThrustCurvePoint>& curve, double thrust_N, 
 
 AllocationOptions ParseAllocationOptions(const nlohmann::json& j, const std::string& source,
                                          const std::string& json_path) {
-  const JsonReader in(j, source, json_path, kAllocationKeys);
+  const JsonReader in(j, source, json_path, kAllocation);
   AllocationOptions o;
-  const std::string fallback = std::string(
-      kMethodNames[std::find(kMethods.begin(), kMethods.end(), o.method) - kMethods.begin()]);
-  const std::string method = in.Enum("method", fallback, kMethodNames);
+  const std::string method = ReadEnum(in, kAllocation["method"]);
   o.method =
       kMethods[std::find(kMethodNames.begin(), kMethodNames.end(), method) - kMethodNames.begin()];
-  o.dof_weights = in.Vector<6>("dof_weights", o.dof_weights, Range::NonNegative("-"));
+  o.dof_weights = in.Vector<6>("dof_weights", o.dof_weights, kAllocation["dof_weights"].range);
   if (!(o.dof_weights.array() > 0.0).any()) {
     in.Refuse("dof_weights",
               "6 numbers >= 0 [-] per DOF [Fx Fy Fz Wx Wy Wz], not all 0 (a weight of 0 leaves "
@@ -364,6 +370,8 @@ AllocationOptions ParseAllocationOptions(const nlohmann::json& j, const std::str
   }
   return o;
 }
+
+InputObject AllocationInputObject() { return kAllocation.Object(); }
 
 void to_json(nlohmann::json& j, const AllocationOptions& options) {
   const auto method = std::find(kMethods.begin(), kMethods.end(), options.method);

@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "plant/model_parameters.h"
 #include "plant/types.h"
 
@@ -62,6 +63,9 @@ struct AllocationOptions {
   bool operator==(const AllocationOptions&) const = default;
 };
 
+/// The key table of a study's "actuation.allocation" object, which ParseAllocationOptions reads
+/// through (common/input_keys.h).
+InputObject AllocationInputObject();
 /// {"method": "pseudo_inverse" | "bounded_least_squares", "dof_weights": [6 numbers >= 0, not all
 /// 0]}; a missing key keeps its default. Throws InputError naming source, path, value, expected.
 AllocationOptions ParseAllocationOptions(const nlohmann::json& j, const std::string& source,

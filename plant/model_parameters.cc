@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "plant/dof_vocabulary.h"
 
@@ -19,31 +20,18 @@ namespace {
 
 using nlohmann::json;
 
-// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
-// schemas/model.schema.json, for editors; it is not read.
-constexpr std::array<std::string_view, 13> kDocumentKeys{
-    "schema",  "name",  "description",  "rigid",          "gravity",   "water_density",
-    "vehicle", "links", "end_effector", "thruster_types", "thrusters", "joint_actuators",
-    "$schema"};
 constexpr std::array<std::string_view, 1> kSchemas{"uvmsbench.model/1"};
-constexpr std::array<std::string_view, 7> kVehicleKeys{
-    "mass",       "inertia",        "buoyancy_fraction", "center_of_buoyancy",
-    "added_mass", "quadratic_drag", "linear_drag"};
-constexpr std::array<std::string_view, 8> kLinkKeys{
-    "name", "joint", "mass", "center_of_mass", "inertia", "buoyancy_fraction", "center_of_buoyancy",
-    "strip"};
-constexpr std::array<std::string_view, 9> kStripKeys{"diameter",
-                                                     "length",
-                                                     "start",
-                                                     "axis",
-                                                     "drag_coefficient",
-                                                     "axial_drag_coefficient",
-                                                     "added_mass_coefficient",
-                                                     "gauss_points",
-                                                     "note"};
-constexpr std::array<std::string_view, 4> kJointKeys{"name", "origin", "rpy", "axis"};
-constexpr std::array<std::string_view, 4> kQuantityKeys{"value", "unit", "source", "note"};
 constexpr std::array<std::string_view, 3> kRowKeys{"0", "1", "2"};
+constexpr std::string_view kNote = "free text";
+constexpr KeyTable<4> kQuantity{
+    "model.quantity",
+    "a value with its unit and its provenance",
+    {{
+        input::Other("value", "", "the value, in the unit the code works in").Required(),
+        input::Other("unit", "", "that unit, spelt as the program expects it").Required(),
+        input::String("source", "", "where the value comes from"),
+        input::String("note", "", kNote),
+    }}};
 
 // The bounds of the values. Each range's unit is the unit the file must state: the code works
 // in these units only, and a value given in others is refused rather than misread.
@@ -74,7 +62,7 @@ constexpr std::array<Range, 6> kQuadraticDrag =
 // after checking that the unit is `unit`, the one the code works in, and that the provenance is
 // stated.
 JsonReader Quantity(const JsonReader& parent, std::string_view key, const json& unit) {
-  const JsonReader quantity = parent.Child(key, kQuantityKeys);
+  const JsonReader quantity = parent.Child(key, kQuantity);
   const json& stated = quantity.Required("unit");
   if (stated != unit) quantity.Fail("unit", stated, "the unit " + unit.dump());
   if (quantity.String("source").empty()) {
@@ -208,20 +196,9 @@ JointParameters Joint(const JsonReader& in, int index) {
 constexpr std::array<Range, 6> kLinearDrag =
     TranslationRotation(Range::Closed(0.0, 1e6, "kg/s"), Range::Closed(0.0, 1e6, "kg m^2/s"));
 
-constexpr std::array<std::string_view, 8> kThrusterKeys{
-    "name", "type", "position", "direction", "thrust_limits", "dynamics", "curve", "note"};
-// What a thruster can take from its type (thruster_types), the same keys as in a thruster.
-constexpr std::array<std::string_view, 4> kThrusterTypeKeys{"thrust_limits", "dynamics", "curve",
-                                                            "note"};
-constexpr std::array<std::string_view, 6> kDynamicsKeys{"kind",        "time_constant", "numerator",
-                                                        "denominator", "source",        "note"};
 constexpr std::array<std::string_view, 3> kThrusterDynamicsKinds{"none", "first_order",
                                                                  "transfer_function"};
 constexpr std::array<std::string_view, 2> kJointDynamicsKinds{"none", "first_order"};
-constexpr std::array<std::string_view, 5> kCurveKeys{"thrust", "command", "power", "source",
-                                                     "note"};
-constexpr std::array<std::string_view, 4> kJointActuatorKeys{"joint", "max_torque", "dynamics",
-                                                             "note"};
 
 constexpr Range kThrust = Range::Closed(-1e6, 1e6, "N");
 constexpr Range kDirectionEntry = Range::Closed(-1.0, 1.0, "-");
@@ -233,6 +210,168 @@ constexpr Range kMaxTorque{.lower = 0.0, .upper = 1e6, .lower_open = true, .unit
 constexpr std::size_t kMaxCurvePoints = 1000;
 // A unit vector and a unit DC gain are checked to this relative tolerance [-].
 constexpr double kUnitTolerance = 1e-9;
+
+// ---- The model file's key tables (common/input_keys.h) -----------------------------------------
+
+// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
+// schemas/model.schema.json, for editors; it is not read.
+constexpr KeyTable<13> kDocument{
+    "model",
+    "A vehicle-manipulator model: every parameter with its unit and source "
+    "(docs/model_files.md, \"Describing an arm\").",
+    {{
+        input::Enum("schema", kSchemas, "", "format version").Required(),
+        input::String("name", "", "the model's name").Required(),
+        input::String("description", "", kNote),
+        input::Boolean("rigid", "false", "drop every hydrodynamic term and the buoyancy"),
+        input::Quantity("gravity", 0, kGravity, "gravitational acceleration").Required(),
+        input::Quantity("water_density", 0, kWaterDensity, "water density (default 1025)"),
+        input::Object("vehicle", "", "the vehicle body").Required(),
+        input::Array("links", "", "the arm's links, base first, 1 to 8").Required(),
+        input::Quantity("end_effector", 3, kPosition,
+                        "the end effector in the last link's frame (default zero)"),
+        input::Other("thruster_types", "", "{NAME: type}: thruster types a thruster can name"),
+        input::Array("thrusters", "", "the thrusters"),
+        input::Array("joint_actuators", "", "one actuator per joint, in order"),
+        input::String("$schema", "",
+                      "the JSON Schema of this file, for editors (e.g. "
+                      "\"../../schemas/model.schema.json\"); the program ignores it"),
+    }}};
+constexpr std::string_view kStripMeaning =
+    "the link's strip model: a cylinder of cross-flow and axial drag and cross-flow added mass "
+    "(docs/hydrodynamics.md)";
+constexpr KeyTable<7> kVehicle{
+    "model.vehicle",
+    "the vehicle body",
+    {{
+        input::Quantity("mass", 0, kMass, "mass").Required(),
+        input::Quantity("inertia", 9, kInertiaEntry,
+                        "inertia tensor about the centre of mass, symmetric positive definite")
+            .Required(),
+        input::Quantity("buoyancy_fraction", 0, kBuoyancyFraction,
+                        "buoyancy as a fraction of the weight")
+            .Required(),
+        input::Quantity("center_of_buoyancy", 3, kPosition, "centre of buoyancy").Required(),
+        input::Quantity("added_mass", 6, kAddedMass[0], "diagonal added mass [lin; ang]")
+            .InUnit("kg, kg, kg, kg m^2, kg m^2, kg m^2")
+            .Required(),
+        input::Quantity("quadratic_drag", 6, kQuadraticDrag[0],
+                        "quadratic drag coefficients [lin; ang]")
+            .InUnit("kg/m, kg/m, kg/m, kg m^2, kg m^2, kg m^2")
+            .Required(),
+        input::Quantity("linear_drag", 6, kLinearDrag[0], "linear drag coefficients [lin; ang]")
+            .InUnit("kg/s, kg/s, kg/s, kg m^2/s, kg m^2/s, kg m^2/s"),
+    }}};
+constexpr KeyTable<8> kLink{
+    "model.link",
+    "a link and the joint that carries it",
+    {{
+        input::String("name", "", "the link's name"),
+        input::Object("joint", "", "the joint").Required(),
+        kVehicle["mass"],
+        input::Quantity("center_of_mass", 3, kPosition, "centre of mass").Required(),
+        kVehicle["inertia"],
+        kVehicle["buoyancy_fraction"],
+        kVehicle["center_of_buoyancy"],
+        input::Object("strip", "", kStripMeaning),
+    }}};
+constexpr KeyTable<9> kStrip{
+    "model.strip",
+    kStripMeaning,
+    {{
+        input::Quantity("diameter", 0, kStripDiameter, "diameter").Required(),
+        input::Quantity("length", 0, kStripLength, "length").Required(),
+        input::Quantity("start", 3, kPosition, "where the strip starts").Required(),
+        input::Quantity("axis", 3, kAxisEntry, "a unit vector along the strip").Required(),
+        input::Quantity("drag_coefficient", 0, kHydrodynamicCoefficient,
+                        "cross-flow drag coefficient")
+            .Required(),
+        input::Quantity("axial_drag_coefficient", 0, kHydrodynamicCoefficient,
+                        "axial drag coefficient")
+            .Required(),
+        input::Quantity("added_mass_coefficient", 0, kHydrodynamicCoefficient,
+                        "cross-flow added-mass coefficient")
+            .Required(),
+        input::Quantity("gauss_points", 0,
+                        Range::Closed(static_cast<double>(kGaussPoints.lower),
+                                      static_cast<double>(kGaussPoints.upper), kGaussPoints.unit),
+                        "Gauss points along the strip, an integer (default 4)"),
+        input::String("note", "", kNote),
+    }}};
+constexpr KeyTable<4> kJoint{
+    "model.joint",
+    "the joint",
+    {{
+        input::String("name", "q1, q2, ...",
+                      "an identifier [A-Za-z_][A-Za-z0-9_]* other than x, y, z, phi, theta, psi"),
+        input::Quantity("origin", 3, kPosition, "the joint's origin in the parent's frame")
+            .Required(),
+        input::Quantity("rpy", 3, kAngle, "orientation of the joint frame, roll pitch yaw")
+            .Required(),
+        input::Quantity("axis", 3, kAxisEntry, "a unit vector, the joint's axis").Required(),
+    }}};
+constexpr KeyTable<8> kThruster{
+    "model.thruster",
+    "a thruster; a key it leaves out comes from its type",
+    {{
+        input::String("name", "t1, t2, ...", "an identifier [A-Za-z_][A-Za-z0-9_]*"),
+        input::String("type", "", "one of the thruster_types"),
+        input::Quantity("position", 3, kPosition, "position in the vehicle frame").Required(),
+        input::Quantity("direction", 3, kDirectionEntry, "a unit vector, the thrust's direction")
+            .Required(),
+        input::Quantity("thrust_limits", 2, kThrust,
+                        "[min, max] with min <= 0 < max: the largest reverse thrust as a signed "
+                        "value, then the largest forward thrust (here or from the type)"),
+        input::Object("dynamics", "none", "the thruster's dynamics"),
+        input::Object("curve", "", "the thrust curve"),
+        input::String("note", "", kNote),
+    }}};
+// What a thruster can take from its type (thruster_types), the same keys as in a thruster.
+constexpr KeyTable<4> kThrusterType{"model.thruster_type",
+                                    "what a thruster can take from its type",
+                                    {{
+                                        kThruster["thrust_limits"],
+                                        kThruster["dynamics"],
+                                        kThruster["curve"],
+                                        kThruster["note"],
+                                    }}};
+constexpr KeyTable<6> kDynamics{
+    "model.dynamics",
+    "actuator dynamics: {\"kind\": \"none\"}, {\"kind\": \"first_order\", \"time_constant\"} or "
+    "(thrusters) {\"kind\": \"transfer_function\", \"numerator\", \"denominator\", \"source\"}",
+    {{
+        input::Enum("kind", kThrusterDynamicsKinds, "", "the kind").Required(),
+        input::Quantity("time_constant", 0, kTimeConstant, "time constant (first_order)"),
+        input::Quantity("numerator", -1, kCoefficient,
+                        "numerator coefficients b_0 .. b_m, highest power of s first, unit DC "
+                        "gain (transfer_function)"),
+        input::Quantity("denominator", -1, kCoefficient,
+                        "denominator coefficients a_0 .. a_k, k <= 3, stable (transfer_function)"),
+        input::String("source", "", "where the transfer function comes from"),
+        input::String("note", "", kNote),
+    }}};
+constexpr KeyTable<5> kCurve{
+    "model.curve",
+    "the thrust curve: thrust, command voltage and electrical power at each point",
+    {{
+        input::Quantity("thrust", -1, kThrust,
+                        "thrusts, strictly increasing, spanning the thrust limits")
+            .Required(),
+        input::Quantity("command", -1, kCommandVoltage, "command voltage at each thrust")
+            .Required(),
+        input::Quantity("power", -1, kPower, "electrical power at each thrust").Required(),
+        input::String("source", "", "where the curve comes from").Required(),
+        input::String("note", "", kNote),
+    }}};
+constexpr KeyTable<4> kJointActuator{
+    "model.joint_actuator",
+    "the actuator of one joint, in joint order",
+    {{
+        input::String("joint", "", "the joint's name, as a check"),
+        input::Quantity("max_torque", 0, kMaxTorque, "torque limit").Required(),
+        input::Object("dynamics", "none", "the actuator's dynamics (none or first_order)"),
+        input::String("note", "", kNote),
+    }}};
 
 // An identifier [A-Za-z_][A-Za-z0-9_]*: thruster names become parts of column names.
 bool IsIdentifier(const std::string& name) {
@@ -273,7 +412,7 @@ std::vector<double> NumberArray(const JsonReader& in, std::string_view key, std:
 // A quantity whose provenance is stated by its parent (a curve's columns, a transfer function's
 // coefficients): {"value", "unit"} with an optional "source" and "note".
 JsonReader Column(const JsonReader& parent, std::string_view key, std::string_view unit) {
-  const JsonReader column = parent.Child(key, kQuantityKeys);
+  const JsonReader column = parent.Child(key, kQuantity);
   const json& stated = column.Required("unit");
   if (stated != unit) column.Fail("unit", stated, "the unit \"" + std::string(unit) + "\"");
   return column;
@@ -346,7 +485,7 @@ ActuatorDynamics TransferFunction(const JsonReader& in) {
 // "transfer_function", "numerator": {...}, "denominator": {...}, "source": "..."}, the kinds in
 // `kinds`.
 ActuatorDynamics Dynamics(const JsonReader& parent, std::string_view key, Keys kinds) {
-  const JsonReader in = parent.Child(key, kDynamicsKeys);
+  const JsonReader in = parent.Child(key, kDynamics);
   const std::string kind = in.Enum("kind", kinds);
   const auto refuse_unless = [&](std::string_view other, bool allowed) {
     if (!allowed && in.Has(other)) {
@@ -369,7 +508,7 @@ ActuatorDynamics Dynamics(const JsonReader& parent, std::string_view key, Keys k
 
 std::vector<ThrustCurvePoint> Curve(const JsonReader& parent, double min_thrust_N,
                                     double max_thrust_N) {
-  const JsonReader in = parent.Child("curve", kCurveKeys);
+  const JsonReader in = parent.Child("curve", kCurve);
   RequireSource(in);
   const JsonReader thrust_column = Column(in, "thrust", "N");
   const std::vector<double> thrust =
@@ -447,7 +586,7 @@ ThrusterParameters Thruster(const JsonReader& in, int index,
               types.has_value() ? "the name of one of the thruster_types"
                                 : "the name of one of the thruster_types (the file has none)");
     }
-    type = types->Child(name, kThrusterTypeKeys);
+    type = types->Child(name, kThrusterType);
   }
   const auto from = [&](std::string_view key) -> const JsonReader* {
     if (in.Has(key)) return &in;
@@ -484,12 +623,12 @@ void Thrusters(const JsonReader& in, ModelParameters& p) {
   if (in.Has("thruster_types")) {
     const std::vector<std::string_view> keys(type_names.begin(), type_names.end());
     types.emplace(in.Required("thruster_types"), in.source(), in.PathOf("thruster_types"), keys);
-    for (const std::string& name : type_names) CheckType(types->Child(name, kThrusterTypeKeys));
+    for (const std::string& name : type_names) CheckType(types->Child(name, kThrusterType));
   }
   if (!in.Has("thrusters")) return;
   const std::size_t count = in.ArraySize("thrusters", 0, kMaxThrusters);
   for (std::size_t i = 0; i < count; ++i) {
-    const JsonReader thruster = in.Element("thrusters", i, kThrusterKeys);
+    const JsonReader thruster = in.Element("thrusters", i, kThruster);
     p.thrusters.push_back(Thruster(thruster, static_cast<int>(i), types));
     for (std::size_t j = 0; j < i; ++j) {
       if (p.thrusters[j].name == p.thrusters[i].name) {
@@ -509,7 +648,7 @@ void JointActuators(const JsonReader& in, ModelParameters& p) {
             "an array of " + std::to_string(n) + " elements, one per joint");
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const JsonReader actuator = in.Element("joint_actuators", i, kJointActuatorKeys);
+    const JsonReader actuator = in.Element("joint_actuators", i, kJointActuator);
     if (actuator.Has("joint") && actuator.String("joint") != p.joints[i].name) {
       actuator.Fail("joint", actuator.Required("joint"),
                     "the name of joint " + std::to_string(i + 1) + ", \"" + p.joints[i].name +
@@ -524,8 +663,14 @@ void JointActuators(const JsonReader& in, ModelParameters& p) {
 
 }  // namespace
 
+std::vector<InputObject> ModelInputObjects() {
+  return {kDocument.Object(), kVehicle.Object(),  kLink.Object(),         kStrip.Object(),
+          kJoint.Object(),    kQuantity.Object(), kThruster.Object(),     kThrusterType.Object(),
+          kDynamics.Object(), kCurve.Object(),    kJointActuator.Object()};
+}
+
 ModelParameters ParseModelParameters(const json& document, const std::string& source) {
-  const JsonReader in(document, source, "", kDocumentKeys);
+  const JsonReader in(document, source, "", kDocument);
   in.Enum("schema", kSchemas);
   ModelParameters p;
   p.name = in.String("name");
@@ -535,7 +680,7 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
     p.water_density_kgpm3 = NumberQuantity(in, "water_density", kWaterDensity);
   }
 
-  const JsonReader vehicle = in.Child("vehicle", kVehicleKeys);
+  const JsonReader vehicle = in.Child("vehicle", kVehicle);
   p.vehicle = Body(vehicle, /*has_center_of_mass=*/false);
   p.added_mass = VectorQuantity<6>(vehicle, "added_mass", kAddedMass).asDiagonal();
   p.quadratic_drag = VectorQuantity<6>(vehicle, "quadratic_drag", kQuadraticDrag);
@@ -545,10 +690,10 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
 
   const int num_joints = static_cast<int>(in.ArraySize("links", 1, kMaxJoints));
   for (int i = 0; i < num_joints; ++i) {
-    const JsonReader link = in.Element("links", i, kLinkKeys);
+    const JsonReader link = in.Element("links", i, kLink);
     p.links.push_back(Body(link, /*has_center_of_mass=*/true));
-    if (link.Has("strip")) p.links.back().strip = Strip(link.Child("strip", kStripKeys));
-    const JsonReader joint = link.Child("joint", kJointKeys);
+    if (link.Has("strip")) p.links.back().strip = Strip(link.Child("strip", kStrip));
+    const JsonReader joint = link.Child("joint", kJoint);
     p.joints.push_back(Joint(joint, i));
     for (int j = 0; j < i; ++j) {
       if (p.joints[j].name == p.joints[i].name) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "plant/types.h"
 
 namespace uvms {
@@ -158,6 +159,10 @@ struct ModelParameters {
   bool froude_krylov = false;
   bool operator==(const ModelParameters&) const = default;
 };
+
+/// The key tables of a model file's objects, which ParseModelParameters reads through
+/// (common/input_keys.h).
+std::vector<InputObject> ModelInputObjects();
 
 /// Parses a model document. `source` names the file in error messages. Throws InputError for a
 /// missing key, unknown key, wrong unit, wrong array length, non-finite or out-of-bound value,

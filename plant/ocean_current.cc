@@ -21,25 +21,34 @@ using Field = NumberField<OceanCurrentParameters>;
 
 // The one table behind parsing, to_json and ValidateOceanCurrentParameters.
 constexpr std::array<Field, 12> kNumberFields{{
-    {"mean_speed_mps", &OceanCurrentParameters::mean_speed_mps, Range::NonNegative("m/s")},
-    {"speed_sigma_mps", &OceanCurrentParameters::speed_sigma_mps, Range::NonNegative("m/s")},
-    {"speed_time_constant_s", &OceanCurrentParameters::speed_time_constant_s, Range::Positive("s")},
-    {"mean_direction_rad", &OceanCurrentParameters::mean_direction_rad, Range::Any("rad")},
-    {"direction_sigma_rad", &OceanCurrentParameters::direction_sigma_rad,
-     Range::NonNegative("rad")},
+    {"mean_speed_mps", &OceanCurrentParameters::mean_speed_mps, Range::NonNegative("m/s"),
+     "mean speed"},
+    {"speed_sigma_mps", &OceanCurrentParameters::speed_sigma_mps, Range::NonNegative("m/s"),
+     "standard deviation of the speed"},
+    {"speed_time_constant_s", &OceanCurrentParameters::speed_time_constant_s, Range::Positive("s"),
+     "time constant of the speed"},
+    {"mean_direction_rad", &OceanCurrentParameters::mean_direction_rad, Range::Any("rad"),
+     "mean direction in the horizontal plane"},
+    {"direction_sigma_rad", &OceanCurrentParameters::direction_sigma_rad, Range::NonNegative("rad"),
+     "standard deviation of the direction"},
     {"direction_time_constant_s", &OceanCurrentParameters::direction_time_constant_s,
-     Range::Positive("s")},
-    {"mean_vertical_angle_rad", &OceanCurrentParameters::mean_vertical_angle_rad,
-     Range::Any("rad")},
+     Range::Positive("s"), "time constant of the direction"},
+    {"mean_vertical_angle_rad", &OceanCurrentParameters::mean_vertical_angle_rad, Range::Any("rad"),
+     "mean vertical angle"},
     {"vertical_angle_sigma_rad", &OceanCurrentParameters::vertical_angle_sigma_rad,
-     Range::NonNegative("rad")},
+     Range::NonNegative("rad"), "standard deviation of the vertical angle"},
     {"vertical_angle_time_constant_s", &OceanCurrentParameters::vertical_angle_time_constant_s,
-     Range::Positive("s")},
-    {"grid_step_s", &OceanCurrentParameters::grid_step_s, Range::Positive("s")},
-    {"max_speed_mps", &OceanCurrentParameters::max_speed_mps, Range::NonNegative("m/s")},
+     Range::Positive("s"), "time constant of the vertical angle"},
+    {"grid_step_s", &OceanCurrentParameters::grid_step_s, Range::Positive("s"),
+     "step of the grid the processes are drawn on"},
+    {"max_speed_mps", &OceanCurrentParameters::max_speed_mps, Range::NonNegative("m/s"),
+     "the speed is clipped to this"},
     // Absent when 0: published tables of first-order currents keep their bytes.
     {"acceleration_time_constant_s", &OceanCurrentParameters::acceleration_time_constant_s,
-     Range::NonNegative("s"), /*omitted_when_zero=*/true},
+     Range::NonNegative("s"),
+     "T_a > 0: second-order (integrated) Gauss-Markov processes of bandwidth 1/T_a; 0 keeps the "
+     "first-order model",
+     /*omitted_when_zero=*/true},
 }};
 constexpr std::string_view kEnabledKey = "enabled";
 
@@ -182,6 +191,17 @@ OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
 
 void from_json(const nlohmann::json& j, OceanCurrentParameters& parameters) {
   parameters = ParseOceanCurrentParameters(j, "<json>", "");
+}
+
+InputObject OceanCurrentInputObject() {
+  const OceanCurrentParameters defaults;
+  InputObject object = EnabledInputObject(
+      "current",
+      "the Gauss-Markov ocean current (docs/ocean_current.md), drawn per trial from the "
+      "ocean_current stream of (seed, trial)",
+      defaults.enabled, "the current is on");
+  AppendInputKeys(kNumberFields, defaults, &object.keys);
+  return object;
 }
 
 OceanCurrentParameters UniformCurrentParameters(double speed_mps, double direction_rad,

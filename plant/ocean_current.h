@@ -95,6 +95,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "plant/random.h"
 #include "plant/types.h"
 
@@ -127,6 +128,9 @@ void to_json(nlohmann::json& j, const OceanCurrentParameters& parameters);
 /// value and the bound for an unknown key, a wrong type or an out-of-range value.
 void from_json(const nlohmann::json& j, OceanCurrentParameters& parameters);
 /// As from_json, with the file and the JSON path of the object in error messages.
+/// The key table of a study's "current" object, which ParseOceanCurrentParameters reads
+/// through (common/input_keys.h).
+InputObject OceanCurrentInputObject();
 OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
                                                    const std::string& source,
                                                    const std::string& json_path);

@@ -2,7 +2,8 @@
 // A parameter struct's number- and integer-valued keys as one table each: the key in the JSON
 // file, the member it fills and its bound with its unit. The same table drives parsing (Read*),
 // writing back (Write*), validation of a struct built in code (Check*, the same messages as the
-// parser) and the reader's list of allowed keys (KeysOf, JoinKeys), so that a key is spelt once.
+// parser) and the reader's list of allowed keys (KeysOf, JoinKeys) and its entry in the key tables (AppendInputKeys: the schema and the docs),
+// so that a key is spelt once.
 // Used by the waves' and the ocean current's parameters (plant/waves.cc, plant/ocean_current.cc).
 
 #include <algorithm>
@@ -11,8 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/input_error.h"
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 
 namespace uvms {
@@ -22,6 +25,7 @@ struct NumberField {
   std::string_view key;
   double Parameters::*member;
   Range range;
+  std::string_view description = "";  ///< one line, for the schema and the docs
   /// to_json leaves the key out when the value is 0 (a key added later, so that the tables
   /// written before it keep their bytes).
   bool omitted_when_zero = false;
@@ -32,6 +36,7 @@ struct IntegerField {
   std::string_view key;
   int Parameters::*member;
   IntegerRange range;
+  std::string_view description = "";  ///< one line, for the schema and the docs
 };
 
 /// "json_path/key", the pointer of a key in messages.
@@ -55,6 +60,32 @@ constexpr std::array<std::string_view, (N + ...)> JoinKeys(
   std::size_t k = 0;
   ((std::copy(lists.begin(), lists.end(), keys.begin() + k), k += N), ...);
   return keys;
+}
+
+/// The fields as common/input_keys.h lists keys, appended to *keys, each default the member of
+/// `defaults` (Parameters{}: the struct's in-class default is the one the parser keeps).
+template <typename Parameters, std::size_t N>
+void AppendInputKeys(const std::array<NumberField<Parameters>, N>& fields,
+                     const Parameters& defaults, std::vector<InputKey>* keys) {
+  for (const NumberField<Parameters>& field : fields) {
+    keys->push_back(
+        input::Number(field.key, field.range, defaults.*field.member, field.description));
+  }
+}
+template <typename Parameters, std::size_t N>
+void AppendInputKeys(const std::array<IntegerField<Parameters>, N>& fields,
+                     const Parameters& defaults, std::vector<InputKey>* keys) {
+  for (const IntegerField<Parameters>& field : fields) {
+    keys->push_back(input::Integer(field.key, field.range,
+                                   static_cast<double>(defaults.*field.member), field.description));
+  }
+}
+
+/// The table of a disturbance's parameters: "enabled" (`meaning` says what it switches on) and
+/// then the keys AppendInputKeys adds, in the reader's order.
+inline InputObject EnabledInputObject(std::string_view id, std::string_view description,
+                                      bool enabled, std::string_view meaning) {
+  return {id, description, {input::Boolean("enabled", enabled ? "true" : "false", meaning)}};
 }
 
 /// Each field's key present in `in` replaces its member of *p, after checking its bound.

@@ -27,23 +27,31 @@ constexpr double kFrequencyJitter = 0.8;
 // The tables behind parsing, to_json and ValidateWaveParameters.
 constexpr std::array<NumberField<WaveParameters>, 7> kNumberFields{{
     {"significant_height_m", &WaveParameters::significant_height_m,
-     Range{.lower = 0.0, .upper = 30.0, .lower_open = true, .unit = "m"}},
+     Range{.lower = 0.0, .upper = 30.0, .lower_open = true, .unit = "m"},
+     "significant wave height"},
     {"peak_period_s", &WaveParameters::peak_period_s,
-     Range{.lower = 0.0, .upper = 40.0, .lower_open = true, .unit = "s"}},
-    {"peak_enhancement", &WaveParameters::peak_enhancement, Range::Closed(1.0, 7.0, "-")},
-    {"mean_direction_rad", &WaveParameters::mean_direction_rad, Range::Any("rad")},
-    {"spreading_exponent", &WaveParameters::spreading_exponent, Range::Closed(0.0, 500.0, "-")},
-    {"water_depth_m", &WaveParameters::water_depth_m, Range::NonNegative("m")},
+     Range{.lower = 0.0, .upper = 40.0, .lower_open = true, .unit = "s"}, "peak period"},
+    {"peak_enhancement", &WaveParameters::peak_enhancement, Range::Closed(1.0, 7.0, "-"),
+     "JONSWAP peak enhancement factor gamma"},
+    {"mean_direction_rad", &WaveParameters::mean_direction_rad, Range::Any("rad"),
+     "mean direction of propagation"},
+    {"spreading_exponent", &WaveParameters::spreading_exponent, Range::Closed(0.0, 500.0, "-"),
+     "exponent s of the cos^2s spreading"},
+    {"water_depth_m", &WaveParameters::water_depth_m, Range::NonNegative("m"),
+     "water depth, 0 for deep water"},
     {"min_frequency_factor", &WaveParameters::min_frequency_factor,
-     Range{.lower = 0.0, .upper = 1.0, .lower_open = true, .unit = "-"}},
+     Range{.lower = 0.0, .upper = 1.0, .lower_open = true, .unit = "-"},
+     "lowest frequency, times the peak's"},
 }};
 // Its lower bound is the minimum factor, so it is checked on its own.
 constexpr std::string_view kMaxFrequencyFactorKey = "max_frequency_factor";
 constexpr double kMaxFrequencyFactor = 20.0;
 
 constexpr std::array<IntegerField<WaveParameters>, 2> kIntegerFields{{
-    {"num_frequencies", &WaveParameters::num_frequencies, IntegerRange{1, 4096, "-"}},
-    {"num_directions", &WaveParameters::num_directions, IntegerRange{1, 360, "-"}},
+    {"num_frequencies", &WaveParameters::num_frequencies, IntegerRange{1, 4096, "-"},
+     "frequency components"},
+    {"num_directions", &WaveParameters::num_directions, IntegerRange{1, 360, "-"},
+     "direction bins; num_frequencies * num_directions <= 65536"},
 }};
 constexpr std::string_view kEnabledKey = "enabled";
 
@@ -112,6 +120,22 @@ WaveParameters ParseWaveParameters(const nlohmann::json& j, const std::string& s
   ReadIntegers(in, kIntegerFields, &p);
   ValidateWaveParameters(p, source, json_path);
   return p;
+}
+
+InputObject WaveInputObject() {
+  const WaveParameters defaults;
+  InputObject object = EnabledInputObject(
+      "waves",
+      "linear irregular waves, JONSWAP spectrum (docs/waves.md has the defaults and sources), "
+      "phases drawn per trial from the waves stream of (seed, trial)",
+      defaults.enabled, "the waves are on");
+  AppendInputKeys(kNumberFields, defaults, &object.keys);
+  // Its lower bound, min_frequency_factor, is another key's value: documented in words.
+  object.keys.push_back(input::Number(
+      kMaxFrequencyFactorKey, Range{.upper = kMaxFrequencyFactor, .unit = "-"},
+      defaults.max_frequency_factor, "highest frequency, times the peak's, above the lowest"));
+  AppendInputKeys(kIntegerFields, defaults, &object.keys);
+  return object;
 }
 
 void from_json(const nlohmann::json& j, WaveParameters& p) {

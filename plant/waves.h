@@ -61,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "plant/random.h"
 #include "plant/types.h"
 
@@ -88,6 +89,9 @@ inline constexpr int kMaxWaveComponents = 65536;
 void to_json(nlohmann::json& j, const WaveParameters& p);
 /// ParseWaveParameters(j, "<json>", "").
 void from_json(const nlohmann::json& j, WaveParameters& p);
+/// The key table of a study's "waves" object, which ParseWaveParameters reads through
+/// (common/input_keys.h).
+InputObject WaveInputObject();
 /// Reads the keys present (a missing key keeps its default); throws InputError naming the file,
 /// the JSON path, the value and the bound for an unknown key, a wrong type or a value out of
 /// bound.

@@ -1,18 +1,20 @@
 #!/usr/bin/python3
 """Writes the JSON Schemas (draft 2020-12) of the three input formats beside this script:
 study.schema.json (uvmsbench.study/1), tune.schema.json (uvmsbench.tune/1) and
-model.schema.json (uvmsbench.model/1).
+model.schema.json (uvmsbench.model/1), and the key tables of docs/study_files.md and
+docs/tuning.md (between their <!-- keys:ID:begin --> and <!-- keys:ID:end --> markers).
 
-The structure, units and bounds below follow the parsers (studies/simulation/study.cc,
-studies/reference/trajectory.cc, integrators/plant_integrator.cc, plant/ocean_current.cc,
-plant/waves.cc, plant/actuation.cc, studies/analysis/metrics.cc, studies/tuning/tune_file.cc,
-plant/model_parameters.cc) and docs/study_files.md; each controller's "params" are generated from
-the controller registry itself (its names, units, bounds, defaults and meanings), read from
-tests/schemas/schema_probe. tests/schemas/check_schemas.py (ctest -L schemas) holds every
-object of these schemas against the key tables the parsers use, both ways, and checks that the
-committed files are this script's output.
+Every key, its type, bound, unit, default, choices and meaning come from the parsers' own key
+tables (common/input_keys.h), which tests/schemas/schema_probe prints under "objects"; each
+controller's "params" come from the controller registry, printed under "controllers". What this
+script adds is structure glue: which object nests where, $ref and anyOf/oneOf shapes, the
+shapes of keys whose table says "object", "array" or "other". A key of a table that the glue
+does not place, or glue for a key no table has, is an error here.
+tests/schemas/check_schemas.py (ctest -L schemas) holds every object of these schemas against
+the key tables the parsers use while they read, both ways, and checks that the committed files
+(schemas and docs) are this script's output.
 
-  schemas/make_schemas.py --probe BUILD/tests/schemas/schema_probe          rewrite the schemas
+  schemas/make_schemas.py --probe BUILD/tests/schemas/schema_probe          rewrite them
   schemas/make_schemas.py --probe BUILD/tests/schemas/schema_probe --check  exit 1 if stale
 """
 
@@ -22,7 +24,14 @@ import pathlib
 import subprocess
 import sys
 
+sys.dont_write_bytecode = True  # nothing written into the source tree
 HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "scripts"))
+sys.path.insert(0, str(HERE))
+
+import key_docs  # noqa: E402
+from uvms_tools import splice_markers  # noqa: E402
+
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 BASE = "https://uvmsbench.invalid/schemas/"  # an identifier only; nothing is fetched from it
 
@@ -40,27 +49,6 @@ def number(description, unit, lower=None, upper=None, lower_open=False, upper_op
     return out
 
 
-def integer(description, unit, lower=None, upper=None, default=None):
-    out = {"type": "integer", "description": f"{description} [{unit}]"}
-    if lower is not None:
-        out["minimum"] = lower
-    if upper is not None:
-        out["maximum"] = upper
-    if default is not None:
-        out["default"] = default
-    return out
-
-
-def vector(n, description, unit, lower=None, upper=None):
-    item = {"type": "number"}
-    if lower is not None:
-        item["minimum"] = lower
-    if upper is not None:
-        item["maximum"] = upper
-    return {"type": "array", "description": f"{description} [{unit}]", "items": item,
-            "minItems": n, "maxItems": n}
-
-
 def per_dof(description, unit, lower=None, upper=None):
     """One number for every DOF, or 6 + n numbers ordered like xi (n the model's joints)."""
     item = {"type": "number"}
@@ -75,13 +63,6 @@ def per_dof(description, unit, lower=None, upper=None):
 
 def string(description, **more):
     return {"type": "string", "description": description, **more}
-
-
-def boolean(description, default=None):
-    out = {"type": "boolean", "description": description}
-    if default is not None:
-        out["default"] = default
-    return out
 
 
 def enum(description, names, default=None):
@@ -108,202 +89,161 @@ def ref(name):
     return {"$ref": f"#/$defs/{name}"}
 
 
-def dollar_schema():
-    return string("the JSON Schema of this file, for editors (e.g. "
-                  "\"../schemas/study.schema.json\"); the program ignores it")
+# ---- The parsers' key tables -----------------------------------------------------------------
+
+BOUNDS = ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum")
+
+
+class Tables:
+    """The parsers' key tables (schema_probe's "objects"), by id; `used` records which were
+    placed, so that a table no schema uses is reported."""
+
+    def __init__(self, objects):
+        self.objects = {o["id"]: o for o in objects}
+        self.used = set()
+
+    def __getitem__(self, table_id):
+        if table_id not in self.objects:
+            raise SystemExit(f"make_schemas.py: no key table {table_id!r} in schema_probe's dump")
+        self.used.add(table_id)
+        return self.objects[table_id]
+
+
+def key_of(tables, table_id, name):
+    """One key's entry in a table."""
+    for key in tables[table_id]["keys"]:
+        if key["name"] == name:
+            return key
+    raise SystemExit(f"make_schemas.py: no key {name!r} in the key table {table_id!r}")
+
+
+def with_unit(key):
+    """The key's meaning, its unit in brackets at the end for a number."""
+    unit = key.get("unit")
+    return key["description"] + (f" [{unit}]" if unit else "")
+
+
+def default_words(key):
+    """" (default WORDS)" for a default the program computes, else ""."""
+    return f" (default {key['default_text']})" if "default_text" in key else ""
+
+
+def number_item(key, kind="number"):
+    return {"type": kind, **{b: key[b] for b in BOUNDS if b in key}}
+
+
+def key_schema(key):
+    """The schema of one key from its table entry; None for the shapes the glue gives (object,
+    array, other)."""
+    kind = key["type"]
+    words = default_words(key)
+    if kind in ("number", "integer"):
+        out = {"type": kind, "description": with_unit(key) + words,
+               **{b: key[b] for b in BOUNDS if b in key}}
+    elif kind == "boolean":
+        out = {"type": "boolean", "description": key["description"] + words}
+    elif kind == "string":
+        out = {"type": "string", "description": key["description"] + words}
+    elif kind == "enum":
+        if len(key["enum"]) == 1:
+            out = {"const": key["enum"][0], "description": key["description"]}
+        else:
+            out = {"type": "string", "description": key["description"] + words,
+                   "enum": key["enum"]}
+    elif kind == "numbers":
+        out = {"type": "array", "description": with_unit(key) + words, "items": number_item(key)}
+        if key["size"] > 0:
+            out.update(minItems=key["size"], maxItems=key["size"])
+    elif kind == "per_dof":
+        item = number_item(key)
+        out = {"description": f"{key['description']}: one number for every DOF, or 6 + n ordered "
+                              f"like xi [{key['unit']}]" + words,
+               "anyOf": [item, {"type": "array", "items": item, "minItems": 7}]}
+    else:
+        return None
+    if "default" in key and kind != "enum" or (kind == "enum" and "default" in key
+                                               and len(key["enum"]) > 1):
+        out["default"] = key["default"]
+    return out
+
+
+def table(tables, table_id, glue=None, title=None, description=None):
+    """The object of one key table: every key of the table, in its order, from its entry or from
+    `glue` (a key whose shape the table leaves to the schema: an object, an array, a map, a
+    name or an object); additionalProperties false, since the parser refuses any other key."""
+    t = tables[table_id]
+    glue = dict(glue or {})
+    properties = {}
+    for key in t["keys"]:
+        name = key["name"]
+        if name in glue:
+            schema = dict(glue.pop(name))
+            schema.setdefault("description", with_unit(key) + default_words(key))
+            if "default" in key:
+                schema.setdefault("default", key["default"])
+        else:
+            schema = key_schema(key)
+            if schema is None:
+                raise SystemExit(f"make_schemas.py: {table_id}/{name}: a key of type "
+                                 f"{key['type']} needs its shape in the glue")
+        properties[name] = schema
+    if glue:
+        raise SystemExit(f"make_schemas.py: {table_id}: glue for keys its table lacks: "
+                         f"{sorted(glue)}")
+    return obj(description or t["description"], properties,
+               required=[k["name"] for k in t["keys"] if k["required"]], title=title)
 
 
 # ---- Study files -----------------------------------------------------------------------------
 
-def pose():
-    return obj("a pose; absent parts are zero", {
-        "position_m": vector(3, "position of the vehicle in the earth frame, NED", "m"),
-        "attitude_rad": vector(3, "ZYX Euler angles phi, theta, psi; |theta| < pi/2", "rad"),
-        "joints_rad": {"type": "array", "items": {"type": "number"},
-                       "description": "one angle per joint of the model [rad]"},
-    })
-
-
-def trajectory_defs():
-    joints = {"type": "array", "items": {"type": "number"},
-              "description": "one angle per joint of the model; default the paper's [10, 20] deg "
-                             "for a 2-joint arm, zeros otherwise [rad]"}
-    helix = obj("the paper's helix", {
-        "type": {"const": "helix", "description": "the helix (the default)"},
-        "radius_m": number("radius", "m", 0, default=4),
-        "period_s": number("period of one turn (50 s: omega = 0.04 pi rad/s)", "s", 0,
-                           lower_open=True, default=50),
-        "descent_rate_mps": number("descent rate, positive down", "m/s", default=0.5),
-        "center_m": vector(3, "centre of the helix", "m"),
-        "attitude_rad": vector(3, "constant attitude phi, theta, psi; |theta| < pi/2", "rad"),
-        "joints_rad": joints,
-    }, title="helix")
-    setpoint = obj("a step from one pose to another", {
-        "type": {"const": "setpoint"},
-        "step_time_s": number("time of the step", "s", 0, default=0),
-        "initial": pose(),
-        "target": pose(),
-    }, required=["type"], title="setpoint")
-    waypoint = obj("a waypoint: a pose at a time", {
-        "time_s": number("time, strictly after the previous waypoint's", "s", 0),
-        "position_m": vector(3, "position in the earth frame, NED", "m"),
-        "attitude_rad": vector(3, "ZYX Euler angles; |theta| < pi/2", "rad"),
-        "joints_rad": {"type": "array", "items": {"type": "number"},
-                       "description": "one angle per joint of the model [rad]"},
-    }, required=["time_s"])
-    waypoints = obj("waypoints joined by rest-to-rest quintic (minimum-jerk) segments", {
-        "type": {"const": "waypoints"},
-        "waypoints": {"type": "array", "minItems": 1, "items": ref("waypoint"),
-                      "description": "the waypoints, in time order"},
-    }, required=["type", "waypoints"], title="waypoints")
+def trajectory_defs(tables):
     trajectory = {
         "type": "object",
-        "description": "the reference (studies/reference/trajectory.h): \"type\" helix (the "
-                       "default), setpoint or waypoints, each with its own keys",
+        "description": key_of(tables, "study", "trajectory")["description"],
         "if": {"properties": {"type": {"const": "setpoint"}}, "required": ["type"]},
         "then": ref("trajectory_setpoint"),
         "else": {"if": {"properties": {"type": {"const": "waypoints"}}, "required": ["type"]},
                  "then": ref("trajectory_waypoints"), "else": ref("trajectory_helix")},
     }
-    return {"trajectory": trajectory, "trajectory_helix": helix, "trajectory_setpoint": setpoint,
-            "trajectory_waypoints": waypoints, "waypoint": waypoint}
-
-
-def integrator():
-    cvode = obj("CVODE's options (docs/integrators.md has the measurements behind the defaults)", {
-        "method": enum("linear multistep method", ["adams", "bdf"]),
-        "iteration": enum("nonlinear iteration", ["default", "fixed_point", "newton"]),
-        "relative_tolerance": number("relative tolerance", "-", 1e-15, 0.1, default=1e-10),
-        "absolute_tolerance": number("absolute tolerance", "m | rad | m/s | rad/s", 0,
-                                     lower_open=True, default=1e-12),
-        "max_steps": integer("steps per sample", "-", 1, default=20000),
-        "max_step_s": number("largest step, 0 for no limit", "s", 0, default=0),
-        "zoh_strategy": enum("how a sample's held input is integrated",
-                             ["reinit_each_sample", "stop_time"]),
-        "jacobian": enum("Jacobian of the right-hand side",
-                         ["structured", "internal_difference_quotient"]),
-    })
-    rk4 = obj("fixed-step RK4's options", {
-        "max_substep_s": number("largest substep inside a sample", "s", 0, lower_open=True,
-                                default=5e-3),
-    })
-    return obj("the plant integrator (docs/integrators.md)", {
-        "kind": enum("the integrator", ["cvode", "rk4"], default="cvode"),
-        "cvode": cvode,
-        "rk4": rk4,
-    })
-
-
-def current():
-    s = "m/s"
-    return obj("the Gauss-Markov ocean current (docs/ocean_current.md), drawn per trial from the "
-               "ocean_current stream of (seed, trial)", {
-        "enabled": boolean("the current is on", default=False),
-        "mean_speed_mps": number("mean speed", s, 0, default=0.3),
-        "speed_sigma_mps": number("standard deviation of the speed", s, 0, default=0.05),
-        "speed_time_constant_s": number("time constant of the speed", "s", 0, lower_open=True,
-                                        default=60),
-        "mean_direction_rad": number("mean direction in the horizontal plane", "rad", default=0),
-        "direction_sigma_rad": number("standard deviation of the direction", "rad", 0,
-                                      default=0.1),
-        "direction_time_constant_s": number("time constant of the direction", "s", 0,
-                                            lower_open=True, default=120),
-        "mean_vertical_angle_rad": number("mean vertical angle", "rad", default=0),
-        "vertical_angle_sigma_rad": number("standard deviation of the vertical angle", "rad", 0,
-                                           default=0.02),
-        "vertical_angle_time_constant_s": number("time constant of the vertical angle", "s", 0,
-                                                 lower_open=True, default=120),
-        "grid_step_s": number("step of the grid the processes are drawn on", "s", 0,
-                              lower_open=True, default=0.1),
-        "max_speed_mps": number("the speed is clipped to this", s, 0, default=2),
-        "acceleration_time_constant_s": number(
-            "T_a > 0: second-order (integrated) Gauss-Markov processes of bandwidth 1/T_a; 0 keeps "
-            "the first-order model", "s", 0, default=0),
-    })
-
-
-def waves():
-    return obj("linear irregular waves, JONSWAP spectrum (docs/waves.md has the defaults and "
-               "sources), phases drawn per trial from the waves stream of (seed, trial)", {
-        "enabled": boolean("the waves are on", default=False),
-        "significant_height_m": number("significant wave height", "m", 0, 30, lower_open=True),
-        "peak_period_s": number("peak period", "s", 0, 40, lower_open=True),
-        "peak_enhancement": number("JONSWAP peak enhancement factor gamma", "-", 1, 7),
-        "mean_direction_rad": number("mean direction of propagation", "rad"),
-        "spreading_exponent": number("exponent s of the cos^2s spreading", "-", 0, 500),
-        "water_depth_m": number("water depth, 0 for deep water", "m", 0),
-        "min_frequency_factor": number("lowest frequency, times the peak's", "-", 0, 1,
-                                       lower_open=True),
-        "max_frequency_factor": number("highest frequency, times the peak's, above the lowest",
-                                       "-", upper=20),
-        "num_frequencies": integer("frequency components", "-", 1, 4096),
-        "num_directions": integer("direction bins; num_frequencies * num_directions <= 65536",
-                                  "-", 1, 360),
-    })
-
-
-def realism():
     return {
-        "description": "saturation, noise, delay and model mismatch; null or absent: all off. "
-                       "Each part, once present, is on unless it says \"enabled\": false",
-        "anyOf": [{"type": "null"}, obj("the realism options", {
-            "saturation": obj("the plant receives clamp(tau, -tau_max, tau_max)", {
-                "enabled": boolean("on", default=True),
-                "tau_max": per_dof("the limit (500 on every DOF)", "N | N m", 1e-9, 1e9),
-            }),
-            "measurement_noise": obj("Gaussian noise on the measurements, independent per "
-                                     "sample, from the measurement_noise stream", {
-                "enabled": boolean("on", default=True),
-                "xi_std": per_dof("standard deviation on xi ([0.02 m x3, 0.0035 rad x5])",
-                                  "m | rad", 0, 10),
-                "zeta_std": per_dof("standard deviation on zeta ([0.01 m/s x3, 0.0035 rad/s "
-                                    "x5])", "m/s | rad/s", 0, 10),
-            }),
-            "measurement_delay_samples": integer("the controller sees the measurement of this "
-                                                 "many samples ago", "-", 0, 1, default=0),
-            "model_mismatch": obj("the controller's nominal model is the plant's times "
-                                  "(1 + spread u), u ~ U(-1, 1) per trial", {
-                "enabled": boolean("on", default=True),
-                "spread": number("spread", "-", 0, 0.9, default=0.2),
-            }),
-        })],
+        "trajectory": trajectory,
+        "trajectory_helix": table(tables, "trajectory.helix", title="helix"),
+        "trajectory_setpoint": table(tables, "trajectory.setpoint", title="setpoint", glue={
+            "initial": ref("pose"), "target": ref("pose")}),
+        "trajectory_waypoints": table(tables, "trajectory.waypoints", title="waypoints", glue={
+            "waypoints": {"type": "array", "minItems": 1, "items": ref("waypoint")}}),
+        "pose": table(tables, "trajectory.pose"),
+        "waypoint": table(tables, "trajectory.waypoint"),
     }
 
 
-def actuation():
-    return obj("the actuation level (docs/actuation.md)", {
-        "level": enum("generalized: the plant receives tau; thrusters: tau is allocated to the "
-                      "model's thrusters", ["generalized", "thrusters"], default="generalized"),
-        "allocation": obj("the thruster allocation", {
-            "method": enum("the allocation method", ["pseudo_inverse", "bounded_least_squares"]),
-            "dof_weights": vector(6, "priority of each DOF Fx Fy Fz Wx Wy Wz when the demand is "
-                                  "infeasible, 0 = not controlled, not all 0", "-", 0),
-        }),
+def study_properties(tables):
+    """The study's top level: its table, with the objects of the parsers it calls."""
+    realism = table(tables, "study.realism", description="the realism options", glue={
+        "saturation": table(tables, "study.realism.saturation"),
+        "measurement_noise": table(tables, "study.realism.measurement_noise"),
+        "model_mismatch": table(tables, "study.realism.model_mismatch"),
     })
+    return {
+        "initial_state": table(tables, "study.initial_state"),
+        "trajectory": ref("trajectory"),
+        "integrator": table(tables, "integrator", glue={
+            "cvode": table(tables, "integrator.cvode"),
+            "rk4": table(tables, "integrator.rk4")}),
+        "current": table(tables, "current"),
+        "waves": table(tables, "waves"),
+        "hydrodynamics": table(tables, "study.hydrodynamics"),
+        "realism": {"anyOf": [{"type": "null"}, realism]},
+        "actuation": table(tables, "study.actuation", glue={
+            "allocation": table(tables, "study.actuation.allocation")}),
+        "sanity": table(tables, "study.sanity"),
+        "metrics": table(tables, "metrics"),
+        "controllers": {"type": "array", "minItems": 1,
+                        "items": {"anyOf": [ref("controller_name"), ref("controller")]}},
+    }
 
 
-def metrics():
-    return obj("how traces are measured (docs/metrics.md)", {
-        "transient_s": number("end of the transient phase, start of the tracking window; below "
-                              "duration_s", "s", 0, default=0),
-        "tracking_duration_s": number("length of the tracking window, 0: to the end", "s", 0,
-                                      default=0),
-        "robustness_shift_s": number("the late_ metrics repeat the tracking metrics on a window "
-                                     "this much later; 0: none", "s", 0, default=10),
-        "settling_band_position_m": number("settling band of the position", "m", 0,
-                                           lower_open=True, default=0.01),
-        "settling_band_attitude_deg": number("settling band of the attitude", "deg", 0,
-                                             lower_open=True, default=0.5),
-        "settling_band_joint_deg": number("settling band of the joints", "deg", 0,
-                                          lower_open=True, default=0.5),
-        "hf_cutoff_hz": number("cutoff of the high-frequency input fraction", "Hz", 0,
-                               lower_open=True, default=5),
-        "hf_segment_s": number("segment length of the input spectrum", "s", 0, lower_open=True,
-                               default=10),
-    })
-
-
-def controller_defs(registry):
+def controller_defs(registry, tables):
     """One params object per registered controller, from the registry's own table."""
     defs = {}
     names = [entry["name"] for entry in registry]
@@ -319,146 +259,46 @@ def controller_defs(registry):
                 properties[p["name"]] = number(text, p["unit"], p["lower"], p["upper"])
         defs["params_" + entry["name"]] = obj(f"{entry['name']}: {entry['summary']}", properties,
                                               title=f"{entry['name']} parameters")
-    controller = {
-        "type": "object",
-        "description": "a registered controller with a label and parameters",
-        "properties": {
-            "name": enum("the registered controller (`uvmsbench list`)", names),
-            "label": string("its name in the tables, unique in the study (default the name)"),
-            "params": {"description": "its parameters; any not given takes its default; null: "
-                                      "all defaults", "type": ["object", "null"]},
-        },
-        "required": ["name"],
-        "additionalProperties": False,
-        "allOf": [{"if": {"properties": {"name": {"const": name}}, "required": ["name"]},
-                   "then": {"properties": {"params": {"anyOf": [{"type": "null"},
-                                                                ref("params_" + name)]}}}}
-                  for name in names],
-    }
+    controller = table(tables, "study.controller", glue={
+        "name": enum("the registered controller (`uvmsbench list`)", names),
+        "params": {"type": ["object", "null"]},
+    })
+    controller["allOf"] = [
+        {"if": {"properties": {"name": {"const": name}}, "required": ["name"]},
+         "then": {"properties": {"params": {"anyOf": [{"type": "null"}, ref("params_" + name)]}}}}
+        for name in names]
     defs["controller"] = controller
     defs["controller_name"] = enum("a registered controller (`uvmsbench list`)", names)
     return defs
 
 
-def study_schema(registry):
+def study_schema(registry, tables):
     defs = {}
-    defs.update(trajectory_defs())
-    defs.update(controller_defs(registry))
-    properties = {
-        "$schema": dollar_schema(),
-        "schema": {"const": "uvmsbench.study/1", "description": "format version"},
-        "name": string("names the result table and the figures (default the file's stem)"),
-        "description": string("free text"),
-        "model": string("plant model file, relative to the study file's folder (default "
-                        "plant/models/paper_uvms.json, found in the data directory)"),
-        "duration_s": number("trial length", "s", 1e-3, 1e5, default=100),
-        "control_rate_hz": number("controller rate; it runs at t_k = k / rate with zero-order "
-                                  "hold", "Hz", 0.1, 1e5, default=100),
-        "initial_state": obj("the initial state (default the paper's xi0, at rest)", {
-            "xi": per_dof("initial xi (default [2, 2, 0, 10 deg, 20 deg, 0, 0, 0]); theta away "
-                          "from +-pi/2", "m | rad", -1e6, 1e6),
-            "zeta": per_dof("initial zeta (default zeros)", "m/s | rad/s", -1e3, 1e3),
-        }),
-        "trajectory": ref("trajectory"),
-        "integrator": integrator(),
-        "current": current(),
-        "waves": waves(),
-        "hydrodynamics": obj("the hydrodynamics switches (docs/hydrodynamics.md)", {
-            "arm_strips": boolean("the links' strip model of the model file (the model must have "
-                                  "a strip on some link)", default=False),
-            "froude_krylov": boolean("the fluid's pressure gradient on every body",
-                                     default=False),
-        }),
-        "realism": realism(),
-        "actuation": actuation(),
-        "sanity": obj("bounds beyond which a trial is recorded as failed", {
-            "max_position_error_m": number("position error", "m", 1e-6, 1e9, default=100),
-            "max_speed_mps": number("speed", "m/s", 1e-6, 1e9, default=50),
-            "max_angular_rate_radps": number("angular rate", "rad/s", 1e-6, 1e9, default=50),
-        }),
-        "metrics": metrics(),
-        "controllers": {"type": "array", "minItems": 1,
-                        "description": "the controllers: registry names, or {name, label, params}",
-                        "items": {"anyOf": [ref("controller_name"), ref("controller")]}},
-        "trials": integer("Monte Carlo trials first_trial .. first_trial + trials - 1, each under "
-                          "every controller", "-", 1, 1000000, default=1),
-        "first_trial": integer("index of the first trial", "-", 0, 1000000000000, default=0),
-        "seed": integer("master seed of every random stream", "-", 0, default=1),
-    }
-    schema = {"$schema": DRAFT, "$id": BASE + "study.schema.json",
-              "title": "uvmsbench study file (uvmsbench.study/1)",
-              "description": "A study: a model, a trajectory, the controllers, the disturbances "
-                             "and the metrics' windows (docs/study_files.md).",
-              "type": "object", "properties": properties, "required": ["controllers"],
-              "additionalProperties": False, "$defs": defs}
-    return schema
+    defs.update(trajectory_defs(tables))
+    defs.update(controller_defs(registry, tables))
+    top = table(tables, "study", glue=study_properties(tables))
+    return {"$schema": DRAFT, "$id": BASE + "study.schema.json",
+            "title": "uvmsbench study file (uvmsbench.study/1)",
+            "description": top["description"], "type": "object",
+            "properties": top["properties"], "required": top["required"],
+            "additionalProperties": False, "$defs": defs}
 
 
 # ---- Tune files ------------------------------------------------------------------------------
 
-def tune_cost():
-    """The cost of a tuning: weights, constraints, penalties, references."""
-    return obj("the cost (docs/tuning.md)", {
-        "weights": {**ref("metric_map"),
-                    "description": "{metric: weight >= 0}, at least one positive [-]",
-                    "minProperties": 1},
-        "constraints": {"type": "array", "items": ref("constraint"),
-                        "description": "bounds on metrics"},
-        "failure_penalty": number("cost of a failed trial", "-", 1, 1e12),
-        "constraint_penalty": number("weight of a violated constraint", "-", 0, 1e12),
-        "references": {**ref("metric_map"),
-                       "description": "{metric: reference > 0} each term is divided by "
-                                      "[the metric's unit]"},
-    })
-
-
-def tune_algorithm():
-    """The optimiser: NLopt's global and local phases and their budgets."""
-    algorithm_name = {"description": "an NLopt algorithm, or \"none\" (also null) to skip the "
-                                     "phase", "type": ["string", "null"]}
-    return obj("the optimiser (NLopt)", {
-        "global": algorithm_name,
-        "local": algorithm_name,
-        "global_evaluations": integer("objective calls of the global phase", "-", 0, 100000),
-        "local_evaluations": integer("objective calls of the local phase", "-", 0, 100000),
-        "xtol_rel": number("relative tolerance on the parameters", "-", 0, 1),
-        "ftol_rel": number("relative tolerance on the cost", "-", 0, 1),
-        "local_initial_step": number("initial step of the local phase, in the scaled box",
-                                     "-", 1e-6, 1),
-        "seed": integer("the optimiser's seed", "-", 0),
-    })
-
-
-def tune_pareto(metric):
-    """A sweep of the trade-off between two metrics."""
-    return obj("a sweep of the trade-off between two metrics", {
-        "metric": metric,
-        "y_metric": metric,
-        "weights": {"type": "array", "minItems": 1, "items": {"type": "number", "minimum": 0},
-                    "description": "weights of metric against y_metric [-]"},
-        "bounds": {"type": "array", "minItems": 1,
-                   "items": {"type": "number", "exclusiveMinimum": 0},
-                   "description": "bounds on metric, instead of weights [the metric's unit]"},
-        "local_evaluations": integer("objective calls of each sweep point", "-", 1, 100000),
-    })
-
-
-def tune_schema(registry):
+def tune_schema(registry, tables):
     names = [entry["name"] for entry in registry]
-    metric = string("a metric name, e.g. rms_position_error_m (`uvmsbench simulate` prints them "
-                    "all)")
+    metric = {"type": "string"}
+    metric_map = ref("metric_map")
     choice = {"description": "a parameter name, or {name, lower, upper}",
               "anyOf": [string("a parameter name of the controller"), ref("parameter_choice")]}
     parameter_list = {"type": "array", "items": choice,
                       "description": "the parameters to tune; a controller without a list tunes "
                                      "every tunable parameter"}
+    algorithm_name = {"type": ["string", "null"]}
     defs = {
-        "parameter_choice": obj("a tuned parameter with bounds in its unit (inside the "
-                                "registry's)", {
-            "name": string("a parameter name of the controller", minLength=1),
-            "lower": number("lower bound", "the parameter's unit"),
-            "upper": number("upper bound", "the parameter's unit"),
-        }, required=["name"]),
+        "parameter_choice": table(tables, "tune.parameter_choice", glue={
+            "name": {"type": "string", "minLength": 1}}),
         "trial_range": {"type": "array", "description": "[begin, end): 0 <= begin, begin + 2 <= "
                         "end, at most 1,000,000 trials [-]",
                         "prefixItems": [{"type": "integer", "minimum": 0},
@@ -466,267 +306,169 @@ def tune_schema(registry):
                         "minItems": 2, "maxItems": 2},
         "metric_map": {"type": "object", "description": "{metric: number}",
                        "additionalProperties": {"type": "number", "minimum": 0}},
+        "constraint": table(tables, "tune.constraint", glue={
+            "metric": metric, "relative_to": metric}),
+        "controller_name": enum("a registered controller", names),
     }
-    properties = {
-        "$schema": dollar_schema(),
-        "schema": {"const": "uvmsbench.tune/1", "description": "format version"},
-        "name": string("names the tuning"),
-        "description": string("free text"),
-        "study": string("the study file, relative to the tune file's folder", minLength=1),
-        "study_overrides": {"type": "object",
-                            "description": "{\"dotted.key\": value}: --set overrides of the study",
-                            "additionalProperties": True},
-        "controller": enum("the controller to tune", names),
+    top = table(tables, "tune", glue={
+        "schema": {"const": "uvmsbench.tune/1"},
+        "study": {"type": "string", "minLength": 1},
+        "study_overrides": {"type": "object", "additionalProperties": True},
+        "controller": {"type": "string", "enum": names},
         "controllers": {"type": "array", "minItems": 1, "uniqueItems": True,
-                        "items": ref("controller_name"), "description": "the controllers to tune"},
-        "parameters": {"description": "one parameter list for every controller, or "
-                                      "{controller: list}",
-                       "anyOf": [parameter_list, {"type": "object",
+                        "items": ref("controller_name")},
+        "parameters": {"anyOf": [parameter_list, {"type": "object",
                                                   "additionalProperties": parameter_list}]},
-        "per_dof": {"description": "false: one value for all DOFs; \"groups\": translation, "
-                                   "rotation, joints; true: each DOF",
-                    "enum": [False, True, "groups"]},
-        "cost": tune_cost(),
+        "per_dof": {"enum": [False, True, "groups"]},
+        "cost": table(tables, "tune.cost", glue={
+            "weights": {**metric_map, "minProperties": 1},
+            "constraints": {"type": "array", "items": ref("constraint")},
+            "references": metric_map}),
         "training_trials": ref("trial_range"),
         "validation_trials": ref("trial_range"),
-        "algorithm": tune_algorithm(),
-        "pareto": tune_pareto(metric),
-    }
-    defs["constraint"] = obj("a bound on a metric's mean (or on every trial's, statistic max), or "
-                             "on its ratio to another metric", {
-        "metric": metric,
-        "max": number("the bound", "the metric's unit, or a ratio", 0, lower_open=True),
-        "relative_to": metric,
-        "statistic": enum("the mean over trials, or the worst trial", ["mean", "max"],
-                          default="mean"),
-    }, required=["metric", "max"])
-    defs["controller_name"] = enum("a registered controller", names)
+        "algorithm": table(tables, "tune.algorithm", glue={
+            "global": algorithm_name, "local": algorithm_name}),
+        "pareto": table(tables, "tune.pareto", glue={
+            "metric": metric, "y_metric": metric,
+            "weights": {"type": "array", "minItems": 1,
+                        "items": {"type": "number", "minimum": 0}},
+            "bounds": {"type": "array", "minItems": 1,
+                       "items": {"type": "number", "exclusiveMinimum": 0}}}),
+    })
     return {"$schema": DRAFT, "$id": BASE + "tune.schema.json",
             "title": "uvmsbench tune file (uvmsbench.tune/1)",
-            "description": "A tuning: a study, the controllers and parameters to tune, the cost, "
-                           "the trials and the optimiser (docs/tuning.md).",
-            "type": "object", "properties": properties, "required": ["schema", "study"],
+            "description": top["description"], "type": "object",
+            "properties": top["properties"], "required": top["required"],
             "oneOf": [{"required": ["controller"]}, {"required": ["controllers"]}],
             "additionalProperties": False, "$defs": defs}
 
 
 # ---- Model files -----------------------------------------------------------------------------
 
-def quantity(description, unit, value, source_required=True, unit_schema=None):
-    """{"value", "unit", "source", "note"}: the unit the code works in, the value's provenance."""
-    return obj(f"{description} [{unit}]", {
-        "value": value,
-        "unit": unit_schema if unit_schema is not None else {"const": unit},
-        "source": string("where the value comes from", **({"minLength": 1}
-                                                           if source_required else {})),
-        "note": string("free text"),
-    }, required=["value", "unit", "source"] if source_required else ["value", "unit"])
-
-
-def num_value(lower=None, upper=None, lower_open=False):
-    out = {"type": "number"}
-    if lower is not None:
-        out["exclusiveMinimum" if lower_open else "minimum"] = lower
-    if upper is not None:
-        out["maximum"] = upper
+def quantity_of(tables, key):
+    """{"value", "unit", "source", "note"} of a quantity key: its value `size` numbers in the
+    key's bound (a 3x3 matrix for 9, any length for a column), its unit the one the file must
+    state (a list for a [lin; ang] vector, "kg, kg, kg, kg m^2, ..."), its source required unless
+    it is a column, whose parent states it."""
+    size, unit = key["size"], key["unit"]
+    item = number_item(key)
+    if size == 0:
+        value = item
+    elif size == 9:
+        row = {"type": "array", "items": item, "minItems": 3, "maxItems": 3}
+        value = {"type": "array", "minItems": 3, "maxItems": 3, "items": row}
+    elif size > 0:
+        value = {"type": "array", "items": item, "minItems": size, "maxItems": size}
+    else:
+        value = {"type": "array", "items": item}
+    column = size < 0
+    glue = {"value": value,
+            "unit": {"const": unit.split(", ") if ", " in unit else unit}}
+    if not column:
+        glue["source"] = string(key_of(tables, "model.quantity", "source")["description"],
+                                minLength=1)
+    out = table(tables, "model.quantity", glue=glue,
+                description=f"{key['description']} [{unit}]")
+    if not column:
+        out["required"] = ["value", "unit", "source"]
     return out
 
 
-def vec_value(n, lower=None, upper=None):
-    return {"type": "array", "items": num_value(lower, upper), "minItems": n, "maxItems": n}
+def model_table(tables, table_id, glue=None):
+    """table() with every quantity key of the table rendered by quantity_of."""
+    glue = dict(glue or {})
+    for key in tables[table_id]["keys"]:
+        if key["type"] == "quantity" and key["name"] not in glue:
+            glue[key["name"]] = quantity_of(tables, key)
+    return table(tables, table_id, glue=glue)
 
 
-def six_units(translation, rotation):
-    """The unit of a [lin; ang] 6-vector: `translation` three times, then `rotation`."""
-    return {"const": [translation] * 3 + [rotation] * 3}
-
-
-def column(unit, what):
-    """A quantity whose value is a list of numbers in `unit`, its source optional."""
-    return quantity(what, unit, {"type": "array", "items": {"type": "number"}},
-                    source_required=False)
-
-
-def model_defs():
-    """The $defs the model's sections share: positions, axes, inertia, mass, actuator dynamics,
-    the thrust curve and limits."""
-    position = quantity("a position", "m", vec_value(3, -100, 100))
-    axis = quantity("a unit vector", "-", vec_value(3, -1, 1))
-    inertia = quantity("inertia tensor about the centre of mass, symmetric positive definite",
-                       "kg m^2", {"type": "array", "minItems": 3, "maxItems": 3,
-                                  "items": vec_value(3, -1e6, 1e6)})
-    buoyancy = quantity("buoyancy as a fraction of the weight", "-", num_value(0, 100))
-    mass = quantity("mass", "kg", num_value(0, 1e6, True))
-    dynamics = obj("actuator dynamics: {\"kind\": \"none\"}, {\"kind\": \"first_order\", "
-                   "\"time_constant\"} or (thrusters) {\"kind\": \"transfer_function\", "
-                   "\"numerator\", \"denominator\", \"source\"}", {
-        "kind": enum("the kind", ["none", "first_order", "transfer_function"]),
-        "time_constant": quantity("time constant (first_order)", "s", num_value(0, 1e3, True)),
-        "numerator": column("-", "numerator coefficients b_0 .. b_m, highest power of s first, "
-                                 "unit DC gain (transfer_function)"),
-        "denominator": column("-", "denominator coefficients a_0 .. a_k, k <= 3, stable "
-                                   "(transfer_function)"),
-        "source": string("where the transfer function comes from"),
-        "note": string("free text"),
-    }, required=["kind"])
-    curve = obj("the thrust curve: thrust, command voltage and electrical power at each point", {
-        "thrust": column("N", "thrusts, strictly increasing, spanning the thrust limits"),
-        "command": column("V", "command voltage at each thrust"),
-        "power": column("W", "electrical power at each thrust"),
-        "source": string("where the curve comes from", minLength=1),
-        "note": string("free text"),
-    }, required=["thrust", "command", "power", "source"])
-    thrust_limits = quantity("[min, max] with min <= 0 < max: the largest reverse thrust as a "
-                             "signed value, then the largest forward thrust", "N",
-                             vec_value(2, -1e6, 1e6))
-    return {"position": position, "unit_vector": axis, "inertia": inertia,
-            "buoyancy_fraction": buoyancy, "mass": mass, "dynamics": dynamics, "curve": curve,
-            "thrust_limits": thrust_limits}
-
-
-def link_schema():
-    """A link of the arm, with its joint and its strip model."""
-    coefficient = quantity("a hydrodynamic coefficient", "-", num_value(0, 100))
-    strip = obj("the link's strip model: a cylinder of cross-flow and axial drag and cross-flow "
-                "added mass (docs/hydrodynamics.md)", {
-        "diameter": quantity("diameter", "m", num_value(0, 10, True)),
-        "length": quantity("length", "m", num_value(0, 100, True)),
-        "start": ref("position"),
-        "axis": ref("unit_vector"),
-        "drag_coefficient": coefficient,
-        "axial_drag_coefficient": coefficient,
-        "added_mass_coefficient": coefficient,
-        "gauss_points": quantity("Gauss points along the strip", "-",
-                                 {"type": "integer", "minimum": 1}),
-        "note": string("free text"),
-    }, required=["diameter", "length", "start", "axis", "drag_coefficient",
-                 "axial_drag_coefficient", "added_mass_coefficient"])
-    return obj("a link and the joint that carries it", {
-        "name": string("the link's name"),
-        "joint": obj("the joint", {
-            "name": string("an identifier [A-Za-z_][A-Za-z0-9_]* other than x, y, z, phi, theta, "
-                           "psi (default q1, q2, ...)", pattern="^[A-Za-z_][A-Za-z0-9_]*$"),
-            "origin": ref("position"),
-            "rpy": quantity("orientation of the joint frame, roll pitch yaw", "rad",
-                            vec_value(3, -10, 10)),
-            "axis": ref("unit_vector"),
-        }, required=["origin", "rpy", "axis"]),
-        "mass": ref("mass"),
-        "center_of_mass": ref("position"),
-        "inertia": ref("inertia"),
-        "buoyancy_fraction": ref("buoyancy_fraction"),
-        "center_of_buoyancy": ref("position"),
-        "strip": strip,
-    }, required=["joint", "mass", "center_of_mass", "inertia", "buoyancy_fraction",
-                 "center_of_buoyancy"])
-
-
-def vehicle_schema():
-    """The vehicle body: its mass, inertia, buoyancy, added mass and drag."""
-    return obj("the vehicle body", {
-        "mass": ref("mass"),
-        "inertia": ref("inertia"),
-        "buoyancy_fraction": ref("buoyancy_fraction"),
-        "center_of_buoyancy": ref("position"),
-        "added_mass": quantity("diagonal added mass [lin; ang]", "kg, kg, kg, kg m^2, kg m^2, "
-                               "kg m^2", vec_value(6, 0, 1e6),
-                               unit_schema=six_units("kg", "kg m^2")),
-        "quadratic_drag": quantity("quadratic drag coefficients [lin; ang]", "kg/m, kg/m, kg/m, "
-                                   "kg m^2, kg m^2, kg m^2", vec_value(6, 0, 1e6),
-                                   unit_schema=six_units("kg/m", "kg m^2")),
-        "linear_drag": quantity("linear drag coefficients [lin; ang]", "kg/s, kg/s, kg/s, "
-                                "kg m^2/s, kg m^2/s, kg m^2/s", vec_value(6, 0, 1e6),
-                                unit_schema=six_units("kg/s", "kg m^2/s")),
-    }, required=["mass", "inertia", "buoyancy_fraction", "center_of_buoyancy", "added_mass",
-                 "quadratic_drag"])
-
-
-def actuator_schemas():
-    """The thruster types, a thruster and a joint actuator."""
-    thruster_type = obj("what a thruster can take from its type", {
-        "thrust_limits": ref("thrust_limits"),
-        "dynamics": ref("dynamics"),
-        "curve": ref("curve"),
-        "note": string("free text"),
+def model_schema(tables):
+    dynamics = model_table(tables, "model.dynamics")
+    curve = model_table(tables, "model.curve", glue={
+        "source": string(key_of(tables, "model.curve", "source")["description"], minLength=1)})
+    gauss = key_of(tables, "model.strip", "gauss_points")
+    gauss_points = quantity_of(tables, gauss)
+    gauss_points["properties"]["value"] = {"type": "integer", **{b: int(gauss[b]) for b in BOUNDS
+                                                                if b in gauss}}
+    strip = model_table(tables, "model.strip", glue={"gauss_points": gauss_points})
+    joint = model_table(tables, "model.joint", glue={
+        "name": string(key_of(tables, "model.joint", "name")["description"] + " (default q1, "
+                       "q2, ...)", pattern="^[A-Za-z_][A-Za-z0-9_]*$")})
+    link = model_table(tables, "model.link", glue={"joint": joint, "strip": strip})
+    thruster_type = model_table(tables, "model.thruster_type", glue={
+        "dynamics": ref("dynamics"), "curve": ref("curve")})
+    thruster = model_table(tables, "model.thruster", glue={
+        "name": string(key_of(tables, "model.thruster", "name")["description"] + " (default t1, "
+                       "t2, ...)", pattern="^[A-Za-z_][A-Za-z0-9_]*$"),
+        "dynamics": ref("dynamics"), "curve": ref("curve")})
+    joint_actuator = model_table(tables, "model.joint_actuator", glue={"dynamics": ref("dynamics")})
+    top = model_table(tables, "model", glue={
+        "schema": {"const": "uvmsbench.model/1"},
+        "vehicle": model_table(tables, "model.vehicle"),
+        "links": {"type": "array", "minItems": 1, "items": link},
+        "thruster_types": {"type": "object", "additionalProperties": thruster_type},
+        "thrusters": {"type": "array", "items": thruster},
+        "joint_actuators": {"type": "array", "items": joint_actuator},
     })
-    thruster = obj("a thruster; a key it leaves out comes from its type", {
-        "name": string("an identifier [A-Za-z_][A-Za-z0-9_]* (default t1, t2, ...)",
-                       pattern="^[A-Za-z_][A-Za-z0-9_]*$"),
-        "type": string("one of the thruster_types"),
-        "position": ref("position"),
-        "direction": ref("unit_vector"),
-        "thrust_limits": ref("thrust_limits"),
-        "dynamics": ref("dynamics"),
-        "curve": ref("curve"),
-        "note": string("free text"),
-    }, required=["position", "direction"])
-    joint_actuator = obj("the actuator of one joint, in joint order", {
-        "joint": string("the joint's name, as a check"),
-        "max_torque": quantity("torque limit", "N m", num_value(0, 1e6, True)),
-        "dynamics": ref("dynamics"),
-        "note": string("free text"),
-    }, required=["max_torque"])
-    return thruster_type, thruster, joint_actuator
-
-
-def model_schema():
-    defs = model_defs()
-    vehicle = vehicle_schema()
-    link = link_schema()
-    thruster_type, thruster, joint_actuator = actuator_schemas()
-    properties = {
-        "$schema": dollar_schema(),
-        "schema": {"const": "uvmsbench.model/1", "description": "format version"},
-        "name": string("the model's name"),
-        "description": string("free text"),
-        "rigid": boolean("drop every hydrodynamic term and the buoyancy", default=False),
-        "gravity": quantity("gravitational acceleration", "m/s^2", num_value(0, 100)),
-        "water_density": quantity("water density", "kg/m^3", num_value(0, 2000, True)),
-        "vehicle": vehicle,
-        "links": {"type": "array", "minItems": 1, "items": link,
-                  "description": "the arm's links, base first"},
-        "end_effector": ref("position"),
-        "thruster_types": {"type": "object", "additionalProperties": thruster_type,
-                           "description": "{NAME: type}: thruster types a thruster can name"},
-        "thrusters": {"type": "array", "items": thruster, "description": "the thrusters"},
-        "joint_actuators": {"type": "array", "items": joint_actuator,
-                            "description": "one actuator per joint, in order"},
-    }
     return {"$schema": DRAFT, "$id": BASE + "model.schema.json",
             "title": "uvmsbench model file (uvmsbench.model/1)",
-            "description": "A vehicle-manipulator model: every parameter with its unit and source "
-                           "(docs/model_files.md, \"Describing an arm\").",
-            "type": "object", "properties": properties,
-            "required": ["schema", "name", "gravity", "vehicle", "links"],
-            "additionalProperties": False, "$defs": defs}
+            "description": top["description"], "type": "object",
+            "properties": top["properties"], "required": top["required"],
+            "additionalProperties": False, "$defs": {"dynamics": dynamics, "curve": curve}}
+
+
+def integral(node):
+    """`node` with every whole float written as an integer (100, not 100.0), as JSON has one
+    number type and the C++ tables hold doubles."""
+    if isinstance(node, dict):
+        return {k: integral(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [integral(v) for v in node]
+    if isinstance(node, float) and node.is_integer() and abs(node) < 2 ** 53:
+        return int(node)
+    return node
 
 
 def render(schema):
-    return json.dumps(schema, indent=2, ensure_ascii=False) + "\n"
+    return json.dumps(integral(schema), indent=2, ensure_ascii=False) + "\n"
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--probe", required=True, help="the schema_probe binary")
-    parser.add_argument("--check", action="store_true", help="exit 1 if a schema is stale")
+    parser.add_argument("--check", action="store_true",
+                        help="exit 1 if a schema or a docs key table is stale")
+    parser.add_argument("--root", help="the tree whose schemas/ and docs/ are written or checked "
+                                       "(default this script's); the self-test checks a copy")
     args = parser.parse_args()
-    registry = json.loads(subprocess.run([args.probe], check=True, capture_output=True,
-                                         text=True).stdout)["controllers"]
-    outputs = {"study.schema.json": study_schema(registry),
-               "tune.schema.json": tune_schema(registry),
-               "model.schema.json": model_schema()}
+    dump = json.loads(subprocess.run([args.probe], check=True, capture_output=True,
+                                     text=True).stdout)
+    registry = dump["controllers"]
+    tables = Tables(dump["objects"])
+    outputs = {"study.schema.json": study_schema(registry, tables),
+               "tune.schema.json": tune_schema(registry, tables),
+               "model.schema.json": model_schema(tables)}
+    root = pathlib.Path(args.root).resolve() if args.root else HERE.parent
     stale = []
     for name, schema in outputs.items():
-        path = HERE / name
+        path = root / "schemas" / name
         text = render(schema)
         if args.check:
             if not path.exists() or path.read_text() != text:
                 stale.append(name)
         else:
             path.write_text(text)
+    stale = [f"schemas/{name}" for name in stale]
+    stale += key_docs.write_docs(tables.objects, root, splice_markers, args.check)
+    unused = sorted(set(tables.objects) - tables.used)
+    if unused:
+        print(f"make_schemas.py: key tables no schema places: {', '.join(unused)}",
+              file=sys.stderr)
+        return 1
     if stale:
-        print(f"schemas/{', schemas/'.join(stale)}: not current; run schemas/make_schemas.py "
+        print(f"{', '.join(stale)}: not current; run schemas/make_schemas.py "
               "--probe BUILD/tests/schemas/schema_probe", file=sys.stderr)
         return 1
     return 0

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "plant/dof_sums.h"
 #include "studies/analysis/spectrum.h"
@@ -20,15 +21,22 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // The one table of MetricsOptions (MetricsOptions::Fields()), in the order of the struct.
 constexpr std::array<MetricsOptions::Field, 8> kOptionFields{{
-    {"transient_s", &MetricsOptions::transient_s, Range::NonNegative("s")},
-    {"tracking_duration_s", &MetricsOptions::tracking_duration_s, Range::NonNegative("s")},
-    {"robustness_shift_s", &MetricsOptions::robustness_shift_s, Range::NonNegative("s")},
-    {"settling_band_position_m", &MetricsOptions::settling_band_position_m, Range::Positive("m")},
+    {"transient_s", &MetricsOptions::transient_s, Range::NonNegative("s"),
+     "end of the transient phase, start of the tracking window; below duration_s"},
+    {"tracking_duration_s", &MetricsOptions::tracking_duration_s, Range::NonNegative("s"),
+     "length of the tracking window, 0: to the end; the window must fit in the trial"},
+    {"robustness_shift_s", &MetricsOptions::robustness_shift_s, Range::NonNegative("s"),
+     "the late_ metrics repeat the tracking metrics on a window this much later; 0: none"},
+    {"settling_band_position_m", &MetricsOptions::settling_band_position_m, Range::Positive("m"),
+     "settling band of the position"},
     {"settling_band_attitude_deg", &MetricsOptions::settling_band_attitude_deg,
-     Range::Positive("deg")},
-    {"settling_band_joint_deg", &MetricsOptions::settling_band_joint_deg, Range::Positive("deg")},
-    {"hf_cutoff_hz", &MetricsOptions::hf_cutoff_hz, Range::Positive("Hz")},
-    {"hf_segment_s", &MetricsOptions::hf_segment_s, Range::Positive("s")},
+     Range::Positive("deg"), "settling band of the attitude"},
+    {"settling_band_joint_deg", &MetricsOptions::settling_band_joint_deg, Range::Positive("deg"),
+     "settling band of the joints"},
+    {"hf_cutoff_hz", &MetricsOptions::hf_cutoff_hz, Range::Positive("Hz"),
+     "cutoff of the high-frequency input fraction"},
+    {"hf_segment_s", &MetricsOptions::hf_segment_s, Range::Positive("s"),
+     "segment length of the input spectrum"},
 }};
 constexpr std::array<std::string_view, kOptionFields.size()> kOptionKeys = [] {
   std::array<std::string_view, kOptionFields.size()> keys;
@@ -546,6 +554,15 @@ TrialMetrics ComputeMetrics(const Trace& trace, const MetricsOptions& options) {
 }
 
 std::span<const MetricsOptions::Field> MetricsOptions::Fields() { return kOptionFields; }
+
+InputObject MetricsInputObject() {
+  const MetricsOptions defaults;
+  InputObject object{"metrics", "how traces are measured (docs/metrics.md)", {}};
+  for (const MetricsOptions::Field& f : kOptionFields) {
+    object.keys.push_back(input::Number(f.key, f.range, defaults.*f.member, f.description));
+  }
+  return object;
+}
 
 MetricsOptions MetricsOptionsFromJson(const json& object, const std::string& source,
                                       const std::string& json_path) {

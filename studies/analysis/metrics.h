@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "plant/types.h"
 
@@ -103,6 +104,7 @@ struct MetricsOptions {
     std::string_view key;
     double MetricsOptions::*member;
     Range range;
+    std::string_view description = "";  ///< one line, for the schema and the docs
   };
   /// Every option, in the order of the members above.
   static std::span<const Field> Fields();
@@ -110,6 +112,9 @@ struct MetricsOptions {
   bool operator==(const MetricsOptions&) const = default;
 };
 
+/// The key table of a study's "metrics" object, which MetricsOptionsFromJson reads through
+/// (common/input_keys.h), each default MetricsOptions's own.
+InputObject MetricsInputObject();
 /// Reads a study file's "metrics" object; missing keys keep the defaults above. Throws
 /// InputError naming `source`, the JSON path, the value and the bound.
 MetricsOptions MetricsOptionsFromJson(const nlohmann::json& object, const std::string& source,

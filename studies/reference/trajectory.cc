@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 
 namespace uvms {
@@ -29,13 +30,65 @@ constexpr std::array<Range, 3> kAttitudeRanges{
         .lower = -kHalfPi, .upper = kHalfPi, .lower_open = true, .upper_open = true, .unit = "rad"},
     kAnyAngle};
 
-constexpr std::array<std::string_view, 3> kPoseKeys{"position_m", "attitude_rad", "joints_rad"};
-constexpr std::array<std::string_view, 7> kHelixKeys{
-    "type", "radius_m", "period_s", "descent_rate_mps", "center_m", "attitude_rad", "joints_rad"};
-constexpr std::array<std::string_view, 4> kSetpointKeys{"type", "step_time_s", "initial", "target"};
-constexpr std::array<std::string_view, 2> kWaypointsKeys{"type", "waypoints"};
-constexpr std::array<std::string_view, 4> kWaypointKeys{"time_s", "position_m", "attitude_rad",
-                                                        "joints_rad"};
+constexpr std::array<std::string_view, 1> kHelixName{"helix"};
+constexpr std::array<std::string_view, 1> kSetpointName{"setpoint"};
+constexpr std::array<std::string_view, 1> kWaypointsName{"waypoints"};
+constexpr std::string_view kJointsMeaning = "one angle per joint of the model";
+
+constexpr KeyTable<3> kPose{"trajectory.pose",
+                            "a pose; absent parts are zero",
+                            {{
+                                input::Numbers("position_m", 3, kAnyLength, "[0, 0, 0]",
+                                               "position of the vehicle in the earth frame, NED"),
+                                input::Numbers("attitude_rad", 3, kAnyAngle, "[0, 0, 0]",
+                                               "ZYX Euler angles phi, theta, psi; |theta| < pi/2"),
+                                input::Numbers("joints_rad", 0, kAnyAngle, "zeros", kJointsMeaning),
+                            }}};
+constexpr KeyTable<7> kHelix{
+    "trajectory.helix",
+    "the paper's helix",
+    {{
+        input::Enum("type", kHelixName, "helix", "the helix (the default)"),
+        input::Number("radius_m", Range::NonNegative("m"), 4.0, "radius"),
+        input::Number("period_s", Range::Positive("s"), 50.0,
+                      "period of one turn (50 s: omega = 0.04 pi rad/s)"),
+        input::Number("descent_rate_mps", Range::Any("m/s"), 0.5, "descent rate, positive down"),
+        input::Numbers("center_m", 3, kAnyLength, "[0, 0, 0]", "centre of the helix"),
+        input::Numbers("attitude_rad", 3, kAnyAngle, "[0, 0, 0]",
+                       "constant attitude phi, theta, psi; |theta| < pi/2"),
+        input::Numbers("joints_rad", 0, kAnyAngle,
+                       "the paper's [10, 20] deg for a 2-joint arm, zeros otherwise",
+                       kJointsMeaning),
+    }}};
+constexpr KeyTable<4> kSetpoint{
+    "trajectory.setpoint",
+    "a step from one pose to another",
+    {{
+        input::Enum("type", kSetpointName, "", "a setpoint").Required(),
+        input::Number("step_time_s", kNonNegativeTime, 0.0, "time of the step"),
+        input::Object("initial", "rest at zero", "the pose before the step"),
+        input::Object("target", "rest at zero", "the pose from the step on"),
+    }}};
+constexpr KeyTable<2> kWaypoints{
+    "trajectory.waypoints",
+    "waypoints joined by rest-to-rest quintic (minimum-jerk) segments",
+    {{
+        input::Enum("type", kWaypointsName, "", "waypoints").Required(),
+        input::Array("waypoints", "", "the waypoints, in time order, at least one").Required(),
+    }}};
+constexpr KeyTable<4> kWaypoint{
+    "trajectory.waypoint",
+    "a waypoint: a pose at a time",
+    {{
+        input::Number("time_s", kNonNegativeTime, std::nullopt,
+                      "time, strictly after the previous waypoint's")
+            .Required(),
+        input::Numbers("position_m", 3, kAnyLength, "[0, 0, 0]",
+                       "position in the earth frame, NED"),
+        input::Numbers("attitude_rad", 3, kAnyAngle, "[0, 0, 0]",
+                       "ZYX Euler angles; |theta| < pi/2"),
+        input::Numbers("joints_rad", 0, kAnyAngle, "zeros", kJointsMeaning),
+    }}};
 
 // The n joint angles at key, n of them, zeros when absent.
 JointVector ReadJoints(const JsonReader& in, int num_joints, const JointVector& fallback) {
@@ -65,9 +118,9 @@ json PoseToJson(const DofVector& xi) {
 Trajectory::Kind ReadHelix(const JsonReader& in, int num_joints) {
   const HelixTrajectory d;
   HelixTrajectory h;
-  h.radius_m = in.Number("radius_m", d.radius_m, Range::NonNegative("m"));
-  h.period_s = in.Number("period_s", d.period_s, Range::Positive("s"));
-  h.descent_rate_mps = in.Number("descent_rate_mps", d.descent_rate_mps, Range::Any("m/s"));
+  h.radius_m = ReadNumber(in, kHelix["radius_m"]);
+  h.period_s = ReadNumber(in, kHelix["period_s"]);
+  h.descent_rate_mps = ReadNumber(in, kHelix["descent_rate_mps"]);
   h.center_m = in.Vector<3>("center_m", d.center_m, kPositionRanges);
   h.attitude_rad = in.Vector<3>("attitude_rad", d.attitude_rad, kAttitudeRanges);
   h.joints_rad = ReadJoints(
@@ -77,11 +130,11 @@ Trajectory::Kind ReadHelix(const JsonReader& in, int num_joints) {
 
 Trajectory::Kind ReadSetpoint(const JsonReader& in, int num_joints) {
   SetpointTrajectory s;
-  s.step_time_s = in.Number("step_time_s", s.step_time_s, kNonNegativeTime);
+  s.step_time_s = ReadNumber(in, kSetpoint["step_time_s"]);
   const DofVector rest = DofVector::Zero(kVehicleDof + num_joints);
-  const auto initial = in.OptionalChild("initial", kPoseKeys);
+  const auto initial = in.OptionalChild("initial", kPose);
   s.initial = initial ? ReadPose(*initial, num_joints) : rest;
-  const auto target = in.OptionalChild("target", kPoseKeys);
+  const auto target = in.OptionalChild("target", kPose);
   s.target = target ? ReadPose(*target, num_joints) : rest;
   return s;
 }
@@ -92,7 +145,7 @@ Trajectory::Kind ReadWaypoints(const JsonReader& in, int num_joints) {
     in.Fail("waypoints", list, "a non-empty array of waypoints");
   WaypointTrajectory w;
   for (std::size_t k = 0; k < list.size(); ++k) {
-    const JsonReader point = in.Element("waypoints", k, kWaypointKeys);
+    const JsonReader point = in.Element("waypoints", k, kWaypoint);
     // Strictly after the previous waypoint, so that every segment has a positive duration.
     const Range after_previous =
         k == 0 ? kNonNegativeTime
@@ -109,9 +162,9 @@ struct TrajectoryType {
   Trajectory::Kind (*read)(const JsonReader&, int num_joints);
 };
 constexpr std::array<TrajectoryType, 3> kTypes{{
-    {"helix", kHelixKeys, ReadHelix},
-    {"setpoint", kSetpointKeys, ReadSetpoint},
-    {"waypoints", kWaypointsKeys, ReadWaypoints},
+    {"helix", kHelix, ReadHelix},
+    {"setpoint", kSetpoint, ReadSetpoint},
+    {"waypoints", kWaypoints, ReadWaypoints},
 }};
 static_assert(std::variant_size_v<Trajectory::Kind> == kTypes.size());
 
@@ -219,6 +272,11 @@ Trajectory Trajectory::FromJson(const json& object, int num_joints, const std::s
     }
   }
   throw std::logic_error("unreachable: the trajectory type was checked above");
+}
+
+std::vector<InputObject> TrajectoryInputObjects() {
+  return {kHelix.Object(), kSetpoint.Object(), kWaypoints.Object(), kPose.Object(),
+          kWaypoint.Object()};
 }
 
 const std::vector<std::string_view>& Trajectory::KnownTypes() {

@@ -16,6 +16,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "plant/reference.h"
 #include "plant/types.h"
 
@@ -128,5 +129,8 @@ class Trajectory {
 
 /// The study-file form with every default filled in; FromJson(ToJson(t)) == t.
 nlohmann::json ToJson(const Trajectory& trajectory);
+
+/// The key tables of the trajectory types and of their poses and waypoints.
+std::vector<InputObject> TrajectoryInputObjects();
 
 }  // namespace uvms

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "common/input_error.h"
+#include "common/input_keys.h"
 #include "common/json_output.h"
 #include "common/json_reader.h"
 #include "plant/kinematics.h"
@@ -18,26 +19,150 @@ namespace {
 
 using nlohmann::json;
 
-// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
-// schemas/study.schema.json, for editors; it is not read.
-constexpr std::array<std::string_view, 21> kStudyKeys{
-    "schema",        "name",       "description", "model",   "duration_s",  "control_rate_hz",
-    "initial_state", "trajectory", "integrator",  "current", "waves",       "hydrodynamics",
-    "realism",       "actuation",  "sanity",      "metrics", "controllers", "trials",
-    "first_trial",   "seed",       "$schema"};
-constexpr std::array<std::string_view, 2> kHydrodynamicsKeys{"arm_strips", "froude_krylov"};
 constexpr std::array<std::string_view, 1> kSchemas{"uvmsbench.study/1"};
-constexpr std::array<std::string_view, 2> kStateKeys{"xi", "zeta"};
-constexpr std::array<std::string_view, 4> kRealismKeys{
-    "saturation", "measurement_noise", "measurement_delay_samples", "model_mismatch"};
-constexpr std::array<std::string_view, 2> kSaturationKeys{"enabled", "tau_max"};
-constexpr std::array<std::string_view, 3> kNoiseKeys{"enabled", "xi_std", "zeta_std"};
-constexpr std::array<std::string_view, 2> kMismatchKeys{"enabled", "spread"};
-constexpr std::array<std::string_view, 3> kSanityKeys{"max_position_error_m", "max_speed_mps",
-                                                      "max_angular_rate_radps"};
-constexpr std::array<std::string_view, 3> kControllerKeys{"name", "label", "params"};
-constexpr std::array<std::string_view, 2> kActuationKeys{"level", "allocation"};
 constexpr std::array<std::string_view, 2> kActuationLevels{"generalized", "thrusters"};
+
+// A per-DOF vector (one number for all 6 + n, or 6 + n ordered like xi or tau) holds translations
+// and rotations alike, so one unit names both.
+constexpr std::string_view kXiUnit = "m | rad";
+constexpr std::string_view kZetaUnit = "m/s | rad/s";
+constexpr std::string_view kTauUnit = "N | N m";
+
+// The study's keys. "$schema" (last, so that messages list the read keys first) names the file's
+// JSON Schema, schemas/study.schema.json, for editors; it is not read.
+constexpr KeyTable<21> kStudy{
+    "study",
+    "A study: a model, a trajectory, the controllers, the disturbances and the metrics' windows "
+    "(docs/study_files.md).",
+    {{
+        input::Enum("schema", kSchemas, "uvmsbench.study/1", "format version"),
+        input::String("name", "the file's stem", "names the result table and the figures"),
+        input::String("description", "\"\"", "free text"),
+        input::String("model", "plant/models/paper_uvms.json, found in the data directory",
+                      "plant model file, relative to the study file's folder"),
+        input::Number("duration_s", Range::Closed(1e-3, 1e5, "s"), 100.0, "trial length"),
+        input::Number("control_rate_hz", Range::Closed(0.1, 1e5, "Hz"), 100.0,
+                      "controller rate; it runs at t_k = k / rate with zero-order hold"),
+        input::Object("initial_state", "the paper's xi0, at rest", "the initial state"),
+        input::Object("trajectory", "the paper's helix",
+                      "the reference: \"type\" helix, setpoint or waypoints, each with its own "
+                      "keys (studies/reference/trajectory.h)"),
+        input::Object("integrator", "CVODE", "the plant integrator (docs/integrators.md)"),
+        input::Object("current", "off", "the Gauss-Markov ocean current (docs/ocean_current.md)"),
+        input::Object("waves", "off", "linear irregular waves, JONSWAP spectrum (docs/waves.md)"),
+        input::Object("hydrodynamics", "both off",
+                      "the hydrodynamics switches (docs/hydrodynamics.md)"),
+        input::Other("realism", "all off",
+                     "saturation, noise, delay and model mismatch; null means all off"),
+        input::Object("actuation", "generalized forces", "the actuation level (docs/actuation.md)"),
+        input::Object("sanity", "", "bounds beyond which a trial is recorded as failed"),
+        input::Object("metrics", "", "how traces are measured (docs/metrics.md)"),
+        input::Array("controllers", "",
+                     "the controllers: registry names, or {name, label, params} objects")
+            .Required(),
+        input::Integer("trials", {.lower = 1, .upper = 1000000}, 1,
+                       "Monte Carlo trials first_trial .. first_trial + trials - 1, each under "
+                       "every controller"),
+        input::Integer("first_trial", {.lower = 0, .upper = 1000000000000LL}, 0,
+                       "index of the first trial: the random streams are keyed by (seed, trial), "
+                       "so an offset gives realisations a tuning never trained on"),
+        input::Integer("seed", {.lower = 0}, 1, "master seed of every random stream"),
+        input::String("$schema", "",
+                      "the JSON Schema of this file, for editors (e.g. "
+                      "\"../schemas/study.schema.json\"); the program ignores it"),
+    }}};
+constexpr KeyTable<2> kHydrodynamics{
+    "study.hydrodynamics",
+    "the hydrodynamics switches (docs/hydrodynamics.md)",
+    {{
+        input::Boolean("arm_strips", "false",
+                       "the links' strip model of the model file (the model must have a strip "
+                       "on some link)"),
+        input::Boolean("froude_krylov", "false", "the fluid's pressure gradient on every body"),
+    }}};
+constexpr KeyTable<2> kInitialState{
+    "study.initial_state",
+    "the initial state (default the paper's xi0, at rest)",
+    {{
+        input::PerDof("xi", Range::Closed(-1e6, 1e6, kXiUnit), "[2, 2, 0, 10 deg, 20 deg, 0, ...]",
+                      "initial xi, the paper's xi0; theta away from +-pi/2"),
+        input::PerDof("zeta", Range::Closed(-1e3, 1e3, kZetaUnit), "zeros", "initial zeta"),
+    }}};
+constexpr KeyTable<4> kRealism{
+    "study.realism",
+    "saturation, noise, delay and model mismatch. Each part, once present, is on unless it says "
+    "\"enabled\": false",
+    {{
+        input::Object("saturation", "off", "the plant receives clamp(tau, -tau_max, tau_max)"),
+        input::Object("measurement_noise", "off",
+                      "Gaussian noise on the measurements, independent per sample, from the "
+                      "measurement_noise stream"),
+        input::Integer("measurement_delay_samples", {.lower = 0, .upper = 1}, 0,
+                       "the controller sees the measurement of this many samples ago")
+            .InUnit("-"),
+        input::Object("model_mismatch", "off",
+                      "the controller's nominal model is the plant's times (1 + spread u), "
+                      "u ~ U(-1, 1) per trial"),
+    }}};
+constexpr KeyTable<2> kSaturation{"study.realism.saturation",
+                                  "the plant receives clamp(tau, -tau_max, tau_max)",
+                                  {{
+                                      input::Boolean("enabled", "true", "on"),
+                                      input::PerDof("tau_max", Range::Closed(1e-9, 1e9, kTauUnit),
+                                                    "500 on every DOF", "the limit"),
+                                  }}};
+constexpr KeyTable<3> kNoise{
+    "study.realism.measurement_noise",
+    "Gaussian noise on the measurements, independent per sample, from the measurement_noise "
+    "stream",
+    {{
+        input::Boolean("enabled", "true", "on"),
+        input::PerDof("xi_std", Range::Closed(0.0, 10.0, kXiUnit), "[0.02 m x3, 0.0035 rad x5]",
+                      "standard deviation on xi"),
+        input::PerDof("zeta_std", Range::Closed(0.0, 10.0, kZetaUnit),
+                      "[0.01 m/s x3, 0.0035 rad/s x5]", "standard deviation on zeta"),
+    }}};
+constexpr KeyTable<2> kMismatch{
+    "study.realism.model_mismatch",
+    "the controller's nominal model is the plant's times (1 + spread u), u ~ U(-1, 1) per trial",
+    {{
+        input::Boolean("enabled", "true", "on"),
+        input::Number("spread", Range::Closed(0.0, 0.9, ""), 0.2, "spread").InUnit("-"),
+    }}};
+constexpr KeyTable<3> kSanity{
+    "study.sanity",
+    "bounds beyond which a trial is recorded as failed",
+    {{
+        input::Number("max_position_error_m", Range::Closed(1e-6, 1e9, "m"), 100.0,
+                      "position error"),
+        input::Number("max_speed_mps", Range::Closed(1e-6, 1e9, "m/s"), 50.0, "speed"),
+        input::Number("max_angular_rate_radps", Range::Closed(1e-6, 1e9, "rad/s"), 50.0,
+                      "angular rate"),
+    }}};
+constexpr KeyTable<3> kController{
+    "study.controller",
+    "a registered controller with a label and parameters",
+    {{
+        input::Other("name", "", "the registered controller (`uvmsbench list`)").Required(),
+        input::String("label", "the name", "its name in the tables, unique in the study"),
+        input::Other("params", "every parameter's default",
+                     "its parameters; any not given takes its default; null: all defaults"),
+    }}};
+constexpr KeyTable<2> kActuation{
+    "study.actuation",
+    "the actuation level (docs/actuation.md)",
+    {{
+        input::Enum("level", kActuationLevels, "generalized",
+                    "generalized: the plant receives tau; thrusters: tau is allocated to the "
+                    "model's thrusters"),
+        input::Object("allocation", "", "the thruster allocation"),
+    }}};
+
+static_assert(kSanity["max_position_error_m"].number_default ==
+              SanityBounds{}.max_position_error_m);
+static_assert(kSanity["max_speed_mps"].number_default == SanityBounds{}.max_speed_mps);
+static_assert(kSanity["max_angular_rate_radps"].number_default ==
+              SanityBounds{}.max_angular_rate_radps);
 
 // The model of a study without "model", inside a data directory (DataDirectories()).
 constexpr std::string_view kDefaultModel = "plant/models/paper_uvms.json";
@@ -75,38 +200,30 @@ const json& ObjectOrEmpty(const JsonReader& in, std::string_view key) {
   return value == nullptr ? empty : *value;
 }
 
-// A per-DOF vector (one number for all 6 + n, or 6 + n ordered like xi or tau) holds translations
-// and rotations alike, so one unit names both.
-constexpr std::string_view kXiUnit = "m | rad";
-constexpr std::string_view kZetaUnit = "m/s | rad/s";
-constexpr std::string_view kTauUnit = "N | N m";
-
 RealismOptions ParseRealism(const JsonReader& study, const DofVocabulary& dofs) {
   const int num_dof = dofs.size();
   RealismOptions r = RealismOptions{}.ForModel(num_dof, study.source());
   // A null "realism" has always meant "all off", as a missing one does.
   if (!study.Has("realism") || study.Required("realism").is_null()) return r;
-  const JsonReader in = study.Child("realism", kRealismKeys);
+  const JsonReader in = study.Child("realism", kRealism);
   const std::string xi_order = dofs.XiOrder();
   const std::string tau_order = dofs.TauOrder();
   // Each part, once present, is on unless it says otherwise.
-  if (const auto n = in.OptionalChild("saturation", kSaturationKeys)) {
-    r.saturation_enabled = n->Boolean("enabled", true);
-    r.tau_max =
-        n->OneOrN("tau_max", num_dof, r.tau_max, Range::Closed(1e-9, 1e9, kTauUnit), tau_order);
+  if (const auto n = in.OptionalChild("saturation", kSaturation)) {
+    r.saturation_enabled = ReadBoolean(*n, kSaturation["enabled"]);
+    r.tau_max = n->OneOrN("tau_max", num_dof, r.tau_max, kSaturation["tau_max"].range, tau_order);
   }
-  if (const auto n = in.OptionalChild("measurement_noise", kNoiseKeys)) {
-    r.noise_enabled = n->Boolean("enabled", true);
-    r.xi_noise_std =
-        n->OneOrN("xi_std", num_dof, r.xi_noise_std, Range::Closed(0.0, 10.0, kXiUnit), xi_order);
-    r.zeta_noise_std = n->OneOrN("zeta_std", num_dof, r.zeta_noise_std,
-                                 Range::Closed(0.0, 10.0, kZetaUnit), xi_order);
+  if (const auto n = in.OptionalChild("measurement_noise", kNoise)) {
+    r.noise_enabled = ReadBoolean(*n, kNoise["enabled"]);
+    r.xi_noise_std = n->OneOrN("xi_std", num_dof, r.xi_noise_std, kNoise["xi_std"].range, xi_order);
+    r.zeta_noise_std =
+        n->OneOrN("zeta_std", num_dof, r.zeta_noise_std, kNoise["zeta_std"].range, xi_order);
   }
-  r.measurement_delay_samples = static_cast<int>(in.Integer(
-      "measurement_delay_samples", r.measurement_delay_samples, {.lower = 0, .upper = 1}));
-  if (const auto n = in.OptionalChild("model_mismatch", kMismatchKeys)) {
-    r.mismatch_enabled = n->Boolean("enabled", true);
-    r.mismatch_spread = n->Number("spread", r.mismatch_spread, Range::Closed(0.0, 0.9, ""));
+  r.measurement_delay_samples =
+      static_cast<int>(ReadInteger(in, kRealism["measurement_delay_samples"]));
+  if (const auto n = in.OptionalChild("model_mismatch", kMismatch)) {
+    r.mismatch_enabled = ReadBoolean(*n, kMismatch["enabled"]);
+    r.mismatch_spread = ReadNumber(*n, kMismatch["spread"]);
   }
   return r;
 }
@@ -118,11 +235,11 @@ PlantState ParseInitialState(const JsonReader& study, const DofVocabulary& dofs)
   PlantState x = PlantState::Zero(num_dof);
   x.xi.head<6>() << 2.0, 2.0, 0.0, 10.0 * std::numbers::pi / 180.0, 20.0 * std::numbers::pi / 180.0,
       0.0;
-  const auto in = study.OptionalChild("initial_state", kStateKeys);
+  const auto in = study.OptionalChild("initial_state", kInitialState);
   if (!in) return x;
   const std::string order = dofs.XiOrder();
-  x.xi = in->OneOrN("xi", num_dof, x.xi, Range::Closed(-1e6, 1e6, kXiUnit), order);
-  x.zeta = in->OneOrN("zeta", num_dof, x.zeta, Range::Closed(-1e3, 1e3, kZetaUnit), order);
+  x.xi = in->OneOrN("xi", num_dof, x.xi, kInitialState["xi"].range, order);
+  x.zeta = in->OneOrN("zeta", num_dof, x.zeta, kInitialState["zeta"].range, order);
   if (IsNearEulerSingularity(x.xi)) {
     in->Fail("xi", in->Required("xi"),
              "a pose whose theta (entry 4) is away from +-pi/2 (ZYX Euler singularity)");
@@ -132,13 +249,11 @@ PlantState ParseInitialState(const JsonReader& study, const DofVocabulary& dofs)
 
 SanityBounds ParseSanity(const JsonReader& study) {
   SanityBounds s;
-  const auto in = study.OptionalChild("sanity", kSanityKeys);
+  const auto in = study.OptionalChild("sanity", kSanity);
   if (!in) return s;
-  s.max_position_error_m =
-      in->Number("max_position_error_m", s.max_position_error_m, Range::Closed(1e-6, 1e9, "m"));
-  s.max_speed_mps = in->Number("max_speed_mps", s.max_speed_mps, Range::Closed(1e-6, 1e9, "m/s"));
-  s.max_angular_rate_radps = in->Number("max_angular_rate_radps", s.max_angular_rate_radps,
-                                        Range::Closed(1e-6, 1e9, "rad/s"));
+  s.max_position_error_m = ReadNumber(*in, kSanity["max_position_error_m"]);
+  s.max_speed_mps = ReadNumber(*in, kSanity["max_speed_mps"]);
+  s.max_angular_rate_radps = ReadNumber(*in, kSanity["max_angular_rate_radps"]);
   return s;
 }
 
@@ -163,9 +278,8 @@ std::vector<ControllerSpec> ParseControllers(const JsonReader& study,
     }
     // A bare name reads as {"name": ...}, so that both forms are refused alike.
     const json bare = list[i].is_string() ? json{{"name", list[i]}} : json();
-    const JsonReader in = list[i].is_string()
-                              ? JsonReader(bare, study.source(), path, kControllerKeys)
-                              : study.Element("controllers", i, kControllerKeys);
+    const JsonReader in = list[i].is_string() ? JsonReader(bare, study.source(), path, kController)
+                                              : study.Element("controllers", i, kController);
     ControllerSpec spec;
     const json& name = in.Required("name");
     if (name.is_string() && !registry.Contains(name.get_ref<const std::string&>())) {
@@ -307,9 +421,9 @@ void CheckSizes(const Study& study, const JsonReader& in) {
 // on at least one link of the model file.
 void ApplyHydrodynamics(const JsonReader& study, ModelParameters* plant) {
   if (!study.Has("hydrodynamics")) return;
-  const JsonReader in = study.Child("hydrodynamics", kHydrodynamicsKeys);
-  plant->arm_hydrodynamics = in.Boolean("arm_strips", false);
-  plant->froude_krylov = in.Boolean("froude_krylov", false);
+  const JsonReader in = study.Child("hydrodynamics", kHydrodynamics);
+  plant->arm_hydrodynamics = ReadBoolean(in, kHydrodynamics["arm_strips"]);
+  plant->froude_krylov = ReadBoolean(in, kHydrodynamics["froude_krylov"]);
   if (plant->arm_hydrodynamics && !plant->HasArmStrips()) {
     throw InputError(
         FormatInputError(study.source(), "/hydrodynamics/arm_strips", "true",
@@ -320,8 +434,8 @@ void ApplyHydrodynamics(const JsonReader& study, ModelParameters* plant) {
 ActuationOptions ParseActuation(const JsonReader& study, const ModelParameters& plant) {
   ActuationOptions a;
   if (!study.Has("actuation")) return a;
-  const JsonReader in = study.Child("actuation", kActuationKeys);
-  a.thrusters = in.Enum("level", "generalized", kActuationLevels) == "thrusters";
+  const JsonReader in = study.Child("actuation", kActuation);
+  a.thrusters = ReadEnum(in, kActuation["level"]) == "thrusters";
   a.allocation = ParseAllocationOptions(ObjectOrEmpty(in, "allocation"), study.source(),
                                         "/actuation/allocation");
   if (a.thrusters) {
@@ -358,20 +472,26 @@ std::size_t Study::ControllerIndex(const std::string& label_or_name) const {
                                     "a controller of the study (" + known + ")"));
 }
 
+std::vector<InputObject> StudyInputObjects() {
+  return {kStudy.Object(),     kInitialState.Object(), kHydrodynamics.Object(),
+          kRealism.Object(),   kSaturation.Object(),   kNoise.Object(),
+          kMismatch.Object(),  kActuation.Object(),    kSanity.Object(),
+          kController.Object()};
+}
+
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry) {
-  const JsonReader in(document, source, "", kStudyKeys);
+  const JsonReader in(document, source, "", kStudy);
   Study study;
   study.source = source;
-  in.Enum("schema", "uvmsbench.study/1", kSchemas);
+  ReadEnum(in, kStudy["schema"]);
   study.name = in.String("name", std::filesystem::path(source).stem().string());
   study.description = in.String("description", "");
   ReadModelPath(in, &study);
   // The model file's own refusal names that file and the place in it.
   study.plant = LoadModelParameters(study.resolved_model_path);
-  study.duration_s = in.Number("duration_s", study.duration_s, Range::Closed(1e-3, 1e5, "s"));
-  study.control_rate_hz =
-      in.Number("control_rate_hz", study.control_rate_hz, Range::Closed(0.1, 1e5, "Hz"));
+  study.duration_s = ReadNumber(in, kStudy["duration_s"]);
+  study.control_rate_hz = ReadNumber(in, kStudy["control_rate_hz"]);
   const DofVocabulary dofs = DofVocabulary::Of(study.plant);
   study.initial_state = ParseInitialState(in, dofs);
   study.trajectory = Trajectory::FromJson(ObjectOrEmpty(in, "trajectory"), study.plant.num_joints(),
@@ -386,11 +506,9 @@ Study ParseStudy(const nlohmann::json& document, const std::string& source,
   study.metrics = MetricsOptionsFromJson(ObjectOrEmpty(in, "metrics"), source, "/metrics");
   CheckMetricsWindows(study);
   study.controllers = ParseControllers(in, registry, dofs);
-  study.trials = in.Integer("trials", study.trials, {.lower = 1, .upper = 1000000});
-  study.first_trial =
-      in.Integer("first_trial", study.first_trial, {.lower = 0, .upper = 1000000000000LL});
-  study.seed = static_cast<std::uint64_t>(
-      in.Integer("seed", static_cast<std::int64_t>(study.seed), {.lower = 0}));
+  study.trials = ReadInteger(in, kStudy["trials"]);
+  study.first_trial = ReadInteger(in, kStudy["first_trial"]);
+  study.seed = static_cast<std::uint64_t>(ReadInteger(in, kStudy["seed"]));
   CheckSizes(study, in);
   return study;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "controllers/registry.h"
 #include "integrators/plant_integrator.h"
@@ -119,6 +120,11 @@ struct Study {
 /// result table, the current's grid, forced integration steps) with the keys that raise them.
 Study ParseStudy(const nlohmann::json& document, const std::string& source,
                  const ControllerRegistry& registry);
+/// The key tables of a study's own objects (the top level, initial_state, hydrodynamics,
+/// realism and its parts, actuation, sanity, a controller entry), which ParseStudy reads
+/// through; the trajectory, integrator, current, waves, allocation and metrics have theirs with
+/// their parsers.
+std::vector<InputObject> StudyInputObjects();
 /// The running program's file (/proc/self/exe), or "" where the system does not say.
 std::string RunningExecutable();
 /// The data folder of a program installed as <prefix>/bin/uvmsbench: <prefix>/share/uvmsbench

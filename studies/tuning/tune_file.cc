@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "common/input_error.h"
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "studies/analysis/metric_names.h"
 
@@ -19,27 +20,123 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kSchema = "uvmsbench.tune/1";
-
-// "$schema" (last, so that messages list the read keys first) names the file's JSON Schema,
-// schemas/tune.schema.json, for editors; it is not read.
-constexpr std::array<std::string_view, 15> kTuneKeys{
-    "schema",      "name",       "description", "study", "study_overrides", "controller",
-    "controllers", "parameters", "per_dof",     "cost",  "training_trials", "validation_trials",
-    "algorithm",   "pareto",     "$schema"};
-constexpr std::array<std::string_view, 3> kChoiceKeys{"name", "lower", "upper"};
-constexpr std::array<std::string_view, 5> kCostKeys{"weights", "constraints", "failure_penalty",
-                                                    "constraint_penalty", "references"};
-constexpr std::array<std::string_view, 4> kConstraintKeys{"metric", "max", "relative_to",
-                                                          "statistic"};
-constexpr std::array<std::string_view, 8> kAlgorithmKeys{
-    "global",   "local",    "global_evaluations", "local_evaluations",
-    "xtol_rel", "ftol_rel", "local_initial_step", "seed"};
-constexpr std::array<std::string_view, 5> kParetoKeys{"metric", "y_metric", "weights", "bounds",
-                                                      "local_evaluations"};
+constexpr std::array<std::string_view, 1> kSchemas{kSchema};
 
 // Objective calls of one phase, or of one sweep point's polishing [-].
 constexpr IntegerRange kEvaluations{.lower = 0, .upper = 100000};
 constexpr IntegerRange kSweepEvaluations{.lower = 1, .upper = 100000};
+constexpr std::array<std::string_view, 2> kStatistics{"mean", "max"};
+constexpr std::string_view kMetricMeaning =
+    "a metric name, e.g. rms_position_error_m (`uvmsbench simulate` prints them all)";
+
+// The tune file's keys. "$schema" (last, so that messages list the read keys first) names the
+// file's JSON Schema, schemas/tune.schema.json, for editors; it is not read.
+constexpr KeyTable<15> kTune{
+    "tune",
+    "A tuning: a study, the controllers and parameters to tune, the cost, the trials and the "
+    "optimiser (docs/tuning.md).",
+    {{
+        input::Enum("schema", kSchemas, "", "format version").Required(),
+        input::String("name", "", "names the tuning"),
+        input::String("description", "", "free text"),
+        input::String("study", "", "the study file, relative to the tune file's folder").Required(),
+        input::Other("study_overrides", "{}",
+                     "{\"dotted.key\": value}: --set overrides of the study"),
+        input::String("controller", "", "the controller to tune (or controllers)"),
+        input::Array("controllers", "", "the controllers to tune, one after the other"),
+        input::Other("parameters", "every tunable one",
+                     "one parameter list for every controller, or {controller: list}; an entry "
+                     "is a name or {name, lower, upper}"),
+        input::Other("per_dof", "false",
+                     "false: one value for all DOFs; \"groups\": translation, rotation, joints; "
+                     "true: each DOF"),
+        input::Object("cost", "", "the cost (docs/tuning.md)"),
+        input::Other("training_trials", "[0, 8]", "trial indices [begin, end), at least 2"),
+        input::Other("validation_trials", "[1000, 1016]",
+                     "held-out trial indices [begin, end), disjoint from the training range"),
+        input::Object("algorithm", "", "the optimiser (NLopt)"),
+        input::Object("pareto", "", "a sweep of the trade-off between two metrics"),
+        input::String("$schema", "",
+                      "the JSON Schema of this file, for editors (e.g. "
+                      "\"../schemas/tune.schema.json\"); the program ignores it"),
+    }}};
+constexpr KeyTable<3> kChoice{
+    "tune.parameter_choice",
+    "a tuned parameter with bounds in its unit (inside the registry's)",
+    {{
+        input::String("name", "", "a parameter name of the controller").Required(),
+        input::Number("lower", Range::Any(""), std::nullopt, "lower bound")
+            .InUnit("the parameter's unit"),
+        input::Number("upper", Range::Any(""), std::nullopt, "upper bound")
+            .InUnit("the parameter's unit"),
+    }}};
+constexpr KeyTable<5> kCost{
+    "tune.cost",
+    "the cost (docs/tuning.md)",
+    {{
+        input::Other("weights", "RMS position and attitude errors",
+                     "{metric: weight >= 0}, at least one positive"),
+        input::Array("constraints", "[]", "bounds on metrics"),
+        input::Number("failure_penalty", Range::Closed(1.0, 1e12, ""), 1e3,
+                      "cost J_t of a failed trial")
+            .InUnit("-"),
+        input::Number("constraint_penalty", Range::Closed(0.0, 1e12, ""), 1e2,
+                      "weight of a violated constraint, per unit of normalised violation, for "
+                      "algorithms without native constraints")
+            .InUnit("-"),
+        input::Other("references", "the defaults' means",
+                     "{metric: reference > 0}: each term is divided by its reference"),
+    }}};
+constexpr KeyTable<4> kConstraint{
+    "tune.constraint",
+    "a bound on a metric's mean (or on every trial's, statistic max), or on its ratio to another "
+    "metric",
+    {{
+        input::String("metric", "", kMetricMeaning).Required(),
+        input::Number("max", Range::Positive(""), std::nullopt, "the bound")
+            .InUnit("the metric's unit, or a ratio")
+            .Required(),
+        input::String("relative_to", "", "the metric the bound is a ratio to"),
+        input::Enum("statistic", kStatistics, "mean", "the mean over trials, or the worst trial"),
+    }}};
+constexpr KeyTable<8> kAlgorithm{
+    "tune.algorithm",
+    "the optimiser (NLopt)",
+    {{
+        input::Other("global", "\"GN_DIRECT_L\"",
+                     "the global phase's NLopt algorithm, or \"none\" (also null) to skip it"),
+        input::Other("local", "\"LN_SBPLX\"",
+                     "the local phase's NLopt algorithm, or \"none\" (also null) to skip it"),
+        input::Integer("global_evaluations", kEvaluations, 60,
+                       "objective calls of the global phase")
+            .InUnit("-"),
+        input::Integer("local_evaluations", kEvaluations, 40, "objective calls of the local phase")
+            .InUnit("-"),
+        input::Number("xtol_rel", Range::Closed(0.0, 1.0, ""), 1e-4,
+                      "relative tolerance on the parameters")
+            .InUnit("-"),
+        input::Number("ftol_rel", Range::Closed(0.0, 1.0, ""), 1e-6,
+                      "relative tolerance on the cost")
+            .InUnit("-"),
+        input::Number("local_initial_step", Range::Closed(1e-6, 1.0, ""), 0.1,
+                      "initial step of the local phase, a fraction of each variable's range")
+            .InUnit("-"),
+        input::Integer("seed", {.lower = 0}, 1, "the optimiser's seed (nlopt::srand)").InUnit("-"),
+    }}};
+constexpr KeyTable<5> kPareto{
+    "tune.pareto",
+    "a sweep of the trade-off between two metrics",
+    {{
+        input::String("metric", "\"tv_tau_per_s\"",
+                      "the metric whose weight (or bound) is swept; the front's x axis"),
+        input::String("y_metric", "\"rms_position_error_m\"", "the front's y axis"),
+        input::Array("weights", "[0.1, 0.3, 1, 3, 10]", "the swept weights of metric"),
+        input::Array("bounds", "", "instead of weights: swept bounds on metric"),
+        input::Integer("local_evaluations", kSweepEvaluations, 20,
+                       "objective calls of each sweep point")
+            .InUnit("-"),
+    }}};
+
 // Trial indices stay below 2^40, far beyond any study and far from overflowing a seed.
 constexpr std::int64_t kTrialLimit = std::int64_t{1} << 40;
 // Trials of one range, each run under every tuned controller at every evaluation: a study's own
@@ -238,7 +335,7 @@ ParameterChoice ReadChoice(const JsonReader& list, std::string_view key, std::si
   if (!node.is_object()) {
     FailAt(list, pointer, node, "a parameter name or {\"name\", \"lower\", \"upper\"}");
   }
-  const JsonReader r = list.Element(key, i, kChoiceKeys);
+  const JsonReader r = list.Element(key, i, kChoice);
   const json& name = ValueOrMissing(r, "name");
   if (!name.is_string() || name.get_ref<const std::string&>().empty()) {
     r.Refuse("name", "a parameter name of " + entry.name);
@@ -303,12 +400,11 @@ std::vector<MetricConstraint> ReadConstraints(const JsonReader& cost, const DofV
   }
   std::vector<MetricConstraint> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const JsonReader c = cost.Element("constraints", i, kConstraintKeys);
+    const JsonReader c = cost.Element("constraints", i, kConstraint);
     MetricConstraint constraint;
     constraint.metric = ReadMetric(c, "metric", dofs);
     constraint.relative_to = ReadMetric(c, "relative_to", std::string(), dofs);
-    constexpr std::array<std::string_view, 2> kStatistics{"mean", "max"};
-    if (c.Enum("statistic", "mean", kStatistics) == "max") {
+    if (ReadEnum(c, kConstraint["statistic"]) == "max") {
       constraint.statistic = MetricConstraint::Statistic::kMax;
     }
     constraint.max = c.Number(
@@ -320,16 +416,14 @@ std::vector<MetricConstraint> ReadConstraints(const JsonReader& cost, const DofV
 
 CostSettings ReadCost(const JsonReader& r, const DofVocabulary& dofs) {
   CostSettings cost;
-  const std::optional<JsonReader> c = r.OptionalChild("cost", kCostKeys);
+  const std::optional<JsonReader> c = r.OptionalChild("cost", kCost);
   if (!c) return cost;
   if (c->Has("weights")) {
     cost.weights = ReadMetricMap(*c, "weights", Range::NonNegative(""), /*non_empty=*/true, dofs);
   }
   if (c->Has("constraints")) cost.constraints = ReadConstraints(*c, dofs);
-  cost.failure_penalty =
-      c->Number("failure_penalty", cost.failure_penalty, Range::Closed(1.0, 1e12, ""));
-  cost.constraint_penalty =
-      c->Number("constraint_penalty", cost.constraint_penalty, Range::Closed(0.0, 1e12, ""));
+  cost.failure_penalty = ReadNumber(*c, kCost["failure_penalty"]);
+  cost.constraint_penalty = ReadNumber(*c, kCost["constraint_penalty"]);
   if (c->Has("references")) {
     cost.references = ReadMetricMap(*c, "references", Range::Positive("the metric's unit"),
                                     /*non_empty=*/false, dofs);
@@ -360,20 +454,16 @@ std::string ReadAlgorithmName(const JsonReader& a, std::string_view key,
 
 AlgorithmSettings ReadAlgorithm(const JsonReader& r) {
   AlgorithmSettings s;
-  const std::optional<JsonReader> a = r.OptionalChild("algorithm", kAlgorithmKeys);
+  const std::optional<JsonReader> a = r.OptionalChild("algorithm", kAlgorithm);
   if (!a) return s;
   s.global = ReadAlgorithmName(*a, "global", s.global, GlobalAlgorithms());
   s.local = ReadAlgorithmName(*a, "local", s.local, LocalAlgorithms());
-  s.global_evaluations =
-      static_cast<int>(a->Integer("global_evaluations", s.global_evaluations, kEvaluations));
-  s.local_evaluations =
-      static_cast<int>(a->Integer("local_evaluations", s.local_evaluations, kEvaluations));
-  s.xtol_rel = a->Number("xtol_rel", s.xtol_rel, Range::Closed(0.0, 1.0, ""));
-  s.ftol_rel = a->Number("ftol_rel", s.ftol_rel, Range::Closed(0.0, 1.0, ""));
-  s.local_initial_step =
-      a->Number("local_initial_step", s.local_initial_step, Range::Closed(1e-6, 1.0, ""));
-  s.seed = static_cast<std::uint64_t>(
-      a->Integer("seed", static_cast<std::int64_t>(s.seed), IntegerRange{.lower = 0}));
+  s.global_evaluations = static_cast<int>(ReadInteger(*a, kAlgorithm["global_evaluations"]));
+  s.local_evaluations = static_cast<int>(ReadInteger(*a, kAlgorithm["local_evaluations"]));
+  s.xtol_rel = ReadNumber(*a, kAlgorithm["xtol_rel"]);
+  s.ftol_rel = ReadNumber(*a, kAlgorithm["ftol_rel"]);
+  s.local_initial_step = ReadNumber(*a, kAlgorithm["local_initial_step"]);
+  s.seed = static_cast<std::uint64_t>(ReadInteger(*a, kAlgorithm["seed"]));
   const bool has_global = s.global != "none" && s.global_evaluations > 0;
   const bool has_local = s.local != "none" && s.local_evaluations > 0;
   if (!has_global && !has_local) {
@@ -384,7 +474,7 @@ AlgorithmSettings ReadAlgorithm(const JsonReader& r) {
 
 ParetoSettings ReadPareto(const JsonReader& r, const DofVocabulary& dofs) {
   ParetoSettings s;
-  const std::optional<JsonReader> p = r.OptionalChild("pareto", kParetoKeys);
+  const std::optional<JsonReader> p = r.OptionalChild("pareto", kPareto);
   if (!p) return s;
   s.metric = ReadMetric(*p, "metric", s.metric, dofs);
   s.y_metric = ReadMetric(*p, "y_metric", s.y_metric, dofs);
@@ -396,8 +486,7 @@ ParetoSettings ReadPareto(const JsonReader& r, const DofVocabulary& dofs) {
     s.bounds = ReadNumbers(*p, "bounds", Range::Positive("the metric's unit"));
     s.weights.clear();
   }
-  s.local_evaluations =
-      static_cast<int>(p->Integer("local_evaluations", s.local_evaluations, kSweepEvaluations));
+  s.local_evaluations = static_cast<int>(ReadInteger(*p, kPareto["local_evaluations"]));
   return s;
 }
 
@@ -410,9 +499,14 @@ std::string ParametersPointer(const TuneSpec& spec, const std::string& controlle
 
 }  // namespace
 
+std::vector<InputObject> TuneInputObjects() {
+  return {kTune.Object(),       kChoice.Object(),    kCost.Object(),
+          kConstraint.Object(), kAlgorithm.Object(), kPareto.Object()};
+}
+
 TuneSpec ParseTuneFile(const json& document, const std::string& source,
                        const ControllerRegistry& registry) {
-  const JsonReader r(document, source, "", kTuneKeys);
+  const JsonReader r(document, source, "", kTune);
   if (ValueOrMissing(r, "schema") != kSchema) {
     r.Refuse("schema", std::string("\"") + kSchema + "\"");
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "controllers/registry.h"
 #include "studies/simulation/study.h"
 #include "studies/tuning/cost.h"
@@ -51,6 +52,10 @@ struct TuneSpec {
   AlgorithmSettings algorithm;
   ParetoSettings pareto;
 };
+
+/// The key tables of a tune file's objects, which ParseTuneFile reads through
+/// (common/input_keys.h).
+std::vector<InputObject> TuneInputObjects();
 
 /// Checks a tune document completely, study and search spaces included, before any trial runs;
 /// every refusal is the one-line InputError "FILE: /json/pointer: VALUE: expected WHAT".

@@ -2,7 +2,6 @@
 // of allowed keys, with the reader's messages.
 
 #include "plant/parameter_fields.h"
-#include "tests/support/input_error_message.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +11,8 @@
 #include <string>
 #include <string_view>
 #include <utility>
+
+#include "tests/support/input_error_message.h"
 
 namespace uvms {
 namespace {
@@ -25,7 +26,7 @@ struct Toy {
 
 constexpr std::array<NumberField<Toy>, 2> kNumbers{{
     {"length_m", &Toy::length_m, Range::Positive("m")},
-    {"later_s", &Toy::later_s, Range::NonNegative("s"), /*omitted_when_zero=*/true},
+    {"later_s", &Toy::later_s, Range::NonNegative("s"), "later", /*omitted_when_zero=*/true},
 }};
 constexpr std::array<IntegerField<Toy>, 1> kIntegers{{
     {"count", &Toy::count, IntegerRange{1, 9, "-"}},

@@ -7,8 +7,8 @@
       schema (python3-jsonschema, Draft202012Validator), and each shipped file names its schema
       in "$schema" by the relative path an editor resolves.
   check_schemas.py drift --source ROOT --probe SCHEMA_PROBE
-      the schemas are schemas/make_schemas.py's current output (the controllers' parameters come
-      from the registry), and they agree with the parsers' key tables both ways: schema_probe
+      the schemas and the docs' key tables are schemas/make_schemas.py's current output (written
+      from the parsers' key tables, common/input_keys.h, and the registry), and they agree with the parsers' key tables both ways: schema_probe
       parses every shipped and example file and records each object a JsonReader accepted, with
       the keys it allows and the parser's line that made the reader. At each such object:
         1. every key the parser allows is a property of the schema there, and every property of
@@ -18,6 +18,8 @@
         2. the schema refuses other keys (additionalProperties: false) where the parser does;
            a map (a parser that takes the object's own keys, such as thruster_types) is a map
            in the schema.
+        5. every default a key table states is the one the parser takes: minimal files
+           (every key left out) parsed by schema_probe, their echo held against the tables.
       Coverage, so that the check is complete rather than sampled:
         3. every object of the schemas was compared with a parser's reader at least once;
         4. every place in the parsers' sources that makes a reader (JsonReader(...), Child,
@@ -25,7 +27,8 @@
            NOT_INPUT_FILES with the reason.
   check_schemas.py self-test --source ROOT --probe SCHEMA_PROBE
       the drift check fails on a schema that lost a property, gained one, or stopped refusing
-      unknown keys, and on examples that leave an object unreached.
+      unknown keys, and on examples that leave an object unreached; make_schemas.py --check
+      fails on a copy of the tree whose schema or docs key table was edited by hand.
 
 Exit code 0 when every check passes, 1 otherwise (each problem one line on stderr).
 """
@@ -35,8 +38,10 @@ import copy
 import json
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 
 import jsonschema
 
@@ -301,6 +306,91 @@ def compare(schemas, record, root):
     return sorted(problems)
 
 
+# ---- defaults --------------------------------------------------------------------------------
+
+# Files that leave every key at its default (but those that switch a part on), and where each key
+# table's object sits in what they parse to (the echo a result table carries).
+MINIMAL_STUDY = {"schema": "uvmsbench.study/1", "controllers": ["pid"],
+                 "waves": {"enabled": True},
+                 "realism": {"saturation": {}, "measurement_noise": {}, "model_mismatch": {}}}
+MINIMAL_THRUSTER_STUDY = {"schema": "uvmsbench.study/1", "controllers": ["pid"],
+                          "model": "MODEL", "actuation": {"level": "thrusters"}}
+MINIMAL_TUNE = {"schema": "uvmsbench.tune/1", "study": "minimal_study.json", "controller": "pid"}
+ECHO_PLACES = {
+    "study": ("study", ""), "study.sanity": ("study", "/sanity"),
+    "study.realism": ("study", "/realism"),
+    "study.realism.saturation": ("study", "/realism/saturation"),
+    "study.realism.measurement_noise": ("study", "/realism/measurement_noise"),
+    "study.realism.model_mismatch": ("study", "/realism/model_mismatch"),
+    "trajectory.helix": ("study", "/trajectory"), "integrator": ("study", "/integrator"),
+    "integrator.cvode": ("study", "/integrator/cvode"),
+    "integrator.rk4": ("study", "/integrator/rk4"), "current": ("study", "/current"),
+    "waves": ("study", "/waves"), "metrics": ("study", "/metrics"),
+    "study.actuation.allocation": ("thrusters", "/actuation/allocation"),
+    "tune": ("tune", ""), "tune.cost": ("tune", "/cost"), "tune.algorithm": ("tune", "/algorithm"),
+    "tune.pareto": ("tune", "/pareto"),
+}
+# Keys with a default that the echo does not carry, with the reason.
+NOT_ECHOED = {
+    ("waves", "enabled"): "the minimal study switches the waves on, so that they are echoed",
+    ("study", "$schema"): "not read", ("tune", "$schema"): "not read",
+    ("tune", "study_overrides"): "applied to the study, not echoed",
+    ("current", "acceleration_time_constant_s"): "left out of the echo at 0, so that published "
+                                                 "tables of first-order currents keep their bytes",
+}
+
+
+def same(a, b):
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and \
+            not isinstance(a, bool) and not isinstance(b, bool):
+        return float(a) == float(b)
+    return a == b
+
+
+def minimal_record(root, probe):
+    """schema_probe's record of the minimal files: their echoes, and the key tables."""
+    with tempfile.TemporaryDirectory(prefix="uvms_defaults_") as tmp:
+        folder = pathlib.Path(tmp)
+        thruster_study = dict(MINIMAL_THRUSTER_STUDY,
+                              model=str(root / "plant" / "models" / "bluerov2_heavy.json"))
+        files = {"study": MINIMAL_STUDY, "thrusters": thruster_study, "tune": MINIMAL_TUNE}
+        paths = []
+        for name, doc in files.items():
+            path = folder / ("minimal_study.json" if name == "study" else f"minimal_{name}.json")
+            path.write_text(json.dumps(doc))
+            paths.append(path)
+        record = run_probe(probe, paths)
+    record["echoes"] = dict(zip(files, (e["echo"] for e in record["echoes"])))
+    return record
+
+
+def compare_defaults(record):
+    """Every default a key table states (and so the schemas and the docs) is the one the parser
+    takes: the tables' defaults against what the minimal files parse to. Returns the problems
+    and the number of defaults compared."""
+    problems = []
+    echoes = record["echoes"]
+    tables = {o["id"]: o for o in record["objects"]}
+    compared = 0
+    for table_id, (kind, pointer) in sorted(ECHO_PLACES.items()):
+        place = echoes[kind]
+        for token in tokens_of(pointer):
+            place = place.get(token, {}) if isinstance(place, dict) else {}
+        for key in tables[table_id]["keys"]:
+            if "default" not in key or (table_id, key["name"]) in NOT_ECHOED:
+                continue
+            where = f"{table_id}/{key['name']}"
+            if key["name"] not in place:
+                problems.append(f"defaults: {where}: the table's default {key['default']!r} is "
+                                f"not in the echo at {pointer or '/'} of a minimal {kind} file")
+            elif not same(place[key["name"]], key["default"]):
+                problems.append(f"defaults: {where}: the table says {key['default']!r}, the "
+                                f"parser takes {place[key['name']]!r}")
+            else:
+                compared += 1
+    return problems, compared
+
+
 def all_inputs(root):
     return [path for path, _ in shipped_files(root)] + example_files(root)
 
@@ -313,7 +403,33 @@ def drift(root, probe):
         problems.append(check.stderr.strip())
     record = run_probe(probe, all_inputs(root))
     problems += compare(load_schemas(root), record, root)
+    found, compared = compare_defaults(minimal_record(root, probe))
+    problems += found
+    if compared < 60:
+        problems.append(f"defaults: only {compared} defaults compared with the parser's")
     return problems, len(record["readers"])
+
+
+def edit_file(path, old, new):
+    text = path.read_text()
+    if old not in text:
+        raise SystemExit(f"self-test: {path.name} no longer holds {old!r}: update the self-test")
+    path.write_text(text.replace(old, new, 1))
+
+
+def stale_in_copy(root, probe, edit):
+    """make_schemas.py --check's complaint (stderr) on a copy of the schemas and docs after
+    `edit(copy_root)`, or "" when it passes."""
+    with tempfile.TemporaryDirectory(prefix="uvms_schemas_") as tmp:
+        copy = pathlib.Path(tmp)
+        shutil.copytree(root / "schemas", copy / "schemas",
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(root / "docs", copy / "docs")
+        edit(copy)
+        out = subprocess.run([sys.executable, str(root / "schemas" / "make_schemas.py"), "--probe",
+                              probe, "--check", "--root", str(copy)], capture_output=True,
+                             text=True)
+        return out.stderr if out.returncode != 0 else ""
 
 
 def self_test(root, probe):
@@ -349,6 +465,38 @@ def self_test(root, probe):
                thruster_types={"type": "object", "properties": {"T200": {}},
                                "additionalProperties": False}),
            "thruster_types")
+    # Staleness: make_schemas.py --check fails on a copy whose schema or docs key table differs
+    # from what the parsers' key tables give.
+    for name, edit, expected in [
+            ("a stale schema", lambda root: edit_file(root / "schemas" / "study.schema.json",
+                                                      '"trial length [s]"', '"trial span [s]"'),
+             "schemas/study.schema.json"),
+            ("a stale docs key table", lambda root: edit_file(
+                root / "docs" / "study_files.md", "| `duration_s` | number in [0.001, 100000] [s] "
+                "| `100` |", "| `duration_s` | number in [0.001, 100000] [s] | `50` |"),
+             "docs/study_files.md"),
+            ("a stale tune key table", lambda root: edit_file(
+                root / "docs" / "tuning.md", "| `algorithm.seed` |", "| `algorithm.seeds` |"),
+             "docs/tuning.md")]:
+        stale = stale_in_copy(root, probe, edit)
+        if expected not in stale:
+            problems.append(f"self-test: {name}: make_schemas.py --check did not name {expected} "
+                            f"({stale.strip()[:200]!r})")
+    if stale_in_copy(root, probe, lambda root: None).strip():
+        problems.append("self-test: make_schemas.py --check fails on an unedited copy")
+    # Defaults: a table whose default is not the parser's is reported.
+    minimal = minimal_record(root, probe)
+    if compare_defaults(minimal)[0]:
+        problems.append("self-test: the defaults check fails on the parsers' own tables")
+    for table_id, name in (("study", "duration_s"), ("tune.algorithm", "xtol_rel"),
+                           ("waves", "peak_period_s")):
+        broken_record = copy.deepcopy(minimal)
+        for o in broken_record["objects"]:
+            for key in o["keys"] if o["id"] == table_id else []:
+                if key["name"] == name:
+                    key["default"] = key["default"] * 2
+        if not any(f"{table_id}/{name}" in p for p in compare_defaults(broken_record)[0]):
+            problems.append(f"self-test: a wrong default of {table_id}/{name} went unreported")
     # Coverage: without the examples, objects only they reach are reported.
     shipped_only = run_probe(probe, [path for path, _ in shipped_files(root)])
     found = compare(good, shipped_only, root)

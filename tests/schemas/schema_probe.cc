@@ -6,7 +6,10 @@
 //                          uvmsbench.tune/1 or uvmsbench.model/1)
 //
 // Output: {"readers": [...], "documents": [the JSON each parse was given, in order],
-// "controllers": the registry's description}. A reader entry is {source, document, pointer,
+// "controllers": the registry's description, "echoes": [{source, echo}] what each study and tune
+// file parsed to, as result tables echo it, "objects": every input object's key table
+// (common/input_keys.h), from which schemas/make_schemas.py writes the schemas and the docs' key
+// tables}; with no FILE, readers and documents are empty. A reader entry is {source, document, pointer,
 // allowed, file, line, open, in_document}: `document` the index of its file's document (a study
 // read again by a tune file, with its study_overrides, is a document of its own), `allowed` the keys the parser permits there, `file`:`line` the parser's
 // call that made the reader (relative to the source tree), `open` true when the allowed keys are
@@ -24,9 +27,16 @@
 #include <string_view>
 #include <vector>
 
+#include "common/input_keys.h"
 #include "common/json_reader.h"
 #include "controllers/registry.h"
+#include "integrators/plant_integrator.h"
+#include "plant/actuation.h"
 #include "plant/model_parameters.h"
+#include "plant/ocean_current.h"
+#include "plant/waves.h"
+#include "studies/analysis/metrics.h"
+#include "studies/reference/trajectory.h"
 #include "studies/simulation/study.h"
 #include "studies/tuning/tune_file.h"
 
@@ -34,6 +44,22 @@ namespace uvms {
 namespace {
 
 using nlohmann::json;
+
+// Every input object's key table (common/input_keys.h), by parser: the study's own objects and
+// those of the parsers it calls, the tune file's, the model file's.
+json InputObjects() {
+  std::vector<InputObject> objects = StudyInputObjects();
+  for (std::vector<InputObject> more :
+       {TrajectoryInputObjects(), IntegratorInputObjects(),
+        std::vector<InputObject>{OceanCurrentInputObject(), WaveInputObject(),
+                                 AllocationInputObject(), MetricsInputObject()},
+        tuning::TuneInputObjects(), ModelInputObjects()}) {
+    objects.insert(objects.end(), more.begin(), more.end());
+  }
+  json out = json::array();
+  for (const InputObject& object : objects) out.push_back(ToJson(object));
+  return out;
+}
 
 class Recorder : public JsonReaderObserver {
  public:
@@ -73,13 +99,21 @@ class Recorder : public JsonReaderObserver {
                         {"in_document", in_document}});
   }
 
+  // What the parser made of a study or tune file, as the result tables echo it (every default
+  // filled in): check_schemas.py holds the key tables' defaults against it.
+  void Echo(const std::string& source, json echo) {
+    echoes_.push_back({{"source", source}, {"echo", std::move(echo)}});
+  }
+
   // A new top-level file: its model and study are read afresh, as documents of their own.
   void StartFile() { roots_.clear(); }
 
   json Result(const ControllerRegistry& registry) const {
     return {{"readers", readers_},
             {"documents", documents_},
-            {"controllers", DescribeRegistry(registry, 8)}};
+            {"controllers", DescribeRegistry(registry, 8)},
+            {"echoes", echoes_},
+            {"objects", InputObjects()}};
   }
 
  private:
@@ -97,6 +131,7 @@ class Recorder : public JsonReaderObserver {
   std::map<std::string, std::pair<const json*, std::size_t>> roots_;
   json documents_ = json::array();
   json readers_ = json::array();
+  json echoes_ = json::array();
 };
 
 int Probe(int argc, char** argv) {
@@ -109,9 +144,9 @@ int Probe(int argc, char** argv) {
     const json document = ReadJsonFile(path, "a study, tune or model file");
     const std::string schema = document.value("schema", "");
     if (schema == "uvmsbench.study/1") {
-      (void)ParseStudy(document, path, registry);
+      recorder.Echo(path, ToJson(ParseStudy(document, path, registry)));
     } else if (schema == "uvmsbench.tune/1") {
-      (void)tuning::ParseTuneFile(document, path, registry);
+      recorder.Echo(path, ToJson(tuning::ParseTuneFile(document, path, registry)));
     } else if (schema == "uvmsbench.model/1") {
       (void)ParseModelParameters(document, path);
     } else {
