@@ -34,6 +34,12 @@ DOC_TABLES = [
     ("docs/study_files.md", "keys:sanity", [("", "study.sanity")]),
     ("docs/study_files.md", "keys:metrics", [("", "metrics")]),
     ("docs/study_files.md", "keys:controller", [("", "study.controller")]),
+    ("docs/model_files.md", "keys:model", [
+        ("", "model"), ("vehicle.", "model.vehicle"), ("links[i].", "model.link"),
+        ("links[i].joint.", "model.joint"), ("links[i].strip.", "model.strip"),
+        ("thruster_types.NAME.", "model.thruster_type"), ("thrusters[i].", "model.thruster"),
+        ("...dynamics.", "model.dynamics"), ("...curve.", "model.curve"),
+        ("joint_actuators[i].", "model.joint_actuator"), ("every quantity: ", "model.quantity")]),
     ("docs/tuning.md", "keys:tune", [
         ("", "tune"), ("parameters[i].", "tune.parameter_choice"), ("cost.", "tune.cost"),
         ("cost.constraints[i].", "tune.constraint"), ("algorithm.", "tune.algorithm"),
@@ -80,6 +86,10 @@ def value(key):
         return f"{count}{bound(key)}{unit}"
     if kind == "per_dof":
         return f"number or 6 + n numbers{bound(key)}{unit}"
+    if kind == "quantity":
+        size = key["size"]
+        count = {0: "a number", 9: "3x3 numbers", -1: "numbers"}.get(size, f"{size} numbers")
+        return f"quantity: {count}{bound(key)}{unit}"
     if kind == "other":
         return "see meaning"
     return kind
@@ -107,7 +117,9 @@ def render(objects, rows):
     lines = ["", "| key | value | default | meaning |", "|---|---|---|---|"]
     for prefix, table_id in rows:
         for key in objects[table_id]["keys"]:
-            lines.append(f"| `{cell(prefix + key['name'])}` | {cell(value(key))} | "
+            label = f"{prefix}`{key['name']}`" if prefix.endswith(" ") else \
+                f"`{prefix}{key['name']}`"
+            lines.append(f"| {cell(label)} | {cell(value(key))} | "
                          f"{cell(default(key))} | {cell(key['description'])} |")
     return "\n".join(lines + [""]) + "\n"
 
