@@ -2,7 +2,7 @@
 # and fails on its own. Shared helpers live in plant_testing.h.
 include(${UVMS_SOURCE_ROOT}/benchmarks/mujoco_peer.cmake)
 
-foreach(stem dynamics_test hydrodynamics_test json_reader_test kinematics_test
+foreach(stem dynamics_test hydrodynamics_test input_keys_test json_reader_test kinematics_test
     bluerov2_heavy_test
     model_parameters_test mujoco_test no_allocation_test stability_test xi_form_test)
   set(source ${stem}.cc)
