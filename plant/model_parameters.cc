@@ -58,140 +58,7 @@ constexpr std::array<Range, 6> kAddedMass =
 constexpr std::array<Range, 6> kQuadraticDrag =
     TranslationRotation(Range::Closed(0.0, 1e6, "kg/m"), Range::Closed(0.0, 1e6, "kg m^2"));
 
-// A quantity is {"value": ..., "unit": ..., "source": "...", "note": "..."}; returns its reader
-// after checking that the unit is `unit`, the one the code works in, and that the provenance is
-// stated.
-JsonReader Quantity(const JsonReader& parent, std::string_view key, const json& unit) {
-  const JsonReader quantity = parent.Child(key, kQuantity);
-  const json& stated = quantity.Required("unit");
-  if (stated != unit) quantity.Fail("unit", stated, "the unit " + unit.dump());
-  if (quantity.String("source").empty()) {
-    quantity.Fail("source", quantity.Required("source"),
-                  "a non-empty string saying where the value comes from");
-  }
-  return quantity;
-}
-
-double NumberQuantity(const JsonReader& parent, std::string_view key, const Range& range) {
-  return Quantity(parent, key, std::string(range.unit)).Number("value", range);
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> VectorQuantity(const JsonReader& parent, std::string_view key,
-                                           const Range& range) {
-  return Quantity(parent, key, std::string(range.unit)).Vector<N>("value", range);
-}
-
-// Entry i in ranges[i]; the unit is then the array of the entries' units.
-template <int N>
-Eigen::Matrix<double, N, 1> VectorQuantity(const JsonReader& parent, std::string_view key,
-                                           const std::array<Range, N>& ranges) {
-  json units = json::array();
-  for (const Range& range : ranges) units.push_back(std::string(range.unit));
-  return Quantity(parent, key, units).Vector<N>("value", ranges);
-}
-
-// A symmetric positive-definite inertia tensor about the centre of mass that a real body can
-// have: its principal moments satisfy the triangle inequality.
-Matrix3 Inertia(const JsonReader& parent, std::string_view key) {
-  const JsonReader quantity = Quantity(parent, key, std::string(kInertiaEntry.unit));
-  const json& value = quantity.Required("value");
-  const auto refuse = [&](const std::string& expected) { quantity.Fail("value", value, expected); };
-  if (!value.is_array() || value.size() != 3) refuse("a 3x3 array of numbers [kg m^2]");
-  // JsonReader reads arrays of numbers, not arrays of arrays: the rows are read as the keys
-  // "0", "1", "2" of an object placed at the matrix's pointer, so that a bad entry is named by
-  // its place in the file (.../value/ROW/COLUMN).
-  const json rows = {{"0", value[0]}, {"1", value[1]}, {"2", value[2]}};
-  const JsonReader row_reader(rows, quantity.source(), quantity.PathOf("value"), kRowKeys);
-  Matrix3 I;
-  for (int r = 0; r < 3; ++r)
-    I.row(r) = row_reader.Vector<3>(kRowKeys[r], kInertiaEntry).transpose();
-  const double scale = I.cwiseAbs().maxCoeff();
-  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) refuse("a symmetric matrix");
-  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
-  if (!(moments.minCoeff() > 0.0)) {
-    refuse("a positive-definite matrix (its smallest eigenvalue is " +
-           FormatNumber(moments.minCoeff()) + " [kg m^2])");
-  }
-  if (moments[2] > moments[0] + moments[1] + 1e-12 * scale) {
-    refuse("principal moments satisfying the triangle inequality I3 <= I1 + I2");
-  }
-  return I;
-}
-
-BodyParameters Body(const JsonReader& in, bool has_center_of_mass) {
-  BodyParameters body;
-  body.mass_kg = NumberQuantity(in, "mass", kMass);
-  if (has_center_of_mass) {
-    body.center_of_mass_m = VectorQuantity<3>(in, "center_of_mass", kPosition);
-  }
-  body.inertia_kgm2 = Inertia(in, "inertia");
-  body.buoyancy_fraction = NumberQuantity(in, "buoyancy_fraction", kBuoyancyFraction);
-  body.center_of_buoyancy_m = VectorQuantity<3>(in, "center_of_buoyancy", kPosition);
-  return body;
-}
-
-StripParameters Strip(const JsonReader& in) {
-  StripParameters strip;
-  strip.diameter_m = NumberQuantity(in, "diameter", kStripDiameter);
-  strip.length_m = NumberQuantity(in, "length", kStripLength);
-  strip.start_m = VectorQuantity<3>(in, "start", kPosition);
-  const JsonReader axis = Quantity(in, "axis", std::string(kAxisEntry.unit));
-  strip.axis = axis.Vector<3>("value", kAxisEntry);
-  if (std::abs(strip.axis.norm() - 1.0) > 1e-9) {
-    axis.Fail("value", axis.Required("value"), "a unit vector");
-  }
-  strip.drag_coefficient = NumberQuantity(in, "drag_coefficient", kHydrodynamicCoefficient);
-  strip.axial_drag_coefficient =
-      NumberQuantity(in, "axial_drag_coefficient", kHydrodynamicCoefficient);
-  strip.added_mass_coefficient =
-      NumberQuantity(in, "added_mass_coefficient", kHydrodynamicCoefficient);
-  if (in.Has("gauss_points")) {
-    strip.gauss_points =
-        static_cast<int>(Quantity(in, "gauss_points", std::string(kGaussPoints.unit))
-                             .Integer("value", kGaussPoints));
-  }
-  return strip;
-}
-
-// The name of joint `index` (0-based) in xi when the file gives none: q1, q2, ...
-std::string DefaultJointName(int index) {
-  // Appended rather than "q" + to_string(...), which GCC 12 misreports under -Wrestrict.
-  std::string name = "q";
-  name += std::to_string(index + 1);
-  return name;
-}
-
-// A joint name becomes part of trace columns and metric keys (q1_rad, rms_error_q1_deg): an
-// identifier that is not one of the vehicle's DOF names.
-bool IsJointName(const std::string& name) {
-  const bool identifier = !name.empty() && !(name[0] >= '0' && name[0] <= '9') &&
-                          std::all_of(name.begin(), name.end(), [](char ch) {
-                            return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
-                                   (ch >= '0' && ch <= '9') || ch == '_';
-                          });
-  return identifier && std::find(kVehicleDofNames.begin(), kVehicleDofNames.end(), name) ==
-                           kVehicleDofNames.end();
-}
-
-JointParameters Joint(const JsonReader& in, int index) {
-  JointParameters joint;
-  joint.name = in.String("name", DefaultJointName(index));
-  if (!IsJointName(joint.name)) {
-    in.Fail("name", joint.name,
-            "an identifier [A-Za-z_][A-Za-z0-9_]* other than x, y, z, phi, theta, psi");
-  }
-  joint.origin_m = VectorQuantity<3>(in, "origin", kPosition);
-  joint.rpy_rad = VectorQuantity<3>(in, "rpy", kAngle);
-  const JsonReader axis = Quantity(in, "axis", std::string(kAxisEntry.unit));
-  joint.axis = axis.Vector<3>("value", kAxisEntry);
-  if (std::abs(joint.axis.norm() - 1.0) > 1e-9) {
-    axis.Fail("value", axis.Required("value"), "a unit vector");
-  }
-  return joint;
-}
-
-// ---- Actuators ---------------------------------------------------------------------------------
+// The actuators' bounds and kinds.
 
 constexpr std::array<Range, 6> kLinearDrag =
     TranslationRotation(Range::Closed(0.0, 1e6, "kg/s"), Range::Closed(0.0, 1e6, "kg m^2/s"));
@@ -373,6 +240,148 @@ constexpr KeyTable<4> kJointActuator{
         input::String("note", "", kNote),
     }}};
 
+// A quantity is {"value": ..., "unit": ..., "source": "...", "note": "..."}; returns its reader
+// after checking that the unit is `unit`, the one the code works in, and that the provenance is
+// stated.
+JsonReader Quantity(const JsonReader& parent, std::string_view key, const json& unit) {
+  const JsonReader quantity = parent.Child(key, kQuantity);
+  const json& stated = quantity.Required("unit");
+  if (stated != unit) quantity.Fail("unit", stated, "the unit " + unit.dump());
+  if (quantity.String("source").empty()) {
+    quantity.Fail("source", quantity.Required("source"),
+                  "a non-empty string saying where the value comes from");
+  }
+  return quantity;
+}
+
+double NumberQuantity(const JsonReader& parent, std::string_view key, const Range& range) {
+  return Quantity(parent, key, std::string(range.unit)).Number("value", range);
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> VectorQuantity(const JsonReader& parent, std::string_view key,
+                                           const Range& range) {
+  return Quantity(parent, key, std::string(range.unit)).Vector<N>("value", range);
+}
+
+// The quantity of a key table's entry, in the entry's bound and unit.
+double NumberQuantity(const JsonReader& parent, const InputKey& key) {
+  return NumberQuantity(parent, key.name, key.range);
+}
+template <int N>
+Eigen::Matrix<double, N, 1> VectorQuantity(const JsonReader& parent, const InputKey& key) {
+  return VectorQuantity<N>(parent, key.name, key.range);
+}
+
+// Entry i in ranges[i]; the unit is then the array of the entries' units.
+template <int N>
+Eigen::Matrix<double, N, 1> VectorQuantity(const JsonReader& parent, std::string_view key,
+                                           const std::array<Range, N>& ranges) {
+  json units = json::array();
+  for (const Range& range : ranges) units.push_back(std::string(range.unit));
+  return Quantity(parent, key, units).Vector<N>("value", ranges);
+}
+
+// A symmetric positive-definite inertia tensor about the centre of mass that a real body can
+// have: its principal moments satisfy the triangle inequality.
+Matrix3 Inertia(const JsonReader& parent, std::string_view key) {
+  const JsonReader quantity = Quantity(parent, key, std::string(kInertiaEntry.unit));
+  const json& value = quantity.Required("value");
+  const auto refuse = [&](const std::string& expected) { quantity.Fail("value", value, expected); };
+  if (!value.is_array() || value.size() != 3) refuse("a 3x3 array of numbers [kg m^2]");
+  // JsonReader reads arrays of numbers, not arrays of arrays: the rows are read as the keys
+  // "0", "1", "2" of an object placed at the matrix's pointer, so that a bad entry is named by
+  // its place in the file (.../value/ROW/COLUMN).
+  const json rows = {{"0", value[0]}, {"1", value[1]}, {"2", value[2]}};
+  const JsonReader row_reader(rows, quantity.source(), quantity.PathOf("value"), kRowKeys);
+  Matrix3 I;
+  for (int r = 0; r < 3; ++r)
+    I.row(r) = row_reader.Vector<3>(kRowKeys[r], kInertiaEntry).transpose();
+  const double scale = I.cwiseAbs().maxCoeff();
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) refuse("a symmetric matrix");
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
+  if (!(moments.minCoeff() > 0.0)) {
+    refuse("a positive-definite matrix (its smallest eigenvalue is " +
+           FormatNumber(moments.minCoeff()) + " [kg m^2])");
+  }
+  if (moments[2] > moments[0] + moments[1] + 1e-12 * scale) {
+    refuse("principal moments satisfying the triangle inequality I3 <= I1 + I2");
+  }
+  return I;
+}
+
+BodyParameters Body(const JsonReader& in, bool has_center_of_mass) {
+  BodyParameters body;
+  body.mass_kg = NumberQuantity(in, kVehicle["mass"]);
+  if (has_center_of_mass) {
+    body.center_of_mass_m = VectorQuantity<3>(in, kLink["center_of_mass"]);
+  }
+  body.inertia_kgm2 = Inertia(in, "inertia");
+  body.buoyancy_fraction = NumberQuantity(in, kVehicle["buoyancy_fraction"]);
+  body.center_of_buoyancy_m = VectorQuantity<3>(in, kVehicle["center_of_buoyancy"]);
+  return body;
+}
+
+StripParameters Strip(const JsonReader& in) {
+  StripParameters strip;
+  strip.diameter_m = NumberQuantity(in, kStrip["diameter"]);
+  strip.length_m = NumberQuantity(in, kStrip["length"]);
+  strip.start_m = VectorQuantity<3>(in, kStrip["start"]);
+  const JsonReader axis = Quantity(in, "axis", std::string(kAxisEntry.unit));
+  strip.axis = axis.Vector<3>("value", kAxisEntry);
+  if (std::abs(strip.axis.norm() - 1.0) > 1e-9) {
+    axis.Fail("value", axis.Required("value"), "a unit vector");
+  }
+  strip.drag_coefficient = NumberQuantity(in, kStrip["drag_coefficient"]);
+  strip.axial_drag_coefficient = NumberQuantity(in, kStrip["axial_drag_coefficient"]);
+  strip.added_mass_coefficient = NumberQuantity(in, kStrip["added_mass_coefficient"]);
+  if (in.Has("gauss_points")) {
+    strip.gauss_points =
+        static_cast<int>(Quantity(in, "gauss_points", std::string(kGaussPoints.unit))
+                             .Integer("value", kGaussPoints));
+  }
+  return strip;
+}
+
+// The name of joint `index` (0-based) in xi when the file gives none: q1, q2, ...
+std::string DefaultJointName(int index) {
+  // Appended rather than "q" + to_string(...), which GCC 12 misreports under -Wrestrict.
+  std::string name = "q";
+  name += std::to_string(index + 1);
+  return name;
+}
+
+// A joint name becomes part of trace columns and metric keys (q1_rad, rms_error_q1_deg): an
+// identifier that is not one of the vehicle's DOF names.
+bool IsJointName(const std::string& name) {
+  const bool identifier = !name.empty() && !(name[0] >= '0' && name[0] <= '9') &&
+                          std::all_of(name.begin(), name.end(), [](char ch) {
+                            return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                                   (ch >= '0' && ch <= '9') || ch == '_';
+                          });
+  return identifier && std::find(kVehicleDofNames.begin(), kVehicleDofNames.end(), name) ==
+                           kVehicleDofNames.end();
+}
+
+JointParameters Joint(const JsonReader& in, int index) {
+  JointParameters joint;
+  joint.name = in.String("name", DefaultJointName(index));
+  if (!IsJointName(joint.name)) {
+    in.Fail("name", joint.name,
+            "an identifier [A-Za-z_][A-Za-z0-9_]* other than x, y, z, phi, theta, psi");
+  }
+  joint.origin_m = VectorQuantity<3>(in, kJoint["origin"]);
+  joint.rpy_rad = VectorQuantity<3>(in, kJoint["rpy"]);
+  const JsonReader axis = Quantity(in, "axis", std::string(kAxisEntry.unit));
+  joint.axis = axis.Vector<3>("value", kAxisEntry);
+  if (std::abs(joint.axis.norm() - 1.0) > 1e-9) {
+    axis.Fail("value", axis.Required("value"), "a unit vector");
+  }
+  return joint;
+}
+
+// ---- Actuators ---------------------------------------------------------------------------------
+
 // An identifier [A-Za-z_][A-Za-z0-9_]*: thruster names become parts of column names.
 bool IsIdentifier(const std::string& name) {
   return !name.empty() && !(name[0] >= '0' && name[0] <= '9') &&
@@ -499,7 +508,7 @@ ActuatorDynamics Dynamics(const JsonReader& parent, std::string_view key, Keys k
   ActuatorDynamics d;
   if (kind == "first_order") {
     d.kind = ActuatorDynamics::Kind::kFirstOrder;
-    d.time_constant_s = NumberQuantity(in, "time_constant", kTimeConstant);
+    d.time_constant_s = NumberQuantity(in, kDynamics["time_constant"]);
   } else if (kind == "transfer_function") {
     d = TransferFunction(in);
   }
@@ -594,7 +603,7 @@ ThrusterParameters Thruster(const JsonReader& in, int index,
     return nullptr;
   };
 
-  t.position_m = VectorQuantity<3>(in, "position", kPosition);
+  t.position_m = VectorQuantity<3>(in, kThruster["position"]);
   const JsonReader direction = Quantity(in, "direction", std::string(kDirectionEntry.unit));
   t.direction = direction.Vector<3>("value", kDirectionEntry);
   if (!(std::abs(t.direction.norm() - 1.0) <= kUnitTolerance)) {
@@ -655,7 +664,7 @@ void JointActuators(const JsonReader& in, ModelParameters& p) {
                         "\" (one entry per joint, in order)");
     }
     JointActuatorParameters a;
-    a.max_torque_Nm = NumberQuantity(actuator, "max_torque", kMaxTorque);
+    a.max_torque_Nm = NumberQuantity(actuator, kJointActuator["max_torque"]);
     if (actuator.Has("dynamics")) a.dynamics = Dynamics(actuator, "dynamics", kJointDynamicsKinds);
     p.joint_actuators.push_back(a);
   }
@@ -675,9 +684,9 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
   ModelParameters p;
   p.name = in.String("name");
   p.rigid = in.Boolean("rigid", p.rigid);
-  p.gravity_mps2 = NumberQuantity(in, "gravity", kGravity);
+  p.gravity_mps2 = NumberQuantity(in, kDocument["gravity"]);
   if (in.Has("water_density")) {
-    p.water_density_kgpm3 = NumberQuantity(in, "water_density", kWaterDensity);
+    p.water_density_kgpm3 = NumberQuantity(in, kDocument["water_density"]);
   }
 
   const JsonReader vehicle = in.Child("vehicle", kVehicle);
@@ -701,7 +710,7 @@ ModelParameters ParseModelParameters(const json& document, const std::string& so
       }
     }
   }
-  if (in.Has("end_effector")) p.end_effector_m = VectorQuantity<3>(in, "end_effector", kPosition);
+  if (in.Has("end_effector")) p.end_effector_m = VectorQuantity<3>(in, kDocument["end_effector"]);
   Thrusters(in, p);
   JointActuators(in, p);
   return p;
