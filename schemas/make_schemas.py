@@ -134,7 +134,7 @@ def number_item(key, kind="number"):
 
 def key_schema(key):
     """The schema of one key from its table entry; None for the shapes the glue gives (object,
-    array, other)."""
+    array, other) and for a quantity (quantity_of)."""
     kind = key["type"]
     words = default_words(key)
     if kind in ("number", "integer"):
@@ -161,8 +161,7 @@ def key_schema(key):
                "anyOf": [item, {"type": "array", "items": item, "minItems": 7}]}
     else:
         return None
-    if "default" in key and kind != "enum" or (kind == "enum" and "default" in key
-                                               and len(key["enum"]) > 1):
+    if "default" in key and "const" not in out:
         out["default"] = key["default"]
     return out
 
