@@ -20,6 +20,8 @@
            in the schema.
         5. every default a key table states is the one the parser takes: minimal files
            (every key left out) parsed by schema_probe, their echo held against the tables.
+        6. every published table's echo of what ran (results/NAME.json's "study", or a tune
+           table's "settings") is what the parsers make of studies/NAME.json today.
       Coverage, so that the check is complete rather than sampled:
         3. every object of the schemas was compared with a parser's reader at least once;
         4. every place in the parsers' sources that makes a reader (JsonReader(...), Child,
@@ -236,8 +238,9 @@ def reader_sites(root):
     return sites
 
 
-def run_probe(probe, files):
-    out = subprocess.run([probe] + [str(f) for f in files], capture_output=True, text=True)
+def run_probe(probe, files, cwd=None):
+    out = subprocess.run([probe] + [str(f) for f in files], capture_output=True, text=True,
+                         cwd=cwd)
     if out.returncode != 0:
         raise SystemExit(f"schema_probe failed ({out.returncode}): {out.stderr.strip()}")
     return json.loads(out.stdout)
@@ -391,6 +394,36 @@ def compare_defaults(record):
     return problems, compared
 
 
+def published_echoes(root, probe, edit=None):
+    """Each published table's echo of what ran (a study table's "study", a tune table's
+    "settings") is what the parsers make of the shipped file today: a parser change that would
+    change a published table is caught here. Returns the problems and the number compared;
+    `edit(name, echo)`, for the self-test, changes a published echo before the comparison."""
+    pairs = []
+    for table in sorted((root / "results").glob("*.json")):
+        source = root / "studies" / table.name
+        if table.name.endswith(".schema.json") or not source.exists():
+            continue
+        doc = json.loads(table.read_text())
+        echo = doc.get("settings") if table.name.startswith("tune_") else doc.get("study")
+        if isinstance(echo, dict):
+            if edit is not None:
+                edit(table.name, echo)
+            pairs.append((table, source, echo))
+    # From the source tree, with relative paths, as scripts/run_studies.sh runs them: a tune
+    # table's settings name its study by the path the tune file gives.
+    record = run_probe(str(pathlib.Path(probe).resolve()),
+                       [source.relative_to(root) for _, source, _ in pairs], cwd=root)
+    problems = []
+    for (table, _, published), parsed in zip(pairs, record["echoes"]):
+        keys = sorted(k for k in set(published) | set(parsed["echo"])
+                      if published.get(k) != parsed["echo"].get(k))
+        if keys:
+            problems.append(f"{table.relative_to(root)}: the parsers now read "
+                            f"studies/{table.name} otherwise than it ran, at {', '.join(keys)}")
+    return problems, len(pairs)
+
+
 def all_inputs(root):
     return [path for path, _ in shipped_files(root)] + example_files(root)
 
@@ -407,6 +440,11 @@ def drift(root, probe):
     problems += found
     if compared < 60:
         problems.append(f"defaults: only {compared} defaults compared with the parser's")
+    found, published = published_echoes(root, probe)
+    problems += found
+    if published < 10:
+        problems.append(f"published: only {published} published tables compared with the parse "
+                        "of their files")
     return problems, len(record["readers"])
 
 
@@ -497,6 +535,16 @@ def self_test(root, probe):
                     key["default"] = key["default"] * 2
         if not any(f"{table_id}/{name}" in p for p in compare_defaults(broken_record)[0]):
             problems.append(f"self-test: a wrong default of {table_id}/{name} went unreported")
+    # Published: a table that ran otherwise than the parsers read its file today is reported.
+    def shorten(name, echo):
+        if name == "paper_helix.json":
+            echo["duration_s"] = echo["duration_s"] / 2
+        if name == "tune_pid.json":
+            echo["algorithm"]["xtol_rel"] = echo["algorithm"]["xtol_rel"] * 2
+    found, _ = published_echoes(root, probe, shorten)
+    for expected in ("results/paper_helix.json", "results/tune_pid.json"):
+        if not any(p.startswith(expected) for p in found):
+            problems.append(f"self-test: a changed echo in {expected} went unreported")
     # Coverage: without the examples, objects only they reach are reported.
     shipped_only = run_probe(probe, [path for path, _ in shipped_files(root)])
     found = compare(good, shipped_only, root)
