@@ -470,39 +470,10 @@ def stale_in_copy(root, probe, edit):
         return out.stderr if out.returncode != 0 else ""
 
 
-def self_test(root, probe):
-    """The drift check must fail on each deliberate break."""
+def self_test_generated(root, probe):
+    """The checks of what make_schemas.py writes and of the tables' defaults must fail on each
+    deliberate break: a hand-edited schema or docs table, a wrong default, a changed echo."""
     problems = []
-    record = run_probe(probe, all_inputs(root))
-    good = load_schemas(root)
-    if compare(good, record, root):
-        problems.append("self-test: the drift check fails on the committed schemas")
-
-    def broken(name, edit, expected, record=record):
-        schemas = copy.deepcopy(good)
-        edit(schemas)
-        found = compare(schemas, record, root)
-        if not any(expected in p for p in found):
-            problems.append(f"self-test: {name}: no problem naming {expected!r} among {found[:3]}")
-
-    broken("a property missing from the schema",
-           lambda s: s["study"]["properties"]["sanity"]["properties"].pop("max_speed_mps"),
-           "\"max_speed_mps\": the parser")
-    broken("a property the parser does not know",
-           lambda s: s["model"]["$defs"]["curve"]["properties"].update(voltage={"type": "number"}),
-           "\"voltage\": a property of the schema")
-    broken("a controller parameter missing",
-           lambda s: s["study"]["$defs"]["params_pid"]["properties"].pop(
-               next(iter(s["study"]["$defs"]["params_pid"]["properties"]))),
-           "the parser")
-    broken("unknown keys allowed",
-           lambda s: s["tune"]["properties"]["algorithm"].pop("additionalProperties"),
-           "expected additionalProperties: false")
-    broken("a map made a fixed object",
-           lambda s: s["model"]["properties"].update(
-               thruster_types={"type": "object", "properties": {"T200": {}},
-                               "additionalProperties": False}),
-           "thruster_types")
     # Staleness: make_schemas.py --check fails on a copy whose schema or docs key table differs
     # from what the parsers' key tables give.
     for name, edit, expected in [
@@ -545,6 +516,43 @@ def self_test(root, probe):
     for expected in ("results/paper_helix.json", "results/tune_pid.json"):
         if not any(p.startswith(expected) for p in found):
             problems.append(f"self-test: a changed echo in {expected} went unreported")
+    return problems
+
+
+def self_test(root, probe):
+    """The drift check must fail on each deliberate break."""
+    problems = []
+    record = run_probe(probe, all_inputs(root))
+    good = load_schemas(root)
+    if compare(good, record, root):
+        problems.append("self-test: the drift check fails on the committed schemas")
+
+    def broken(name, edit, expected, record=record):
+        schemas = copy.deepcopy(good)
+        edit(schemas)
+        found = compare(schemas, record, root)
+        if not any(expected in p for p in found):
+            problems.append(f"self-test: {name}: no problem naming {expected!r} among {found[:3]}")
+
+    broken("a property missing from the schema",
+           lambda s: s["study"]["properties"]["sanity"]["properties"].pop("max_speed_mps"),
+           "\"max_speed_mps\": the parser")
+    broken("a property the parser does not know",
+           lambda s: s["model"]["$defs"]["curve"]["properties"].update(voltage={"type": "number"}),
+           "\"voltage\": a property of the schema")
+    broken("a controller parameter missing",
+           lambda s: s["study"]["$defs"]["params_pid"]["properties"].pop(
+               next(iter(s["study"]["$defs"]["params_pid"]["properties"]))),
+           "the parser")
+    broken("unknown keys allowed",
+           lambda s: s["tune"]["properties"]["algorithm"].pop("additionalProperties"),
+           "expected additionalProperties: false")
+    broken("a map made a fixed object",
+           lambda s: s["model"]["properties"].update(
+               thruster_types={"type": "object", "properties": {"T200": {}},
+                               "additionalProperties": False}),
+           "thruster_types")
+    problems += self_test_generated(root, probe)
     # Coverage: without the examples, objects only they reach are reported.
     shipped_only = run_probe(probe, [path for path, _ in shipped_files(root)])
     found = compare(good, shipped_only, root)
