@@ -126,16 +126,16 @@ PairedComparison ComparePaired(std::span<const double> a, std::span<const double
   if (out.pairs == 0) return out;
   out.fraction_a_less = (static_cast<double>(out.a_less) + 0.5 * static_cast<double>(out.ties)) /
                         static_cast<double>(out.pairs);
-  const std::size_t trials = out.a_less + out.b_less;
-  const std::size_t fewer = std::min(out.a_less, out.b_less);
-  if (trials == 0) {
-    out.sign_test_p = 1.0;
-  } else {
-    const boost::math::binomial_distribution<double> ties_dropped(static_cast<double>(trials), 0.5);
-    out.sign_test_p =
-        std::min(1.0, 2.0 * boost::math::cdf(ties_dropped, static_cast<double>(fewer)));
-  }
+  out.sign_test_p = SignTestP(out.a_less, out.b_less);
   return out;
+}
+
+double SignTestP(std::size_t a_wins, std::size_t b_wins) {
+  const std::size_t trials = a_wins + b_wins;
+  if (trials == 0) return 1.0;
+  const boost::math::binomial_distribution<double> ties_dropped(static_cast<double>(trials), 0.5);
+  return std::min(
+      1.0, 2.0 * boost::math::cdf(ties_dropped, static_cast<double>(std::min(a_wins, b_wins))));
 }
 
 json ToJson(const SampleStatistics& s) {

@@ -51,15 +51,19 @@ struct PairedComparison {
   /// (a_less + ties / 2) / pairs: how often A beats B on a lower-is-better metric [-].
   double fraction_a_less = std::numeric_limits<double>::quiet_NaN();
   /// Two-sided exact sign test of "a_i < b_i as often as b_i < a_i", ties dropped (Conover 1999,
-  /// Practical Nonparametric Statistics, Sec. 3.4): p = min(1, 2 P[X <= min(a_less, b_less)]),
-  /// X ~ Binomial(a_less + b_less, 1/2), the binomial CDF by Boost.Math; 1 when every pair ties
-  /// [-].
+  /// Practical Nonparametric Statistics, Sec. 3.4): SignTestP(a_less, b_less); 1 when every
+  /// pair ties [-].
   double sign_test_p = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Compares two equal-length samples pairwise; std::invalid_argument if the lengths differ.
 PairedComparison ComparePaired(std::span<const double> a, std::span<const double> b,
                                double confidence = 0.95);
+
+/// Two-sided exact sign test of "A wins as often as B": p = min(1, 2 P[X <= min(a_wins, b_wins)]),
+/// X ~ Binomial(a_wins + b_wins, 1/2) (Conover 1999, Sec. 3.4; ties are dropped before the call),
+/// the binomial CDF by Boost.Math; 1 when a_wins + b_wins = 0 [-].
+double SignTestP(std::size_t a_wins, std::size_t b_wins);
 
 /// Quantile of a sorted, finite sample, Hyndman & Fan type 7: with h = (n - 1) p,
 /// Q(p) = x_(floor h) + (h - floor h)(x_(floor h + 1) - x_(floor h)), 0-based order statistics.
