@@ -4,6 +4,8 @@ uvms_add_test(studies_trajectory_test SOURCES trajectory_test.cc
   LIBS uvms_reference uvms_test_support)
 uvms_add_test(studies_metrics_test SOURCES metrics_test.cc LIBS uvms_analysis)
 uvms_add_test(studies_statistics_test SOURCES statistics_test.cc LIBS uvms_analysis)
+# Censored time-to-event statistics: Kaplan-Meier, median, paired and log-rank tests (issue 29).
+uvms_add_test(studies_survival_test SOURCES survival_test.cc LIBS uvms_analysis)
 uvms_add_test(studies_bounds_test SOURCES bounds_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_designed_gains_test SOURCES designed_gains_test.cc LIBS uvms_scaleout)
 uvms_add_test(studies_study_test SOURCES study_test.cc LIBS uvms_simulation)
