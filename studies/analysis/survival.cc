@@ -185,6 +185,24 @@ TimeToEventSummary SummarizeTimeToEvent(std::span<const EventTime> sample, doubl
   out.fraction_reached = 1.0 - s.survival;
   out.fraction_ci_low = 1.0 - s.ci_high;
   out.fraction_ci_high = 1.0 - s.ci_low;
+  // Where S(t*) is 1 or 0 the log-log interval has zero width: the Clopper-Pearson bound of
+  // 0 of m or m of m instead (header comment).
+  if (s.survival == 1.0 || s.survival == 0.0) {
+    std::size_t followed = 0;  // observations with time >= t*, none of them reached by t*
+    std::size_t reached = 0;   // events by t*
+    for (const EventTime& e : sample) {
+      if (e.outcome == EventOutcome::kFailed) continue;
+      if (e.time_s >= by_time_s) ++followed;
+      if (e.outcome == EventOutcome::kReached && e.time_s <= by_time_s) ++reached;
+    }
+    const double half = 0.5 * (1.0 - confidence);
+    if (s.survival == 1.0 && followed > 0) {
+      out.fraction_ci_high = 1.0 - std::pow(half, 1.0 / static_cast<double>(followed));
+    }
+    if (s.survival == 0.0 && reached > 0) {
+      out.fraction_ci_low = std::pow(half, 1.0 / static_cast<double>(reached));
+    }
+  }
   return out;
 }
 

@@ -146,7 +146,11 @@ struct TimeToEventSummary {
   MedianTime median;
   double by_time_s = std::numeric_limits<double>::quiet_NaN();  ///< the stated time t* [s]
   /// 1 - S(t*), the fraction reached by t*, with the interval [1 - high, 1 - low] of S's;
-  /// NaN when every trial failed or t* is past the last observed time [-].
+  /// NaN when every trial failed or t* is past the last observed time. Where that interval has
+  /// zero width, the exact binomial (Clopper & Pearson, Biometrika 26:404, 1934) bound for
+  /// 0 of m or m of m replaces its open end: S(t*) = 1 with m trials followed to t* gives
+  /// [0, 1 - ((1 - c)/2)^(1/m)]; S(t*) = 0 with m reached by t* gives [((1 - c)/2)^(1/m), 1].
+  /// Without censoring before t* that is the exact interval of the binomial proportion [-].
   double fraction_reached = std::numeric_limits<double>::quiet_NaN();
   double fraction_ci_low = std::numeric_limits<double>::quiet_NaN();   ///< [-]
   double fraction_ci_high = std::numeric_limits<double>::quiet_NaN();  ///< [-]

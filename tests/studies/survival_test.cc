@@ -165,8 +165,15 @@ TEST(SurvivalTest, AllCensoredIsNotReached) {
   EXPECT_EQ(s.reached, 0u);
   EXPECT_EQ(s.censored, 20u);
   EXPECT_EQ(s.fraction_reached, 0.0);
+  // 0 of 20 reached by 30 s: the log-log interval would be [0, 0]; Clopper-Pearson's upper end
+  // is 1 - 0.025^(1/20) = 0.16843 (R: binom.test(0, 20)$conf.int = 0.0000000 0.1684335).
   EXPECT_EQ(s.fraction_ci_low, 0.0);
-  EXPECT_EQ(s.fraction_ci_high, 0.0);
+  EXPECT_NEAR(s.fraction_ci_high, 1.0 - std::pow(0.025, 1.0 / 20.0), 1e-15);
+  EXPECT_NEAR(s.fraction_ci_high, 0.1684335, 5e-8);
+  // A trial censored before t* was not followed to it: 0 of 2.
+  const TimeToEventSummary early = SummarizeTimeToEvent(std::vector{C(1), C(10), C(10)}, 5.0);
+  EXPECT_EQ(early.fraction_reached, 0.0);
+  EXPECT_NEAR(early.fraction_ci_high, 1.0 - std::sqrt(0.025), 1e-15);
 }
 
 TEST(SurvivalTest, EventsComeBeforeCensoringsAtTheSameTime) {
@@ -204,7 +211,16 @@ TEST(SurvivalTest, FractionReachedByAStatedTime) {
   EXPECT_NEAR(s.fraction_ci_low, 1.0 - 0.889, 5e-4);
   // Just before 10: still 1 - 96/119.
   EXPECT_NEAR(SummarizeTimeToEvent(six_mp, 9.999).fraction_reached, 23.0 / 119.0, 1e-12);
-  EXPECT_EQ(SummarizeTimeToEvent(six_mp, 5.0).fraction_reached, 0.0);
+  const TimeToEventSummary before = SummarizeTimeToEvent(six_mp, 5.0);
+  EXPECT_EQ(before.fraction_reached, 0.0);
+  EXPECT_EQ(before.fraction_ci_low, 0.0);
+  EXPECT_NEAR(before.fraction_ci_high, 1.0 - std::pow(0.025, 1.0 / 21.0), 1e-15);
+  // Every placebo trial reached by 100: [0.025^(1/21), 1] = [0.8389, 1] (R: binom.test(21, 21)).
+  const TimeToEventSummary all = SummarizeTimeToEvent(Placebo(), 100.0);
+  EXPECT_EQ(all.fraction_reached, 1.0);
+  EXPECT_NEAR(all.fraction_ci_low, std::pow(0.025, 1.0 / 21.0), 1e-15);
+  EXPECT_NEAR(all.fraction_ci_low, 0.8389, 5e-5);
+  EXPECT_EQ(all.fraction_ci_high, 1.0);
   // At the last censoring (35) it is known; past it, it is not.
   EXPECT_NEAR(SummarizeTimeToEvent(six_mp, 35.0).fraction_reached, 1.0 - 160.0 / 357.0, 1e-12);
   EXPECT_TRUE(std::isnan(SummarizeTimeToEvent(six_mp, 35.5).fraction_reached));
