@@ -2,14 +2,18 @@
 """Writes the designed-gain controller entries of the disturbance studies from `uvmsbench bounds`.
 
 Every designed number is computed here from the study, by a rule stated in docs/controllers.md
-("Designed gains"), never typed. For each study given:
+("Designed gains"), never typed. Any model: the DOFs (6 + n, their names and units) are those of
+the study's model, as `uvmsbench bounds` reports them. For each study given, per DOF i:
 
   D_i      = p99 over the study's trials and samples of |d_i|, d = J Mhat^-1 (tau_true - tau_nom)
              along the reference (`uvmsbench bounds`, docs/bounds.md)             [m/s^2 | rad/s^2]
   sigma_i  = the largest noise standard deviation of s_i along the reference (0 without noise)
   s0_i     = c e_i(0) + e_dot_i(0), the sliding variable at t = 0 (noise off)         [m/s | rad/s]
-  m_i      = M_xi,ii, the nominal task-space inertia at the reference's start       [kg | kg m^2]
+  m_i      = M_xi,ii = (J^-T M J^-1)_ii, the nominal task-space inertia at the reference's start,
+             J = diag(R(Theta), T(Theta), I_n) (Fossen 2011, eqs. 2.18, 2.28-2.29)  [kg | kg m^2]
   T        = 1 / control_rate_hz                                                               [s]
+  omega_d  = the fastest time scale of d, from the study (disturbance_rate below)          [rad/s]
+  L_i      = omega_d D_i, the estimate of the Lipschitz constant sup |d_i_dot|      [m/s^3 | rad/s^3]
 
   smc_eal_designed: c = 1, k = 20 (the paper's), eps_i = 1.2 D_i
   smc_bl_designed:  smc_eal_designed's c, k, eps; phi_i = max(3 sigma_i, 2 Delta_i), where
@@ -22,11 +26,42 @@ Every designed number is computed here from the study, by a rule stated in docs/
   pid_designed:     kp_i = m_i k c, kd_i = m_i (k + c), ki_i = m_i k c^2 / 2 (the same bandwidth in
                     force units; the integral turns the slow pole c into a pair decaying at about
                     c / 2 with damping ratio 0.7: s^3 + (k + c) s^2 + k c s + k c^2 / 2)
+  smc_pr_designed:  c = 1, a = 1/2, k = max_i k_i (k and a are one number for all DOFs), k_i the
+                    least k with
+                      (i)  k Delta_i^a >= 1.2 D_i: outside smc_eal_designed's band Delta_i the
+                           power-rate term dominates the bound with smc_eal's 20 % margin, and
+                      (ii) t_pr,i(k) <= t_r,i when |s0_i| > Delta_i: against d_i = D_i it reaches
+                           that band no later than smc_eal_designed reaches the surface, where
+                           t_pr(k) = int_Delta^|s0| ds / (k s^a - D)
+                                   = (2/k) (u0 - u1 + (D/k) ln((k u0 - D) / (k u1 - D))),
+                           u0 = |s0|^(1/2), u1 = Delta^(1/2) (a = 1/2)
+                    (the power-rate law of Gao & Hung 1993 has no switching term, so it cannot
+                    reach s = 0 under d; (i) puts its ultimate band (D/k)^(1/a) inside Delta_i)
+  smc_sta_designed: c = 1, k1_i = max(1.5 L_i^(1/2), k_i if |s0_i| > Delta_i) (Levant's choice
+                    for the finite-time convergence; k_i, smc_pr_designed's per-DOF gain, so that
+                    the square-root term alone, w(0) = 0, reaches as smc_pr_designed does),
+                    k2_i = 1.1 (3 L_i + 2 L_i^2 / k1_i^2): the sufficient condition of Moreno &
+                    Osorio (2012, IEEE TAC 57(4); delta_1 = 0, delta_2 = L: d enters the super-
+                    twisting's integral as w + d, perturbed by d_dot, |d_dot| <= L) with a 10 %
+                    margin, computed from the rounded k1; k2 > L, the necessary condition, follows.
 
-Numbers are rounded up to three significant digits, so a rounded eps never falls below its rule.
+disturbance_rate (omega_d): d moves with the reference and with the environment; its fastest
+angular frequency is the largest of: 1 / duration_s (every study); a helix's 2 (2 pi / period_s)
+(d is quadratic in the velocity: drag, Coriolis and the Munk moment hold the second harmonic);
+waypoints' 2 pi / (the shortest quintic segment, from t = 0); the current's 1 / T for each of its
+time constants (speed, direction, vertical angle, acceleration when > 0); waves' max_frequency_factor
+2 pi / peak_period_s. For d band-limited to omega_d, Bernstein's inequality gives
+sup |d_dot| <= omega_d sup |d|; p99 stands in for sup as it does for eps. It is an estimate, not a
+bound: a first-order Gauss-Markov current has no bounded rate (its spectrum falls as 1/omega^2).
+
+Numbers are rounded up to three significant digits, so a rounded gain never falls below its rule.
+smc_pr's k and smc_sta's k1, k2 below the registry's range are raised to its bottom (each rule is a
+lower bound on its gain); above its top the rule cannot be met and the study is refused (exit 2).
 The entries replace those whose label ends in "_designed"; the rest of each file is kept.
+--check writes nothing: it exits 1, naming the study and the entry, if a study's *_designed
+entries are not exactly those the rules give (a missing, extra or different entry).
 
-Usage: design_gains.py [--uvmsbench build/studies/uvmsbench] [--trials N]
+Usage: design_gains.py [--uvmsbench build/studies/uvmsbench] [--trials N] [--check]
                        [--docs docs/controllers.md [--marker designed]]
                        --noise-free studies/compare_current.json studies/*.json ...
 """
@@ -40,12 +75,21 @@ import sys
 import tempfile
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from uvms_tools import (DOF_NAMES, XI_COLUMNS, MarkerError, read_trace,  # noqa: E402
-                        write_atomic, write_between_markers)
+from uvms_tools import MarkerError, read_trace, write_atomic, write_between_markers  # noqa: E402
 
-DOFS = DOF_NAMES  # "x" ... "q2", the columns of the docs table
 C = 1.0  # sliding-surface slope of every designed law [1/s]
 K = 20.0  # the paper's exponential reaching rate [1/s]
+MARGIN = 1.2  # the switching gains' margin over D
+A_PR = 0.5  # power of the designed power-rate law [-]
+STA_K1 = 1.5  # k1 = 1.5 sqrt(L)
+STA_MARGIN = 1.1  # k2 = 1.1 x Moreno & Osorio's lower bound
+# The registry's ranges (controllers/sliding_mode.cc; `uvmsbench list`) of the new rules' gains.
+RANGES = {("smc_pr", "k"): (0.01, 100.0), ("smc_sta", "k1"): (0.01, 100.0),
+          ("smc_sta", "k2"): (0.01, 1000.0)}
+
+
+class DesignError(Exception):
+    """Bad input or a rule that cannot be met: one line, exit code 2."""
 
 
 def fail(message):
@@ -65,6 +109,143 @@ def rounded(values):
     return [float(f"{ceil3(v):.3g}") for v in values]
 
 
+# --- the rules --------------------------------------------------------------------------------
+
+def quasi_sliding_band(eps, sample_period_s):
+    """smc_eal's band Delta = 2 eps T / (1 - k T) [m/s | rad/s]."""
+    return [2.0 * e * sample_period_s / (1.0 - K * sample_period_s) for e in eps]
+
+
+def eal_reaching_time(s0, eps):
+    """t_r = ln(1 + k |s0| / eps) / k, the exponential law's reaching time [s]."""
+    return math.log1p(K * abs(s0) / eps) / K
+
+
+def power_rate_reaching_time(k, s0, band, D):
+    """t_pr = int_band^|s0| ds / (k s^(1/2) - D) [s], against d = D, for k band^(1/2) > D."""
+    u0, u1 = math.sqrt(abs(s0)), math.sqrt(band)
+    if k * u1 <= D:
+        return math.inf
+    return 2.0 / k * (u0 - u1 + D / k * math.log((k * u0 - D) / (k * u1 - D)))
+
+
+def power_rate_gain(s0, band, D, eps):
+    """The least k with k band^(1/2) >= 1.2 D and, if |s0| > band, t_pr(k) <= t_r, the reaching
+    time of smc_eal_designed (switching gain eps, band Delta = band)."""
+    if D <= 0.0 or band <= 0.0:
+        return 0.0  # no disturbance to dominate on this DOF
+    k_dominate = MARGIN * D / math.sqrt(band)
+    if abs(s0) <= band:
+        return k_dominate
+    t_r = eal_reaching_time(s0, eps)
+    if power_rate_reaching_time(k_dominate, s0, band, D) <= t_r:
+        return k_dominate
+    lo, hi = k_dominate, max(k_dominate, 1.0)
+    while power_rate_reaching_time(hi, s0, band, D) > t_r:
+        hi *= 2.0
+    for _ in range(200):  # t_pr falls with k: bisection to the float's resolution
+        mid = 0.5 * (lo + hi)
+        if power_rate_reaching_time(mid, s0, band, D) > t_r:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+def super_twisting_gains(L, k1_reach):
+    """(k1, k2) per DOF: k1 = max(1.5 sqrt(L), k1_reach) rounded up, k2 = 1.1 (3 L + 2 L^2 / k1^2)
+    rounded up (from the rounded k1)."""
+    k1 = rounded([max(STA_K1 * math.sqrt(x), r) for x, r in zip(L, k1_reach)])
+    k2 = rounded([STA_MARGIN * (3.0 * x + 2.0 * x * x / (g * g)) if g > 0.0 else 0.0
+                  for x, g in zip(L, k1)])
+    return k1, k2
+
+
+def disturbance_rate(document):
+    """(omega_d [rad/s], the name of the time scale that sets it) from a study document."""
+    rates = [(1.0 / document.get("duration_s", 60.0), "1/duration_s")]
+    trajectory = document.get("trajectory", {"type": "helix"})
+    kind = trajectory.get("type", "helix")
+    if kind == "helix":
+        rates.append((2.0 * 2.0 * math.pi / trajectory.get("period_s", 50.0),
+                      "2 x 2 pi/trajectory.period_s"))
+    elif kind == "waypoints":
+        times = [0.0] + [w["time_s"] for w in trajectory.get("waypoints", [])]
+        steps = [b - a for a, b in zip(times, times[1:]) if b > a]
+        if steps:
+            rates.append((2.0 * math.pi / min(steps), "2 pi/(shortest waypoint segment)"))
+    elif kind != "setpoint":
+        raise DesignError(f"/trajectory/type: {kind!r}: expected helix, setpoint or waypoints")
+    current = document.get("current", {})
+    if current.get("enabled", False):
+        for key, default in (("speed_time_constant_s", 60.0), ("direction_time_constant_s", 120.0),
+                             ("vertical_angle_time_constant_s", 120.0),
+                             ("acceleration_time_constant_s", 0.0)):
+            value = current.get(key, default)
+            if value > 0.0:
+                rates.append((1.0 / value, f"1/current.{key}"))
+    waves = document.get("waves", {})
+    if waves.get("enabled", False):
+        rates.append((waves.get("max_frequency_factor", 4.0) * 2.0 * math.pi
+                      / waves.get("peak_period_s", 6.0),
+                      "waves.max_frequency_factor x 2 pi/waves.peak_period_s"))
+    return max(rates)
+
+
+def designed_entries(b, s0, inertia, sample_period_s, omega_d):
+    """The seven *_designed entries from a bounds table b (`uvmsbench bounds --out`)."""
+    D = b["d_abs"]["p99"]
+    n = len(D)
+    if not (len(s0) == len(inertia) == n):
+        raise DesignError(f"{n} DOFs in the bound, {len(s0)} in s0, {len(inertia)} in M_xi")
+    sigma = b["sigma_s"].get("c=1", {}).get("max", [0.0] * n)
+    eps = rounded([MARGIN * d for d in D])
+    band = quasi_sliding_band(eps, sample_period_s)
+    phi = rounded([max(3.0 * s, 2.0 * d) for s, d in zip(sigma, band)])
+    # |s0| / t_r, the mean rate at which smc_eal reaches; its limit at s0 = 0 is eps.
+    rate = [K * abs(s) / math.log1p(K * abs(s) / e) if s != 0.0 else e for s, e in zip(s0, eps)]
+    eps_cr = rounded([MARGIN * d + r for d, r in zip(D, rate)])
+    kp = K * C
+    kd = K + C
+    k_reach = [power_rate_gain(s, w, d, e) for s, w, d, e in zip(s0, band, D, eps)]
+    k_pr = rounded([max(k_reach)])[0]
+    # The super-twisting's square-root term alone (w(0) = 0) reaches as smc_pr_designed does.
+    k1_reach = [k if abs(s) > w else 0.0 for k, s, w in zip(k_reach, s0, band)]
+    k1, k2 = super_twisting_gains([omega_d * d for d in D], k1_reach)
+    entries = [
+        {"name": "smc_eal", "label": "smc_eal_designed",
+         "params": {"c": [C] * n, "eps": eps, "k": K}},
+        {"name": "smc_bl", "label": "smc_bl_designed",
+         "params": {"c": [C] * n, "eps": eps, "k": K, "phi": phi}},
+        {"name": "smc_cr", "label": "smc_cr_designed", "params": {"c": [C] * n, "eps": eps_cr}},
+        {"name": "pid", "label": "pid_designed",
+         "params": {"kp": rounded([m * kp for m in inertia]),
+                    "kd": rounded([m * kd for m in inertia]),
+                    "ki": rounded([m * kp * C / 2.0 for m in inertia])}},
+        {"name": "ctc", "label": "ctc_designed", "params": {"kp": [kp] * n, "kd": [kd] * n}},
+        {"name": "smc_pr", "label": "smc_pr_designed",
+         "params": {"c": [C] * n, "k": k_pr, "a": A_PR}},
+        {"name": "smc_sta", "label": "smc_sta_designed",
+         "params": {"c": [C] * n, "k1": k1, "k2": k2}},
+    ]
+    # Each new rule is a lower bound on its gain: one below the registry's range is raised to its
+    # bottom, which still meets the rule; one above its top cannot be met.
+    for entry in entries:
+        for key, value in entry["params"].items():
+            lower, upper = RANGES.get((entry["name"], key), (-math.inf, math.inf))
+            for v in value if isinstance(value, list) else [value]:
+                if v > upper:
+                    raise DesignError(f"{entry['label']} {key} = {v:g}: the rule leaves the "
+                                      f"registry's range [{lower:g}, {upper:g}]")
+            if isinstance(value, list):
+                entry["params"][key] = [max(v, lower) for v in value]
+            else:
+                entry["params"][key] = max(value, lower)
+    return entries
+
+
+# --- what the rules read from the simulator ---------------------------------------------------
+
 def run(command):
     result = subprocess.run(command, capture_output=True, text=True)
     if result.returncode != 0:
@@ -81,6 +262,11 @@ def bounds(uvmsbench, study, trials):
         run(command)
         with open(out) as f:
             return json.load(f)
+
+
+def xi_columns(b):
+    """The trace column stems NAME_UNIT (x_m ... q2_rad) of the bound's DOFs."""
+    return [f"{name}_{unit.split('/')[0]}" for name, unit in zip(b["dofs"], b["units"])]
 
 
 def first_trace_row(uvmsbench, study, *overrides):
@@ -100,104 +286,159 @@ def first_trace_row(uvmsbench, study, *overrides):
         return {k: v[0] for k, v in columns.items()}
 
 
-def initial_sliding_variable(uvmsbench, study):
+def trace_values(row, study, names):
+    missing = [c for c in names if c not in row]
+    if missing:
+        fail(f"{study}: the trace of `uvmsbench simulate` has no column {missing[0]} "
+             f"(expected the bound's DOFs {names})")
+    return [row[c] for c in names]
+
+
+def initial_sliding_variable(uvmsbench, study, columns):
     """s(0) from the trace of one noise-free smc_eal trial with c = 1."""
     row = first_trace_row(uvmsbench, study, "realism.measurement_noise.enabled=false",
                           f'controllers=[{{"name": "smc_eal", "params": {{"c": {C}}}}}]')
-    return [row[f"s_{c}_per_s"] for c in XI_COLUMNS]
+    return trace_values(row, study, [f"s_{c}_per_s" for c in columns])
 
 
-def task_space_inertia(uvmsbench, study_path, document):
-    """diag M_xi at the reference's start: J = I at zero attitude, so M_xi = M there."""
+def inverse_jacobian(xi):
+    """J^-1 = diag(R^T, T^-1, I_n) of the ZYX Euler pose xi (Fossen 2011, eqs. 2.18, 2.28-2.29)."""
+    phi, theta, psi = xi[3:6]
+    cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta),
+                              math.cos(psi), math.sin(psi))
+    R = [[cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st],
+         [sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf],
+         [-st, ct * sf, ct * cf]]
+    T_inv = [[1.0, 0.0, -st], [0.0, cf, ct * sf], [0.0, -sf, ct * cf]]
+    n = len(xi)
+    Jinv = [[0.0] * n for _ in range(n)]
+    for r in range(3):
+        for c in range(3):
+            Jinv[r][c] = R[c][r]
+            Jinv[3 + r][3 + c] = T_inv[r][c]
+    for j in range(6, n):
+        Jinv[j][j] = 1.0
+    return Jinv
+
+
+def task_space_diagonal(M, xi):
+    """diag(J^-T M J^-1) at pose xi; M itself at zero attitude, where J = I."""
+    Jinv = inverse_jacobian(xi)
+    n = len(M)
+    return [sum(Jinv[j][i] * M[j][k] * Jinv[k][i] for j in range(n) for k in range(n))
+            for i in range(n)]
+
+
+def task_space_inertia(uvmsbench, study_path, document, columns):
+    """diag M_xi at the reference's start."""
     row = first_trace_row(uvmsbench, study_path)
-    xi_d = [row[f"d_{c}"] for c in XI_COLUMNS]
-    if any(abs(a) > 1e-12 for a in xi_d[3:6]):
-        fail(f"{study_path}: the reference starts at attitude {xi_d[3:6]}, expected zero "
-             "(M_xi = M needs J = I)")
+    xi_d = trace_values(row, study_path, [f"d_{c}" for c in columns])
+    if abs(xi_d[4]) > 1.5:  # ZYX Euler singularity at theta = +-pi/2
+        fail(f"{study_path}: the reference starts at theta = {xi_d[4]}, expected |theta| < 1.5 rad")
     model = os.path.join(os.path.dirname(study_path), document["model"])
-    state = json.dumps({"xi": xi_d, "zeta": [0.0] * 8})
+    state = json.dumps({"xi": xi_d, "zeta": [0.0] * len(xi_d)})
     M = json.loads(run([uvmsbench, "model", "--model", model, "--state", state]))["M"]
-    return [M[i][i] for i in range(8)]
+    return task_space_diagonal(M, xi_d)
 
 
-def designed_entries(b, s0, inertia, sample_period_s):
-    D = b["d_abs"]["p99"]
-    sigma = b["sigma_s"].get("c=1", {}).get("max", [0.0] * 8)
-    eps = rounded([1.2 * d for d in D])
-    band = [2.0 * e * sample_period_s / (1.0 - K * sample_period_s) for e in eps]
-    phi = rounded([max(3.0 * s, 2.0 * d) for s, d in zip(sigma, band)])
-    # |s0| / t_r, the mean rate at which smc_eal reaches; its limit at s0 = 0 is eps.
-    rate = [K * abs(s) / math.log1p(K * abs(s) / e) if s != 0.0 else e for s, e in zip(s0, eps)]
-    eps_cr = rounded([1.2 * d + r for d, r in zip(D, rate)])
-    kp = K * C
-    kd = K + C
-    return [
-        {"name": "smc_eal", "label": "smc_eal_designed",
-         "params": {"c": [C] * 8, "eps": eps, "k": K}},
-        {"name": "smc_bl", "label": "smc_bl_designed",
-         "params": {"c": [C] * 8, "eps": eps, "k": K, "phi": phi}},
-        {"name": "smc_cr", "label": "smc_cr_designed", "params": {"c": [C] * 8, "eps": eps_cr}},
-        {"name": "pid", "label": "pid_designed",
-         "params": {"kp": rounded([m * kp for m in inertia]),
-                    "kd": rounded([m * kd for m in inertia]),
-                    "ki": rounded([m * kp * C / 2.0 for m in inertia])}},
-        {"name": "ctc", "label": "ctc_designed", "params": {"kp": [kp] * 8, "kd": [kd] * 8}},
-    ]
+# --- the command ------------------------------------------------------------------------------
+
+def is_designed(entry):
+    return isinstance(entry, dict) and entry.get("label", "").endswith("_designed")
 
 
-def main():
+def check(path, document, entries):
+    """The differences between a study's *_designed entries and the rules' [str]."""
+    have = {c.get("label"): c for c in document["controllers"] if is_designed(c)}
+    want = {e["label"]: e for e in entries}
+    problems = [f"{path}: {label}: missing (the rule gives {json.dumps(e['params'])})"
+                for label, e in want.items() if label not in have]
+    problems += [f"{path}: {label}: not written by a rule" for label in have if label not in want]
+    for label, e in want.items():
+        if label in have and have[label] != e:
+            problems.append(f"{path}: {label}: {json.dumps(have[label]['params'])} in the file, "
+                            f"the rule gives {json.dumps(e['params'])}")
+    return problems
+
+
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--uvmsbench", default="build/studies/uvmsbench")
     parser.add_argument("--trials", type=int, default=0, help="trials for the bound (default: the study's)")
     parser.add_argument("--noise-free", required=True,
                         help="the study without measurement noise that s(0) is read from")
+    parser.add_argument("--check", action="store_true",
+                        help="write nothing; exit 1 if an entry is not what the rules give")
     parser.add_argument("--docs", help="a markdown file whose MARKER:begin/end markers get the table")
     parser.add_argument("--marker", default="designed",
                         help="the name of those markers (default: designed)")
     parser.add_argument("studies", nargs="+")
-    args = parser.parse_args()
-    s0 = initial_sliding_variable(args.uvmsbench, args.noise_free)
-    tables = []
+    args = parser.parse_args(argv)
+    documents = {}
     for path in args.studies:
         try:
             with open(path) as f:
-                document = json.load(f)
+                documents[path] = json.load(f)
         except (OSError, json.JSONDecodeError) as e:
             fail(f"{path}: {e}")
+    s0 = None
+    tables = []
+    problems = []
+    for path, document in documents.items():
         b = bounds(args.uvmsbench, path, args.trials)
-        inertia = task_space_inertia(args.uvmsbench, path, document)
+        columns = xi_columns(b)
+        if s0 is None:
+            s0 = initial_sliding_variable(args.uvmsbench, args.noise_free, columns)
+        inertia = task_space_inertia(args.uvmsbench, path, document, columns)
         period = 1.0 / document.get("control_rate_hz", 100.0)
-        kept = [c for c in document["controllers"]
-                if not (isinstance(c, dict) and c.get("label", "").endswith("_designed"))]
-        document["controllers"] = kept + designed_entries(b, s0, inertia, period)
+        try:
+            omega_d, source = disturbance_rate(document)
+            entries = designed_entries(b, s0, inertia, period, omega_d)
+        except DesignError as e:
+            fail(f"{path}: {e}")
+        if args.check:
+            problems += check(path, document, entries)
+            continue
+        kept = [c for c in document["controllers"] if not is_designed(c)]
+        document["controllers"] = kept + entries
         write_atomic(path, json.dumps(document, indent=2) + "\n")
-        tables.append(markdown_table(path, b, s0, document["controllers"][len(kept):]))
+        tables.append(markdown_table(path, b, s0, omega_d, source, entries))
         print(f"{path}: D = p99|d| = {[f'{d:.3g}' for d in b['d_abs']['p99']]} over "
               f"{b['trials']} trials; designed entries written", file=sys.stderr)
+    if args.check:
+        for problem in problems:
+            print(f"design_gains.py: {problem}", file=sys.stderr)
+        return 1 if problems else 0
     if args.docs:
         try:
             write_between_markers(args.docs, args.marker, "\n" + "\n".join(tables))
         except (OSError, MarkerError) as e:
             fail(str(e))
+    return 0
 
 
 def fmt(x):
     return f"{x:.3g}"
 
 
-def markdown_table(path, b, s0, entries):
-    lines = [f"`{path}` ({b['trials']} trials, bound `uvmsbench bounds`):", "",
-             "| | " + " | ".join(DOFS) + " |", "|---|" + "---:|" * len(DOFS)]
+def markdown_table(path, b, s0, omega_d, source, entries):
+    dofs = b["dofs"]
+    n = len(dofs)
+    lines = [f"`{path}` ({b['trials']} trials, bound `uvmsbench bounds`; omega_d = "
+             f"{fmt(omega_d)} rad/s from {source}):", "",
+             "| | " + " | ".join(dofs) + " |", "|---|" + "---:|" * n]
     lines.append("| D = p99 \\|d\\| | " + " | ".join(fmt(v) for v in b["d_abs"]["p99"]) + " |")
-    sigma = b["sigma_s"].get("c=1", {}).get("max", [0.0] * 8)
+    sigma = b["sigma_s"].get("c=1", {}).get("max", [0.0] * n)
     lines.append("| sigma_s (c = 1) | " + " | ".join(fmt(v) for v in sigma) + " |")
     lines.append("| s0 | " + " | ".join(fmt(v) for v in s0) + " |")
+    lines.append("| L = omega_d D | " + " | ".join(fmt(omega_d * d) for d in b["d_abs"]["p99"])
+                 + " |")
     for entry in entries:
         for key, value in entry["params"].items():
-            values = value if isinstance(value, list) else [value] * 8
+            values = value if isinstance(value, list) else [value] * n
             lines.append(f"| `{entry['label']}` {key} | " + " | ".join(fmt(v) for v in values) + " |")
     return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

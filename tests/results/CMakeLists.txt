@@ -43,6 +43,16 @@ set_tests_properties(results_window_robustness results_claims_and_tuned_study
                      results_shared_helpers PROPERTIES
   LABELS results TIMEOUT 120 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 
+# scripts/design_gains.py (docs/controllers.md, "Designed gains"): each rule's arithmetic (the
+# power-rate reaching integral, Moreno & Osorio's super-twisting condition, the time scale of d,
+# the task-space inertia off zero attitude), and the script with --check on a 10-DOF study with a
+# stand-in for uvmsbench, so that no simulation runs.
+add_test(NAME results_design_gains
+  COMMAND ${UVMS_PYTHON} -m pytest -q -p no:cacheprovider
+          ${UVMS_SOURCE_ROOT}/tests/results/design_gains_test.py)
+set_tests_properties(results_design_gains PROPERTIES
+  LABELS results TIMEOUT 120 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+
 # The thruster level in plot_results.py and update_readme.py (docs/actuation.md): thrust limits
 # from the model file, the thrusts and thruster-metrics figures, the README's thruster group
 # and its comparison with the generalised-force twin, on fixtures in pytest's temporary folders.
