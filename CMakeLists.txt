@@ -20,6 +20,8 @@ option(UVMS_WITH_MPI "Spread Monte Carlo trials over MPI ranks" ON)
 option(UVMS_CHECK_NO_MALLOC "Compile Eigen's run-time no-malloc check into every target" ON)
 option(UVMS_BUILD_PYTHON "Build the Python module uvmsbench (python/, pybind11)" ON)
 option(UVMS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
+option(UVMS_UNITY_BUILD "Compile each target's sources in unity batches (a faster clean build)" ON)
+set(UVMS_UNITY_BATCH_SIZE 4 CACHE STRING "Sources per unity batch (UVMS_UNITY_BUILD)")
 option(UVMS_CCACHE "Compile through ccache when it is installed (its cache is outside the tree)" ON)
 # OFF, ON (= address,undefined) or a -fsanitize list for every target, e.g.
 # fuzzer-no-link,address,undefined for the libraries under the fuzzers (scripts/sanitize.sh).
@@ -33,6 +35,13 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # cut GCC's parsing of a test file from 4.1 s to 1.3 s, but its template instantiation grew and
 # reading the 190 MB header cost as much again (32.0 s of CPU against 33.2 s without, for
 # tests/plant/dynamics_test.cc; docs/performance.md, "Build time").
+# Unity batches (CMake's UNITY_BUILD): the headers every file includes (Eigen, nlohmann_json,
+# GoogleTest) are parsed, and their inline functions instantiated and compiled, once a batch
+# rather than once a file (docs/performance.md, "Build and CI time").
+if(UVMS_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${UVMS_UNITY_BATCH_SIZE})
+endif()
 if(UVMS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(UVMS_CCACHE_PROGRAM ccache)
   if(UVMS_CCACHE_PROGRAM)

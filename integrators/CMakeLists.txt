@@ -7,3 +7,7 @@ target_link_libraries(uvms_integrators PUBLIC uvms_plant
   SUNDIALS::sunlinsoldense_shared)
 uvms_install_library(uvms_integrators integrators)
 uvms_install_headers()
+# Compiled on its own, outside the unity batches: CvodeIntegrator::Impl holds the file's
+# anonymous-namespace SUNDIALS handles, which GCC flags (-Wsubobject-linkage) once the file is
+# included into a batch rather than compiled as the main file.
+set_source_files_properties(cvode_integrator.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

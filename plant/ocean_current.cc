@@ -20,7 +20,7 @@ constexpr double kMaxNodes = 1e8;
 using Field = NumberField<OceanCurrentParameters>;
 
 // The one table behind parsing, to_json and ValidateOceanCurrentParameters.
-constexpr std::array<Field, 12> kNumberFields{{
+constexpr std::array<Field, 12> kCurrentFields{{
     {"mean_speed_mps", &OceanCurrentParameters::mean_speed_mps, Range::NonNegative("m/s"),
      "mean speed"},
     {"speed_sigma_mps", &OceanCurrentParameters::speed_sigma_mps, Range::NonNegative("m/s"),
@@ -50,10 +50,9 @@ constexpr std::array<Field, 12> kNumberFields{{
      "first-order model",
      /*omitted_when_zero=*/true},
 }};
-constexpr std::string_view kEnabledKey = "enabled";
 
 // "enabled" and then every number's key, in the table's order.
-constexpr auto kKeys = JoinKeys(std::array{kEnabledKey}, KeysOf(kNumberFields));
+constexpr auto kCurrentKeys = JoinKeys(std::array{kEnabledKey}, KeysOf(kCurrentFields));
 
 // One step of the exactly discretised Gauss-Markov process, phi = exp(-h/T).
 double GaussMarkovStep(double x, double mu, double sigma, double phi, double w) {
@@ -145,7 +144,7 @@ Eigen::Matrix2d SecondOrderGaussMarkovStationaryCovariance(double sigma, double 
 
 void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::string& source,
                                     const std::string& json_path) {
-  CheckNumbers(kNumberFields, p, source, json_path);
+  CheckNumbers(kCurrentFields, p, source, json_path);
   // The mean speed must be one the clamp lets through.
   CheckNumber(p.mean_speed_mps, Range::Closed(0.0, p.max_speed_mps, "m/s"), source,
               FieldPath(json_path, "mean_speed_mps"));
@@ -154,7 +153,7 @@ void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::
   // symmetric in 1/T and 1/T_a), so h <= T_a / 10 and h <= T / 10 for every process.
   const double ta = p.acceleration_time_constant_s;
   if (ta == 0.0) return;
-  for (const Field& field : kNumberFields) {
+  for (const Field& field : kCurrentFields) {
     const bool resolved = field.member == &OceanCurrentParameters::acceleration_time_constant_s ||
                           field.member == &OceanCurrentParameters::speed_time_constant_s ||
                           field.member == &OceanCurrentParameters::direction_time_constant_s ||
@@ -175,16 +174,16 @@ void ValidateOceanCurrentParameters(const OceanCurrentParameters& p, const std::
 void to_json(nlohmann::json& j, const OceanCurrentParameters& p) {
   j = nlohmann::json::object();
   j[kEnabledKey] = p.enabled;
-  WriteNumbers(kNumberFields, p, j);
+  WriteNumbers(kCurrentFields, p, j);
 }
 
 OceanCurrentParameters ParseOceanCurrentParameters(const nlohmann::json& j,
                                                    const std::string& source,
                                                    const std::string& json_path) {
-  const JsonReader in(j, source, json_path, kKeys);
+  const JsonReader in(j, source, json_path, kCurrentKeys);
   OceanCurrentParameters p;
   p.enabled = in.Boolean(kEnabledKey, p.enabled);
-  ReadNumbers(in, kNumberFields, &p);
+  ReadNumbers(in, kCurrentFields, &p);
   ValidateOceanCurrentParameters(p, source, json_path);
   return p;
 }
@@ -200,7 +199,7 @@ InputObject OceanCurrentInputObject() {
       "the Gauss-Markov ocean current (docs/ocean_current.md), drawn per trial from the "
       "ocean_current stream of (seed, trial)",
       defaults.enabled, "the current is on");
-  AppendInputKeys(kNumberFields, defaults, &object.keys);
+  AppendInputKeys(kCurrentFields, defaults, &object.keys);
   return object;
 }
 

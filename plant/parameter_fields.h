@@ -20,6 +20,9 @@
 
 namespace uvms {
 
+/// The key of the on/off switch that the current's and the waves' parameter objects put first.
+inline constexpr std::string_view kEnabledKey = "enabled";
+
 template <typename Parameters>
 struct NumberField {
   std::string_view key;

@@ -25,7 +25,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kFrequencyJitter = 0.8;
 
 // The tables behind parsing, to_json and ValidateWaveParameters.
-constexpr std::array<NumberField<WaveParameters>, 7> kNumberFields{{
+constexpr std::array<NumberField<WaveParameters>, 7> kWaveFields{{
     {"significant_height_m", &WaveParameters::significant_height_m,
      Range{.lower = 0.0, .upper = 30.0, .lower_open = true, .unit = "m"},
      "significant wave height"},
@@ -47,16 +47,15 @@ constexpr std::array<NumberField<WaveParameters>, 7> kNumberFields{{
 constexpr std::string_view kMaxFrequencyFactorKey = "max_frequency_factor";
 constexpr double kMaxFrequencyFactor = 20.0;
 
-constexpr std::array<IntegerField<WaveParameters>, 2> kIntegerFields{{
+constexpr std::array<IntegerField<WaveParameters>, 2> kWaveIntegerFields{{
     {"num_frequencies", &WaveParameters::num_frequencies, IntegerRange{1, 4096, "-"},
      "frequency components"},
     {"num_directions", &WaveParameters::num_directions, IntegerRange{1, 360, "-"},
      "direction bins; num_frequencies * num_directions <= 65536"},
 }};
-constexpr std::string_view kEnabledKey = "enabled";
 
-constexpr auto kKeys = JoinKeys(std::array{kEnabledKey}, KeysOf(kNumberFields),
-                                std::array{kMaxFrequencyFactorKey}, KeysOf(kIntegerFields));
+constexpr auto kWaveKeys = JoinKeys(std::array{kEnabledKey}, KeysOf(kWaveFields),
+                                std::array{kMaxFrequencyFactorKey}, KeysOf(kWaveIntegerFields));
 
 Range MaxFrequencyFactorRange(double min_factor) {
   return Range{.lower = min_factor, .upper = kMaxFrequencyFactor, .lower_open = true, .unit = "-"};
@@ -88,10 +87,10 @@ std::vector<double> DirectionWeights(int num_directions, double s) {
 
 void ValidateWaveParameters(const WaveParameters& p, const std::string& source,
                             const std::string& json_path) {
-  CheckNumbers(kNumberFields, p, source, json_path);
+  CheckNumbers(kWaveFields, p, source, json_path);
   CheckNumber(p.max_frequency_factor, MaxFrequencyFactorRange(p.min_frequency_factor), source,
               FieldPath(json_path, kMaxFrequencyFactorKey));
-  CheckIntegers(kIntegerFields, p, source, json_path);
+  CheckIntegers(kWaveIntegerFields, p, source, json_path);
   const IntegerRange directions{1, kMaxWaveComponents / p.num_frequencies, "-"};
   if (!directions.Contains(p.num_directions)) {
     throw InputError(FormatInputError(
@@ -104,20 +103,20 @@ void ValidateWaveParameters(const WaveParameters& p, const std::string& source,
 void to_json(nlohmann::json& j, const WaveParameters& p) {
   j = nlohmann::json::object();
   j[kEnabledKey] = p.enabled;
-  WriteNumbers(kNumberFields, p, j);
+  WriteNumbers(kWaveFields, p, j);
   j[kMaxFrequencyFactorKey] = p.max_frequency_factor;
-  WriteIntegers(kIntegerFields, p, j);
+  WriteIntegers(kWaveIntegerFields, p, j);
 }
 
 WaveParameters ParseWaveParameters(const nlohmann::json& j, const std::string& source,
                                    const std::string& json_path) {
-  const JsonReader in(j, source, json_path, kKeys);
+  const JsonReader in(j, source, json_path, kWaveKeys);
   WaveParameters p;
   p.enabled = in.Boolean(kEnabledKey, p.enabled);
-  ReadNumbers(in, kNumberFields, &p);
+  ReadNumbers(in, kWaveFields, &p);
   p.max_frequency_factor = in.Number(kMaxFrequencyFactorKey, p.max_frequency_factor,
                                      MaxFrequencyFactorRange(p.min_frequency_factor));
-  ReadIntegers(in, kIntegerFields, &p);
+  ReadIntegers(in, kWaveIntegerFields, &p);
   ValidateWaveParameters(p, source, json_path);
   return p;
 }
@@ -129,12 +128,12 @@ InputObject WaveInputObject() {
       "linear irregular waves, JONSWAP spectrum (docs/waves.md has the defaults and sources), "
       "phases drawn per trial from the waves stream of (seed, trial)",
       defaults.enabled, "the waves are on");
-  AppendInputKeys(kNumberFields, defaults, &object.keys);
+  AppendInputKeys(kWaveFields, defaults, &object.keys);
   // Its lower bound, min_frequency_factor, is another key's value: documented in words.
   object.keys.push_back(input::Number(
       kMaxFrequencyFactorKey, Range{.upper = kMaxFrequencyFactor, .unit = "-"},
       defaults.max_frequency_factor, "highest frequency, times the peak's, above the lowest"));
-  AppendInputKeys(kIntegerFields, defaults, &object.keys);
+  AppendInputKeys(kWaveIntegerFields, defaults, &object.keys);
   return object;
 }
 

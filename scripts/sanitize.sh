@@ -63,12 +63,13 @@ export LSAN_OPTIONS="suppressions=$suppressions:print_suppressions=0"
 
 # Left out (docs/reliability.md, "What the sanitizer suite leaves out"): the results tests
 # (label "results"), Python over the published tables that runs no compiled code, and the
-# re-runs of whole published studies (label "published", cli.published_reproduces), which only
-# repeat, trial for trial, code paths the cli, resume and studies tests already run under the
-# sanitizers; the plain suite runs both.
+# re-runs of whole published studies (label "published", cli.published_reproduces, and the
+# designed-gains checks of the published disturbance studies, which recompute each study's bound
+# over all its trials), which only repeat, trial for trial, code paths the cli, resume, bounds and
+# studies tests already run under the sanitizers; the plain suite runs them all.
 status=0
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 -LE '^(results|published)$' \
-  "$@" || status=$?
+  -E '^PublishedStudies/DesignedGains\.' "$@" || status=$?
 finished=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((finished - built)) s (ASan+UBSan, $build_dir)"
 exit "$status"

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <vector>
 
+#include "common/numbers.h"
+
 namespace uvms {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // In-place iterative radix-2 decimation-in-time FFT, X_m = sum_j x_j exp(-2 pi i j m / L)
 // (Cooley & Tukey 1965; Press et al. 2007, Numerical Recipes 3rd ed., Sec. 12.2), L a power of

@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "common/json_output.h"
+#include "common/numbers.h"
 
 namespace uvms {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Boost.Math's t distribution in double throughout, without its default promotion to long
 // double: as accurate here (within 1e-14 of 50-digit values either way) and 6 times faster at 199

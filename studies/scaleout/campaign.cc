@@ -125,7 +125,8 @@ CampaignResult RunCampaign(const CampaignOptions& o, const ControllerRegistry& r
     WriteInterruptedTable(o, p, clock.seconds());
     throw;
   }
-  CampaignResult result{.trials = table.size(), .wall_time_s = clock.seconds()};
+  CampaignResult result{
+      .trials = table.size(), .wall_time_s = clock.seconds(), .controllers = nullptr};
   if (parallel::Rank() != 0) return result;
 
   nlohmann::json head = {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/json_output.h"
+#include "common/numbers.h"
 #include "studies/analysis/statistics.h"
 #include "studies/tuning/cost.h"
 
@@ -13,7 +14,6 @@ namespace uvms::tuning {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Uniform per-DOF arrays written as one number, as a person would write them in a study file.
 json CompactParameters(const json& params) {

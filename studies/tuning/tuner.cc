@@ -8,6 +8,7 @@
 #include "common/input_error.h"
 #include "common/json_output.h"
 #include "common/json_reader.h"
+#include "common/numbers.h"
 #include "studies/analysis/metric_names.h"
 #include "studies/scaleout/parallel.h"
 #include "studies/simulation/trial.h"
@@ -16,7 +17,6 @@ namespace uvms::tuning {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -11,8 +11,7 @@ target_include_directories(uvms_controller_testing PUBLIC ${UVMS_SOURCE_ROOT})
 target_compile_definitions(uvms_controller_testing PRIVATE ${UVMS_CONTROLLER_PLUGIN_DEFINITION})
 add_dependencies(uvms_controller_testing uvms_example_controller_plugin)
 
-foreach(stem controller_contract_test registry_test closed_loop_test)
-  uvms_add_test(controllers_${stem} SOURCES ${stem}.cc
-    LIBS uvms_controller_testing ${UVMS_CONTROLLER_TEST_LIBS})
-  target_compile_definitions(controllers_${stem} PRIVATE ${UVMS_CONTROLLER_PLUGIN_DEFINITION})
-endforeach()
+uvms_add_test(controllers_tests
+  SOURCES controller_contract_test.cc registry_test.cc closed_loop_test.cc
+  LIBS uvms_controller_testing ${UVMS_CONTROLLER_TEST_LIBS})
+target_compile_definitions(controllers_tests PRIVATE ${UVMS_CONTROLLER_PLUGIN_DEFINITION})

@@ -19,6 +19,7 @@
 #include "tests/controllers/controller_testing.h"
 
 namespace uvms {
+namespace closed_loop_test {
 namespace {
 
 using testing::ClosedLoopOptions;
@@ -294,4 +295,5 @@ INSTANTIATE_TEST_SUITE_P(EveryRegisteredController, ControllerPaperCaseTest,
                          ::testing::ValuesIn(testing::RegisteredNames()), testing::NameOfParam);
 
 }  // namespace
+}  // namespace closed_loop_test
 }  // namespace uvms

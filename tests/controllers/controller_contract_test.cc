@@ -28,6 +28,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace controller_contract_test {
 namespace {
 
 using testing::RandomReference;
@@ -383,4 +384,5 @@ INSTANTIATE_TEST_SUITE_P(EveryRegisteredController, ControllerContractTest,
                          });
 
 }  // namespace
+}  // namespace controller_contract_test
 }  // namespace uvms

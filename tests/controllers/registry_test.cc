@@ -21,6 +21,7 @@
 #include "tests/controllers/controller_testing.h"
 
 namespace uvms {
+namespace registry_test {
 namespace {
 
 using testing::FourJointModel;
@@ -337,4 +338,5 @@ TEST(ControllerRuntimeStateTest, SuperTwistingIntegratesSignOfSAtTheStepTimes) {
 }
 
 }  // namespace
+}  // namespace registry_test
 }  // namespace uvms

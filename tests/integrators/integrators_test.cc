@@ -25,6 +25,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace integrators_test {
 namespace {
 
 using testing::MaxPositionError;
@@ -736,4 +737,5 @@ TEST(IntegratorOptionsTest, DefaultsWriteTheSameJsonAsEver) {
 }
 
 }  // namespace
+}  // namespace integrators_test
 }  // namespace uvms

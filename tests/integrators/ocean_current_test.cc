@@ -24,6 +24,7 @@
 #include "tests/support/input_error_message.h"
 
 namespace uvms {
+namespace ocean_current_test {
 namespace {
 
 constexpr double kSigmas = 4.0;
@@ -328,4 +329,5 @@ TEST(OceanCurrentParametersTest, DefaultsWriteTheSameJsonAsEver) {
 }
 
 }  // namespace
+}  // namespace ocean_current_test
 }  // namespace uvms

@@ -16,6 +16,7 @@
 #include <vector>
 
 namespace uvms {
+namespace random_test {
 namespace {
 
 constexpr double kSigmas = 4.0;
@@ -292,4 +293,5 @@ TEST(PortableMathTest, CosineMatchesTheLibrary) {
 }
 
 }  // namespace
+}  // namespace random_test
 }  // namespace uvms

@@ -27,6 +27,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace actuation_test {
 namespace {
 
 using testing::RandomUniform;
@@ -972,4 +973,5 @@ TEST(ActuatorDynamicsProblemTest, RouthHurwitzAndDcGain) {
 }
 
 }  // namespace
+}  // namespace actuation_test
 }  // namespace uvms

@@ -23,6 +23,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace arm_hydrodynamics_test {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -418,4 +419,5 @@ TEST(ArmHydrodynamicsTest, RigidSwitchTurnsStripsAndFroudeKrylovOff) {
 }
 
 }  // namespace
+}  // namespace arm_hydrodynamics_test
 }  // namespace uvms

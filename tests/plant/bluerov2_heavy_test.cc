@@ -24,6 +24,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace bluerov2_heavy_test {
 namespace {
 
 ModelParameters Heavy() {
@@ -166,4 +167,5 @@ TEST(BlueRov2HeavyTest, SimulatesASecondOfFreeMotion) {
 }
 
 }  // namespace
+}  // namespace bluerov2_heavy_test
 }  // namespace uvms

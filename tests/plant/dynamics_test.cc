@@ -21,6 +21,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace dynamics_test {
 namespace {
 
 using testing::CentralDerivative;
@@ -281,4 +282,5 @@ INSTANTIATE_TEST_SUITE_P(Chains, ChainEnergyTest, ::testing::ValuesIn(testing::C
                          testing::NamedModelName);
 
 }  // namespace
+}  // namespace dynamics_test
 }  // namespace uvms

@@ -16,6 +16,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace froude_krylov_test {
 namespace {
 
 Matrix3 Skew(const Vector3& a) {
@@ -211,4 +212,5 @@ TEST(FroudeKrylovTest, ForceIsTheDisplacedMassTimesTheFluidAccelerationAtTheCoB)
 }
 
 }  // namespace
+}  // namespace froude_krylov_test
 }  // namespace uvms

@@ -19,6 +19,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace hydrodynamics_test {
 namespace {
 
 using testing::RandomSamples;
@@ -390,4 +391,5 @@ TEST(CurrentTest, KineticEnergyCountsTheFluidInRelativeMotion) {
 }
 
 }  // namespace
+}  // namespace hydrodynamics_test
 }  // namespace uvms

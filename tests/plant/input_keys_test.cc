@@ -14,6 +14,7 @@
 #include "tests/support/input_error_message.h"
 
 namespace uvms {
+namespace input_keys_test {
 namespace {
 
 using nlohmann::json;
@@ -93,4 +94,5 @@ TEST(InputKeysTest, ToJsonSpellsEachEntryAsTheSchemaGeneratorReadsIt) {
 }
 
 }  // namespace
+}  // namespace input_keys_test
 }  // namespace uvms

@@ -20,6 +20,7 @@
 #include "plant/types.h"
 
 namespace uvms {
+namespace json_reader_test {
 namespace {
 
 using nlohmann::json;
@@ -562,4 +563,5 @@ TEST(JsonDepthTest, TheLenientParseStillRefusesDepth) {
 }
 
 }  // namespace
+}  // namespace json_reader_test
 }  // namespace uvms

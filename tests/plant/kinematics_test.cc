@@ -18,6 +18,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace kinematics_test {
 namespace {
 
 using testing::CentralDerivative;
@@ -210,4 +211,5 @@ TEST(KinematicsTest, AttitudeOverloadsAreBitIdentical) {
 }
 
 }  // namespace
+}  // namespace kinematics_test
 }  // namespace uvms

@@ -23,6 +23,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace model_parameters_test {
 namespace {
 
 using nlohmann::json;
@@ -681,4 +682,5 @@ TEST(ModelParametersTest, MalformedFileNamesLineAndColumn) {
 }
 
 }  // namespace
+}  // namespace model_parameters_test
 }  // namespace uvms

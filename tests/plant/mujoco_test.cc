@@ -19,6 +19,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace mujoco_test {
 namespace {
 
 using peer::MujocoPeer;
@@ -223,4 +224,5 @@ TEST(MujocoPeerTest, AddsAFloatingBaseToTheRootLink) {
 }
 
 }  // namespace
+}  // namespace mujoco_test
 }  // namespace uvms

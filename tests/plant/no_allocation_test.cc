@@ -14,6 +14,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace no_allocation_test {
 namespace {
 
 using uvms::testing::NoAllocationScope;
@@ -177,4 +178,5 @@ INSTANTIATE_TEST_SUITE_P(Chains, NoAllocationTest,
                          testing::NamedModelName);
 
 }  // namespace
+}  // namespace no_allocation_test
 }  // namespace uvms

@@ -28,6 +28,7 @@
 #include "tests/support/input_error_message.h"
 
 namespace uvms {
+namespace ocean_current_acceleration_test {
 namespace {
 
 constexpr double kSigmas = 4.0;
@@ -611,4 +612,5 @@ TEST(OceanCurrentAccelerationParametersTest, JsonRoundTripsAndDefaultsOmitTheKey
 }
 
 }  // namespace
+}  // namespace ocean_current_acceleration_test
 }  // namespace uvms

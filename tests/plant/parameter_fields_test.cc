@@ -15,6 +15,7 @@
 #include "tests/support/input_error_message.h"
 
 namespace uvms {
+namespace parameter_fields_test {
 namespace {
 
 struct Toy {
@@ -98,4 +99,5 @@ TEST(ParameterFields, WritesEveryKeyButAZeroThatIsOmittedWhenZero) {
 }
 
 }  // namespace
+}  // namespace parameter_fields_test
 }  // namespace uvms

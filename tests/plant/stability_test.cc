@@ -20,6 +20,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace stability_test {
 namespace {
 
 constexpr double kStep = 1e-3;  // [s]; RK4 phase error (omega h)^4 ~ 1e-12 per radian at 1 rad/s
@@ -153,4 +154,5 @@ TEST(StabilityTest, SmallRollReturnsUnderDrag) {
 }
 
 }  // namespace
+}  // namespace stability_test
 }  // namespace uvms

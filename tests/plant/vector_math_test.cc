@@ -9,6 +9,7 @@
 #include <random>
 
 namespace uvms {
+namespace vector_math_test {
 namespace {
 
 using Block = Eigen::Array<double, 16, 1>;
@@ -59,4 +60,5 @@ TEST(BlockSinCosTest, QuadrantsAndSigns) {
 }
 
 }  // namespace
+}  // namespace vector_math_test
 }  // namespace uvms

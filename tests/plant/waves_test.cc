@@ -20,6 +20,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace waves_test {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -708,4 +709,5 @@ TEST(WaveParametersTest, RefusesAbsurdCountsWrongTypesAndUnknownKeys) {
 }
 
 }  // namespace
+}  // namespace waves_test
 }  // namespace uvms

@@ -15,6 +15,7 @@
 #include "tests/plant/plant_testing.h"
 
 namespace uvms {
+namespace xi_form_test {
 namespace {
 
 constexpr int kSamples = 200;
@@ -63,4 +64,5 @@ INSTANTIATE_TEST_SUITE_P(Chains, XiFormTest, ::testing::ValuesIn(testing::ChainM
                          testing::NamedModelName);
 
 }  // namespace
+}  // namespace xi_form_test
 }  // namespace uvms

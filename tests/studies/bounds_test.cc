@@ -18,6 +18,7 @@
 #include "studies/simulation/trial.h"
 
 namespace uvms {
+namespace bounds_test {
 namespace {
 
 const ModelParameters& Paper() {
@@ -343,4 +344,5 @@ TEST(BoundsTest, RefusesNonPositiveTrials) {
 }
 
 }  // namespace
+}  // namespace bounds_test
 }  // namespace uvms

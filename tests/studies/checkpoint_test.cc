@@ -16,6 +16,7 @@
 #include "studies/scaleout/parallel.h"
 
 namespace uvms {
+namespace checkpoint_test {
 namespace {
 
 class CheckpointTest : public ::testing::Test {
@@ -253,4 +254,5 @@ TEST_F(CheckpointTest, DistributedStreamComputesOnlyWhatTheCheckpointLacks) {
 }
 
 }  // namespace
+}  // namespace checkpoint_test
 }  // namespace uvms

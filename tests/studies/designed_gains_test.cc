@@ -14,6 +14,7 @@
 #include "studies/simulation/study.h"
 
 namespace uvms {
+namespace designed_gains_test {
 namespace {
 
 DofVector ParamVector(const ControllerSpec& spec, const char* key) {
@@ -88,4 +89,5 @@ INSTANTIATE_TEST_SUITE_P(PublishedStudies, DesignedGains,
                                            "station_keeping_waves"));
 
 }  // namespace
+}  // namespace designed_gains_test
 }  // namespace uvms

@@ -20,6 +20,7 @@
 #include "studies/analysis/metric_names.h"
 
 namespace uvms {
+namespace metrics_test {
 namespace {
 
 using nlohmann::json;
@@ -524,9 +525,11 @@ TEST(MetricsTest, TenThousandSamplesAreFast) {
 }
 
 }  // namespace
+}  // namespace metrics_test
 }  // namespace uvms
 
 namespace uvms {
+namespace metrics_test {
 namespace {
 
 // The two phases: e_x(t) = 2 exp(-t) - 0.5 exp(-2 t) crosses zero and overshoots; the transient
@@ -641,9 +644,11 @@ TEST(MetricsTest, WholePeriodWindowsMakeTheLateWindowAgree) {
 }
 
 }  // namespace
+}  // namespace metrics_test
 }  // namespace uvms
 
 namespace uvms {
+namespace metrics_test {
 namespace {
 
 // Batch means: e_x = 1 + t/10 on a 10-s tracking window [5, 15] cut into 5 spans of 2 s. Span
@@ -676,4 +681,5 @@ TEST(MetricsTest, BatchMeansGiveTheHalfWidthOfTheirMean) {
 }
 
 }  // namespace
+}  // namespace metrics_test
 }  // namespace uvms

@@ -18,6 +18,7 @@
 #include "studies/analysis/statistics.h"
 
 namespace uvms {
+namespace monte_carlo_test {
 namespace {
 
 // Two laws with a sliding surface and one without (its rows lack the s-based metrics), three
@@ -143,4 +144,5 @@ TEST_F(TrialTableTest, WritesTheTableRowByRow) {
 }
 
 }  // namespace
+}  // namespace monte_carlo_test
 }  // namespace uvms

@@ -21,6 +21,7 @@
 #include "studies/simulation/trial.h"
 
 namespace uvms::peer {
+namespace mujoco_trial_test {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -219,4 +220,5 @@ TEST_F(RigidTrialAgreement, HoldingTheWorldFrameForceIsADifferentSampledSystem) 
 }
 
 }  // namespace
+}  // namespace mujoco_trial_test
 }  // namespace uvms::peer

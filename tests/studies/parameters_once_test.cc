@@ -18,6 +18,7 @@
 #include "studies/tuning/tuner.h"
 
 namespace uvms {
+namespace parameters_once_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -200,4 +201,5 @@ TEST(ParametersOnceTest, ABoundLawRefusesAModelOfOtherDofs) {
 }
 
 }  // namespace
+}  // namespace parameters_once_test
 }  // namespace uvms

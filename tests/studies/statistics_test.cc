@@ -10,10 +10,12 @@
 #include <tuple>
 #include <vector>
 
+#include "common/numbers.h"
+
 namespace uvms {
+namespace statistics_test {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 TEST(StatisticsTest, SummaryOfKnownData) {
@@ -172,4 +174,5 @@ TEST(StatisticsTest, PairedComparison) {
 }
 
 }  // namespace
+}  // namespace statistics_test
 }  // namespace uvms

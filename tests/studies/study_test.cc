@@ -24,6 +24,7 @@
 #include "studies/simulation/trial.h"
 
 namespace uvms {
+namespace study_test {
 namespace {
 
 using nlohmann::json;
@@ -397,7 +398,7 @@ TEST_F(StudyAnywhereTest, TheRunningExecutableIsThisTest) {
   const std::filesystem::path executable = RunningExecutable();
   EXPECT_TRUE(executable.is_absolute()) << executable;
   EXPECT_TRUE(std::filesystem::is_regular_file(executable)) << executable;
-  EXPECT_EQ(executable.filename(), "studies_study_test");
+  EXPECT_EQ(executable.filename(), "studies_tests");
   EXPECT_EQ(DataDirectories().front(), InstalledDataDirectory(executable.string()));
 }
 
@@ -552,4 +553,5 @@ TEST_F(StudyAnywhereTest, SetValuesThatLookLikeJsonMustBeJson) {
 }
 
 }  // namespace
+}  // namespace study_test
 }  // namespace uvms

@@ -22,6 +22,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace thruster_trial_test {
 namespace {
 
 const ControllerRegistry& Registry() {
@@ -243,4 +244,5 @@ TEST(ThrusterTrialTest, AThrusterLevelTrialRecordsThrustsWithinTheLimits) {
 }
 
 }  // namespace
+}  // namespace thruster_trial_test
 }  // namespace uvms

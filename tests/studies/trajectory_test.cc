@@ -12,6 +12,7 @@
 #include "tests/support/allocation_counter.h"
 
 namespace uvms {
+namespace trajectory_test {
 namespace {
 
 using nlohmann::json;
@@ -358,4 +359,5 @@ TEST(TrajectoryTest, ConstructorRefusesBadParameters) {
 }
 
 }  // namespace
+}  // namespace trajectory_test
 }  // namespace uvms

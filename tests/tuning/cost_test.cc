@@ -2,6 +2,7 @@
 // parameter set's trials, absolute and relative bounds, and trials that cannot produce a
 // constrained metric.
 
+#include "common/numbers.h"
 #include "studies/tuning/cost.h"
 
 #include <gtest/gtest.h>
@@ -13,9 +14,9 @@
 #include <vector>
 
 namespace uvms::tuning {
+namespace cost_test {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Metrics in TrialOutcome::metrics order.
 const std::vector<std::string> kMetrics = {"rms", "late_rms", "settling_s"};
 
@@ -124,4 +125,5 @@ TEST(CostModel, ConstraintOnAnUntrackedMetricIsRefused) {
 }
 
 }  // namespace
+}  // namespace cost_test
 }  // namespace uvms::tuning

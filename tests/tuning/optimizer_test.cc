@@ -15,6 +15,7 @@
 #include <vector>
 
 namespace uvms::tuning {
+namespace optimizer_test {
 namespace {
 
 // A bowl with its minimum 0.5 at a point away from the box's centre and faces, so that neither
@@ -236,4 +237,5 @@ TEST(Minimize, NamesEveryAlgorithmTheDesignAsksFor) {
 }
 
 }  // namespace
+}  // namespace optimizer_test
 }  // namespace uvms::tuning

@@ -9,14 +9,15 @@
 #include <utility>
 #include <vector>
 
+#include "common/numbers.h"
 #include "studies/tuning/report.h"
 
 namespace uvms::tuning {
+namespace pareto_test {
 namespace {
 
 using Points = std::vector<std::pair<double, double>>;
 using Indices = std::vector<std::size_t>;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 TEST(ParetoFront, DominatedPointsAreRemoved) {
@@ -71,4 +72,5 @@ TEST(ParetoFront, AKnownFront) {
 }
 
 }  // namespace
+}  // namespace pareto_test
 }  // namespace uvms::tuning

@@ -16,6 +16,7 @@
 #include "tests/tuning/tuning_test_support.h"
 
 namespace uvms::tuning {
+namespace search_space_test {
 namespace {
 
 using nlohmann::json;
@@ -211,4 +212,5 @@ TEST(SearchSpace, AFourJointArmsGroupsAndNamesCoverEveryJoint) {
 }
 
 }  // namespace
+}  // namespace search_space_test
 }  // namespace uvms::tuning

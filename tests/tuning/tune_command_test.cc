@@ -16,6 +16,7 @@
 #include "studies/tuning/cost.h"
 #include "studies/tuning/tune_campaign.h"
 
+namespace tune_command_test {
 namespace {
 
 using nlohmann::json;
@@ -161,3 +162,4 @@ TEST_F(TuneCommand, WritesTheDocumentedLayout) {
 #endif  // UVMSBENCH_PATH
 
 }  // namespace
+}  // namespace tune_command_test

@@ -23,6 +23,7 @@
 #include "tests/tuning/tuning_test_support.h"
 
 namespace uvms::tuning {
+namespace tune_controller_test {
 namespace {
 
 using nlohmann::json;
@@ -320,4 +321,5 @@ TEST(TuneControllerOnThePlant, ChatteringAloneDrivesEpsToItsLowerBound) {
 }
 
 }  // namespace
+}  // namespace tune_controller_test
 }  // namespace uvms::tuning

@@ -21,6 +21,7 @@
 #include "tests/tuning/tuning_test_support.h"
 
 namespace uvms::tuning {
+namespace tune_file_test {
 namespace {
 
 using nlohmann::json;
@@ -492,4 +493,5 @@ TEST_F(FourJointTuneFile, MetricsOfTheFourthJointAreTheModelsOnly) {
 }
 
 }  // namespace
+}  // namespace tune_file_test
 }  // namespace uvms::tuning
