@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# The tests' own files (not the libraries they test, which keep the build type's -O3) compile at
+# -O1 in a Release build: most of a test file's compile time is GCC's optimisation of its
+# GoogleTest and nlohmann_json bodies, while the numbers they check come from the libraries
+# (docs/performance.md, "Build and CI time"). The sanitizer and fuzz builds keep their own flags.
+set(UVMS_TEST_OPTIMIZATION -O1 CACHE STRING "optimisation of the tests' own files in Release")
+add_compile_options($<$<CONFIG:Release>:${UVMS_TEST_OPTIMIZATION}>)
+
 # The TIMEOUTs of the process-level tests (cli/, faults/) are measured on the plain Release build;
 # a sanitizer build runs 3 to 10 times slower and scales them (scripts/sanitize.sh sets 3).
 set(UVMS_TEST_TIMEOUT_SCALE 1 CACHE STRING "factor applied to the cli and faults tests' TIMEOUTs")

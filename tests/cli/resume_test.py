@@ -198,14 +198,15 @@ def case_kill_mpi(a):
 
 def case_interrupt_mpi(a):
     with tempfile.TemporaryDirectory() as tmp:
-        # Three times SHORT's trials: on a quiet machine the 72 trials finished on 2 ranks
-        # before SIGINT reached them through mpirun.
-        longer = ["--set", "trials=18"]
+        # Six times SHORT's trials, and the signal sent after the first two rows: on a quiet
+        # machine 18 trials (216 rows, 1.0 s) still finished on 2 ranks before SIGINT reached
+        # them through mpirun.
+        longer = ["--set", "trials=36"]
         reference = reference_table(a, tmp, *longer)
         out = os.path.join(tmp, "o.json")
         ckpt = out + ".checkpoint.jsonl"
         proc = start(a, "run", MC_STUDY, "--out", out, "--threads", "1", *SHORT, *longer, ranks=2)
-        wait_for_lines(ckpt, 8, proc)
+        wait_for_lines(ckpt, 3, proc)
         interrupt(a, proc, signal.SIGINT, None, ranks=2)
         table = validate(a, out)
         check(table["complete"] is False and table["trials"], "an incomplete table with rows")
