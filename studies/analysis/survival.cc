@@ -2,18 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
 #include "common/json_output.h"
+#include "common/numbers.h"
 #include "studies/analysis/statistics.h"
 
 namespace uvms {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Two values of a curve within this are equal when a quantile asks "has C dropped to 1 - p":
 // R's quantile.survfit tolerance, sqrt(DBL_EPSILON).
 constexpr double kLevelTolerance = 1.4901161193847656e-08;

@@ -190,14 +190,15 @@ inline ModelParameters ChainParameters(int num_joints, std::uint64_t seed) {
     joint.origin_m = random_point(0.3);
     joint.rpy_rad = Vector3(RandomUniform(rng, -kPi, kPi), RandomUniform(rng, -kPi / 2, kPi / 2),
                             RandomUniform(rng, -kPi, kPi));
-    BodyParameters link;
+    p.joints.push_back(joint);
+    // Filled in place: a copy of its empty std::optional strip draws GCC 12's false
+    // -Wmaybe-uninitialized at -O1.
+    BodyParameters& link = p.links.emplace_back();
     link.mass_kg = RandomUniform(rng, 0.5, 5.0);
     link.center_of_mass_m = random_point(0.2);
     link.inertia_kgm2 = RandomInertia(rng, link.mass_kg);
     link.buoyancy_fraction = RandomUniform(rng, 0.5, 1.2);
     link.center_of_buoyancy_m = random_point(0.2);
-    p.joints.push_back(joint);
-    p.links.push_back(link);
   }
   return p;
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/numbers.h"
 #include "studies/analysis/statistics.h"
 
 namespace uvms {
@@ -22,7 +23,6 @@ void PrintTo(const TimeEstimate& estimate, std::ostream* os) { *os << ToJson(est
 namespace survival_test {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using Status = TimeEstimate::Status;
 
 EventTime R(double t) { return EventTime::Reached(t); }
