@@ -34,7 +34,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # branch switch or in a new build folder. Precompiled headers were measured and left out: they
 # cut GCC's parsing of a test file from 4.1 s to 1.3 s, but its template instantiation grew and
 # reading the 190 MB header cost as much again (32.0 s of CPU against 33.2 s without, for
-# tests/plant/dynamics_test.cc; docs/performance.md, "Build time").
+# tests/plant/dynamics_test.cc; docs/performance.md, "Build and CI time").
 # Unity batches (CMake's UNITY_BUILD): the headers every file includes (Eigen, nlohmann_json,
 # GoogleTest) are parsed, and their inline functions instantiated and compiled, once a batch
 # rather than once a file (docs/performance.md, "Build and CI time").
