@@ -13,14 +13,17 @@ function(uvms_collect_targets directory out)
 endfunction()
 
 # uvms_tests: everything the test suite runs, which is every target but the benchmark programs
-# (timing programs, not tests; the libraries of benchmarks/ that tests link come in as their
+# and the measurement programs (property UVMS_MEASUREMENT_PROGRAM): timing and measuring
+# programs, not tests (the libraries of benchmarks/ that tests link come in as their
 # dependencies). scripts/test.sh builds it; `cmake --build build` builds all.
 function(uvms_add_tests_target)
   add_custom_target(uvms_tests)
   foreach(target ${UVMS_ALL_TARGETS})
     get_target_property(type ${target} TYPE)
     get_target_property(folder ${target} SOURCE_DIR)
-    if(type STREQUAL "EXECUTABLE" AND folder STREQUAL "${PROJECT_SOURCE_DIR}/benchmarks")
+    get_target_property(measurement ${target} UVMS_MEASUREMENT_PROGRAM)
+    if(type STREQUAL "EXECUTABLE" AND
+       (folder STREQUAL "${PROJECT_SOURCE_DIR}/benchmarks" OR measurement))
       continue()
     endif()
     if(type MATCHES "^(EXECUTABLE|STATIC_LIBRARY|OBJECT_LIBRARY|MODULE_LIBRARY|SHARED_LIBRARY)$"

@@ -54,10 +54,12 @@ EOF
 # No detect_stack_use_after_return: the fixed-size Eigen temporaries of the dynamics give every
 # call its fake frame, which made one energy test take 130 s of CPU instead of 51 s (2.5 s in
 # the plain build). Leak detection stays on: LeakSanitizer works in this container.
-# fast_unwind_on_malloc=0: Open MPI's MCA components have no frame pointers, so the fast unwinder
-# stopped at "<unknown module>" and the suppressions above never matched (clang build, the three
-# MPI tests); the slow unwinder reaches libmpi's frames.
-export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_init_order=1:check_initialization_order=1:fast_unwind_on_malloc=0"
+# The MPI tests (every test whose name says mpi) run with fast_unwind_on_malloc=0: Open MPI's MCA
+# components have no frame pointers, so the fast unwinder stopped at "<unknown module>" and the
+# suppressions above never matched; the slow unwinder reaches libmpi's frames. The other tests
+# keep the fast one: the slow unwinder made every process of a folder's test binary start in
+# 2.9 s instead of 0.2 s (each of its ~700 GoogleTest registrations allocates), 250 s of the step.
+asan_options="halt_on_error=1:detect_leaks=1:strict_init_order=1:check_initialization_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
 export LSAN_OPTIONS="suppressions=$suppressions:print_suppressions=0"
 
@@ -68,8 +70,13 @@ export LSAN_OPTIONS="suppressions=$suppressions:print_suppressions=0"
 # over all its trials), which only repeat, trial for trial, code paths the cli, resume, bounds and
 # studies tests already run under the sanitizers; the plain suite runs them all.
 status=0
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 -LE '^(results|published)$' \
-  -E '^PublishedStudies/DesignedGains\.' "$@" || status=$?
+left_out=(--timeout 900 -LE '^(results|published)$')
+ASAN_OPTIONS="$asan_options:fast_unwind_on_malloc=1" \
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${left_out[@]}" \
+  -E '^PublishedStudies/DesignedGains\.|[Mm][Pp][Ii]' "$@" || status=$?
+ASAN_OPTIONS="$asan_options:fast_unwind_on_malloc=0" \
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${left_out[@]}" \
+  -R '[Mm][Pp][Ii]' "$@" || status=$?
 finished=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((finished - built)) s (ASan+UBSan, $build_dir)"
 exit "$status"
