@@ -1,6 +1,9 @@
 # uvms_benchmarks: one Google Benchmark program for the *_benchmark.cc files of this folder (plant
 # dynamics, MuJoCo peers, controllers). `uvms_benchmarks --benchmark_format=json` feeds
 # scripts/benchmark_ratios.py.
+# One file a translation unit here, not unity batches: a timing program measures code compiled as
+# it is everywhere else, with no inlining across files that a batch would allow.
+set(CMAKE_UNITY_BUILD OFF)
 include(${CMAKE_CURRENT_SOURCE_DIR}/mujoco_peer.cmake)
 
 # benchmark_main.cc: the usual run, then the interleaved ratios to MuJoCo (peer_benchmark.cc) on
