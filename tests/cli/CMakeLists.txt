@@ -14,7 +14,7 @@ foreach(case version model_command bad_input simulate_trace run_determinism run_
 endforeach()
 # The re-run of the published paper_helix tables: the plain suite's; scripts/sanitize.sh leaves
 # it out (docs/reliability.md).
-set_tests_properties(cli.published_reproduces PROPERTIES LABELS published COST 12)
+set_tests_properties(cli.published_reproduces PROPERTIES LABELS published)
 if(UVMS_WITH_MPI)
   add_test(NAME cli.run_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>

@@ -74,11 +74,3 @@ add_test(NAME results_scaling_smoke
           --source ${UVMS_SOURCE_ROOT} --binary $<TARGET_FILE:uvmsbench> ${uvms_scaling_mpiexec})
 set_tests_properties(results_scaling_smoke PROPERTIES LABELS results TIMEOUT 120
   ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
-
-# The longest tests of the suite start first (CTest's COST; a clean clone has no timing data of
-# its own): results_schema_published and results_schema_rejects_broken take 22 s and 13 s of one
-# core, and started last they were the tail of the parallel run.
-set_tests_properties(results_schema_published PROPERTIES COST 25)
-set_tests_properties(results_schema_rejects_broken PROPERTIES COST 15)
-set_tests_properties(results_tools_smoke results_scaling_smoke results_thruster_level
-  PROPERTIES COST 8)
