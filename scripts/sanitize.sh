@@ -54,7 +54,7 @@ EOF
 # No detect_stack_use_after_return: the fixed-size Eigen temporaries of the dynamics give every
 # call its fake frame, which made one energy test take 130 s of CPU instead of 51 s (2.5 s in
 # the plain build). Leak detection stays on: LeakSanitizer works in this container.
-# The MPI tests (every test whose name says mpi) run with fast_unwind_on_malloc=0: Open MPI's MCA
+# The MPI tests (label mpi: the tests that run mpirun) run with fast_unwind_on_malloc=0: Open MPI's MCA
 # components have no frame pointers, so the fast unwinder stopped at "<unknown module>" and the
 # suppressions above never matched; the slow unwinder reaches libmpi's frames. The other tests
 # keep the fast one: the slow unwinder made every process of a folder's test binary start in
@@ -70,13 +70,12 @@ export LSAN_OPTIONS="suppressions=$suppressions:print_suppressions=0"
 # over all its trials), which only repeat, trial for trial, code paths the cli, resume, bounds and
 # studies tests already run under the sanitizers; the plain suite runs them all.
 status=0
-left_out=(--timeout 900 -LE '^(results|published)$')
 ASAN_OPTIONS="$asan_options:fast_unwind_on_malloc=1" \
-  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${left_out[@]}" \
-  -E '^PublishedStudies/DesignedGains\.|[Mm][Pp][Ii]' "$@" || status=$?
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 \
+  -LE '^(results|published|mpi)$' -E '^PublishedStudies/DesignedGains\.' "$@" || status=$?
 ASAN_OPTIONS="$asan_options:fast_unwind_on_malloc=0" \
-  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" "${left_out[@]}" \
-  -R '[Mm][Pp][Ii]' "$@" || status=$?
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900 \
+  -L '^mpi$' -LE '^(results|published)$' "$@" || status=$?
 finished=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((finished - built)) s (ASan+UBSan, $build_dir)"
 exit "$status"

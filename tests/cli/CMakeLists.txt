@@ -19,15 +19,15 @@ if(UVMS_WITH_MPI)
   add_test(NAME cli.run_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case run_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(cli.run_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout})
+  set_tests_properties(cli.run_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout} LABELS mpi)
   add_test(NAME cli.run_mpi_rounds
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case run_mpi_rounds --mpiexec ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(cli.run_mpi_rounds PROPERTIES TIMEOUT ${uvms_cli_timeout})
+  set_tests_properties(cli.run_mpi_rounds PROPERTIES TIMEOUT ${uvms_cli_timeout} LABELS mpi)
   add_test(NAME cli.tune_mpi_two_ranks
     COMMAND ${UVMS_PYTHON} ${UVMS_CLI_TEST} --binary $<TARGET_FILE:uvmsbench>
       --source ${UVMS_SOURCE_ROOT} --case tune_mpi --mpiexec ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(cli.tune_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout})
+  set_tests_properties(cli.tune_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_cli_timeout} LABELS mpi)
 endif()
 
 # Interruption, resume and faults of long campaigns (tests/cli/resume_test.py, issue 11).
@@ -51,4 +51,8 @@ foreach(case ${UVMS_RESUME_CASES})
       --failing-plugin $<TARGET_FILE:uvms_rank_failure_plugin>)
   # Each case runs several short campaigns on both cores: never beside another of them.
   set_tests_properties(cli.resume.${case} PROPERTIES TIMEOUT ${uvms_cli_timeout} RUN_SERIAL TRUE)
+  # Label mpi: the cases under mpirun (scripts/sanitize.sh runs them with the slow unwinder).
+  if(case MATCHES "mpi")
+    set_property(TEST cli.resume.${case} APPEND PROPERTY LABELS mpi)
+  endif()
 endforeach()

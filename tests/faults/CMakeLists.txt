@@ -28,5 +28,6 @@ if(UVMS_WITH_MPI)
   add_test(NAME faults.plugin_throws_every_step_mpi_two_ranks
     COMMAND /usr/bin/python3 ${UVMS_FAULTS_TEST} ${UVMS_FAULTS_ARGUMENTS}
       --mpiexec ${MPIEXEC_EXECUTABLE} --case plugin_throws_every_step_mpi)
-  set_tests_properties(faults.plugin_throws_every_step_mpi_two_ranks PROPERTIES TIMEOUT ${uvms_faults_timeout})
+  set_tests_properties(faults.plugin_throws_every_step_mpi_two_ranks PROPERTIES
+    TIMEOUT ${uvms_faults_timeout} LABELS mpi)
 endif()
